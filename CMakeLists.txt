@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.22)
+project(conav VERSION 0.1.0 LANGUAGES C CXX
+  DESCRIPTION "Haptic-guided co-navigation testbed for a non-holonomic ground robot")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CONAV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CONAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(CONAV_WITH_MUJOCO "Build the MuJoCo plant (sim layer physics)" ON)
+option(CONAV_WITH_ROS "Build the ROS 1 hardware backend (needs roscpp)" OFF)
+set(CONAV_SANITIZE "" CACHE STRING "Sanitizers, e.g. 'address,undefined' or 'thread'")
+
+if(CONAV_SANITIZE)
+  add_compile_options(-fsanitize=${CONAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${CONAV_SANITIZE})
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Warnings for our own targets only.
+function(conav_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion)
+endfunction()
+
+# ---- dependencies (all from Debian packages) --------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ompl REQUIRED)            # OMPL 1.5 exports variables only
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# OMPL as an imported target so that consumers get its include path transitively.
+if(NOT TARGET conav_ompl)
+  add_library(conav_ompl INTERFACE)
+  target_include_directories(conav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(conav_ompl INTERFACE ${OMPL_LIBRARIES})
+endif()
+
+add_subdirectory(src)
+
+if(CONAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CONAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# ---- install + CMake package -------------------------------------------------
+install(DIRECTORY include/conav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/conav/configs)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/conav/models OPTIONAL)
+install(EXPORT conavTargets NAMESPACE conav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/conav)
+configure_package_config_file(cmake/conavConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/conavConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/conav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/conavConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/conavConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/conavConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/conav)

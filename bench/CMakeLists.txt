@@ -1,0 +1,2 @@
+add_executable(conav_bench_guidance bench_guidance.cpp)
+target_link_libraries(conav_bench_guidance PRIVATE conav_core benchmark::benchmark_main)

@@ -1,0 +1,55 @@
+# conav parameters for the paper's Section VI-A virtual-pilot experiments
+# ("Reactive and Safe Co-Navigation with Haptic Guidance", IROS 2023).
+# "paper:" marks the paper's own values; every other value is our choice,
+# with its reason. Units: metres, seconds, radians. Check with:
+#   conav validate --config configs/paper.yaml
+
+control_law:
+  k_phi: 6.0        # paper: k_phi = 6.0 (eq. 5)
+  k_delta: 3.0      # paper: k_delta = 3.0 (eq. 5)
+  beta: 0.4         # Park & Kuipers' public implementations: v = v_max / (1 + beta |kappa|^lambda)
+  lambda: 2.0       # same source
+
+robot:
+  radius: 0.09      # Jetbot footprint fits a 0.09 m circle (design brief); paper requires lambda_o > R
+  v_max: 1.0        # matches the pilot's unit speed (paper: ||q_u|| = 1), so t_ahead covers one pilot second
+  a_max: 1.0        # gives t_ahead = v_max / a_max = 1 s: q_g ~1 m ahead, inside d = 1.5
+  w_max: 10.0       # physical plants only: a Jetbot turns about 10 rad/s at full opposite wheel speed
+
+guidance:
+  k: 3.0            # paper: k = 3.0 (eq. 2); > v_u/(e^0.4 - 1) = 2.03 (eq. 16)
+  lambda_a: 0.4     # paper: lambda_a = 0.4 (eq. 6)
+  c_min: 0.05       # dead band: a pilot within 5 cm of the path feels nothing (about half R)
+  c_max: 0.30       # full f_o at 30 cm off the path, i.e. once the robot is clear of its own width twice
+  c_act: 1.0        # paths more than 1 m away (one t_ahead of travel) are ignored, as eq. 7 intends
+  detection_radius: 1.5   # d: covers q_g (1 m ahead) plus the largest obstacle radius of the protocol
+  angular_gain: 1.0       # design brief default: f_w = F . n
+  path_irrelevance: 0.5   # Alg. 2 line 2: P whose end is > 0.5 m from q_g (half a look-ahead) is irrelevant
+
+planner:
+  lambda_sf_obs: 0.20     # > v_max dt + R = 0.091 (Section III); 0.2 leaves C_min and the Prop. 3 margin
+  epsilon: 0.5            # search box margin: room to pass a 0.5 m obstacle beside the straight line
+  psi: 1.5707963267948966 # heading window +-90 deg: enough to swing around an obstacle, never reverse
+  goal_extension_step: 0.1  # Delta: extends q_g by 0.1 m per step at unit speed
+  max_t_ahead: 4.0        # stop extending after 4 m of look-ahead: beyond the detection radius
+  iterations: 600         # deterministic schedule: a few ms per plan on one core
+  time_budget: 0.010      # real-time schedule: 10 ms per plan, 30-60x the paper's 300-600 ms
+  goal_bias: 0.1          # usual RRT* goal bias
+  goal_tolerance: 0.05    # a path ends within 5 cm of q_g
+  goal_heading_tolerance: 0.5  # and within ~30 deg of its heading (q_g's heading is a guess)
+  max_edge_length: 0.6    # steering rollouts up to 0.6 m
+  rollout_step: 0.02      # 2 cm collision-check step, well under lambda_sf_obs - R = 0.11
+  near_radius: 0.8        # eq. 5 neighbourhood for choose-parent and rewire
+  max_curvature: 5.0      # 0.2 m turning radius: tight but comfortable for a person to follow
+
+pilot:
+  speed: 1.0          # paper: v_u = ||q_u|| = 1 (Props. 2 and 3)
+  kp: 2.0             # heading PD: turns toward the goal in ~0.5 s
+  kd: 0.1             # light damping of the heading error
+  max_turn_rate: 3.0  # a person steering a stylus does not spin faster than ~3 rad/s
+  stop_distance: 0.25 # paper: the PD controller stops 0.25 from the goal
+
+sim:
+  dt: 0.001           # 1 kHz physics and force loop (the paper's loop ran at 300-400 Hz)
+  timeout: 60.0       # an episode of the protocol takes ~5-10 s at unit speed
+  replan_period: 0.1  # deterministic schedule: 10 Hz, 3-6x the paper's replanning rate

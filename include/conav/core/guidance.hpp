@@ -1,0 +1,68 @@
+// Algorithm 2 (force feedback) as a per-cycle controller: one `update` per
+// force-loop tick, no allocation inside it once the buffers are sized.
+#pragma once
+
+#include <vector>
+
+#include "conav/core/forces.hpp"
+#include "conav/core/goal_prediction.hpp"
+#include "conav/core/obstacles.hpp"
+#include "conav/core/params.hpp"
+#include "conav/core/path.hpp"
+
+namespace conav::core {
+
+/// Which force components are fed back (the experiment conditions of the
+/// batch runner): the paper's f_c + f_o, f_c alone, or none.
+enum class GuidanceMode { Proposed, CollisionOnly, None };
+
+struct GuidanceInput {
+  Pose2 pose;                      ///< q_r
+  PoseRate velocity;               ///< q̇_r
+  Span<Circle> obstacles;          ///< every known obstacle; the active ones are selected here
+  const Path* new_path = nullptr;  ///< P_new from Algorithm 1, when one arrived since the last tick
+};
+
+struct GuidanceOutput {
+  ForceCommand fc;                 ///< k·f_c in command space
+  ForceCommand fo;                 ///< k·f_o in command space
+  ForceCommand f;                  ///< eq. 2: f = k(f_o + f_c)
+  Vec2 fc_world = Vec2::Zero();    ///< k·f_c in the world frame (for drawing)
+  Vec2 fo_world = Vec2::Zero();    ///< k·f_o in the world frame
+  Vec2 f_world = Vec2::Zero();     ///< f in the world frame
+  double lambda_o = 0.0;           ///< distance to the nearest active obstacle edge (+inf if none)
+  double lambda_p = 0.0;           ///< distance to P (+inf if there is no path)
+  int nearest_obstacle = -1;       ///< index into the active set, −1 if none
+  std::size_t active_obstacles = 0;
+  GoalPrediction goal;             ///< q_g (eq. 4, extended as in Algorithm 1)
+  bool has_path = false;
+  bool path_swapped = false;       ///< this tick replaced P by P_new
+  double path_remaining = 0.0;     ///< length(P) ahead of the robot
+  bool input_valid = true;         ///< false for a non-finite pose/velocity: all forces are zero
+};
+
+class GuidanceController {
+ public:
+  /// `max_path_points` and `max_obstacles` size the internal buffers so that
+  /// `update` never allocates for paths and scenes up to those sizes.
+  explicit GuidanceController(const Params& params, GuidanceMode mode = GuidanceMode::Proposed,
+                              std::size_t max_path_points = 4096, std::size_t max_obstacles = 256);
+
+  /// Algorithm 2, lines 1–8.
+  const GuidanceOutput& update(const GuidanceInput& input);
+
+  void reset();
+  const Path& path() const { return path_; }
+  const std::vector<Circle>& activeObstacles() const { return active_; }
+  const Params& params() const { return params_; }
+  GuidanceMode mode() const { return mode_; }
+
+ private:
+  Params params_;
+  GuidanceMode mode_;
+  Path path_;
+  std::vector<Circle> active_;
+  GuidanceOutput out_;
+};
+
+}  // namespace conav::core

@@ -1,0 +1,31 @@
+// The Plant seam: what is driven. Takes a unicycle command [v, ω], advances,
+// reports q_r, q̇_r and contact. Implementations: KinematicPlant (eq. 8, here),
+// MujocoPlant (sim layer), a hardware plant (ros layer). Nothing above this
+// seam knows which one it drives.
+#pragma once
+
+#include "conav/core/geometry.hpp"
+
+namespace conav::core {
+
+struct PlantState {
+  double t = 0.0;           ///< plant time (s)
+  Pose2 pose;               ///< q_r
+  PoseRate velocity;        ///< q̇_r
+  Twist twist;              ///< body-frame [v, ω] actually achieved
+  bool collided = false;    ///< robot geometry touches an obstacle now
+  double clearance = 0.0;   ///< closest robot geometry to any obstacle (m), +inf if none
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Places the robot at rest at `start`, time 0.
+  virtual void reset(const Pose2& start) = 0;
+  /// Applies `command` for `dt` seconds.
+  virtual void step(const Twist& command, double dt) = 0;
+  virtual const PlantState& state() const = 0;
+  virtual const char* name() const = 0;
+};
+
+}  // namespace conav::core

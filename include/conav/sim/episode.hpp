@@ -1,0 +1,91 @@
+// The episode runner: fixed physics step, a force update every step, the
+// planner on its deterministic schedule, termination on goal, collision or
+// timeout, a per-step record for observers (log writer, renderer, viewer),
+// and a summary. Observers watch; they never drive.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "conav/core/guidance.hpp"
+#include "conav/core/local_planner.hpp"
+#include "conav/core/operator.hpp"
+#include "conav/core/plant.hpp"
+#include "conav/sim/scenario.hpp"
+
+namespace conav::sim {
+
+/// One force-loop tick, as logged (one row of log.csv).
+struct StepRecord {
+  std::int64_t step = 0;
+  double t = 0.0;
+  core::Pose2 pose;
+  core::Twist user;      ///< q̇_u
+  core::Twist command;   ///< what reached the plant
+  core::ForceCommand fc, fo, f;
+  double lambda_o = 0.0;    ///< nearest obstacle edge over all obstacles (+inf: none)
+  double lambda_p = 0.0;
+  double clearance = 0.0;   ///< plant-reported robot geometry clearance
+  core::Pose2 goal;         ///< q_g
+  double path_length = 0.0; ///< length(P) ahead of the robot, 0 without a path
+  bool has_path = false;
+};
+
+enum class Outcome { ReachedGoal, Collided, Timeout, OperatorStopped };
+const char* toString(Outcome outcome);
+
+struct EpisodeSummary {
+  Outcome outcome = Outcome::Timeout;
+  bool reached_goal = false;
+  bool collided = false;
+  double min_obstacle_distance = 0.0;  ///< min λ_o, robot centre to nearest edge (m)
+  double min_clearance = 0.0;          ///< closest robot geometry to any obstacle (m)
+  double final_goal_distance = 0.0;
+  double duration_s = 0.0;             ///< simulated time
+  double wall_s = 0.0;                 ///< wall-clock time of the run
+  std::int64_t steps = 0;
+  int plans = 0;
+  int plan_failures = 0;
+  double max_force = 0.0;              ///< max |f|
+  std::vector<double> plan_times_s;    ///< wall time of every plan call
+  std::uint64_t seed = 0;
+  std::string plant, operator_name, planner, condition, scenario;
+};
+
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  virtual void onStart(const Scenario& /*scenario*/, const core::Params& /*params*/) {}
+  virtual void onPlan(const core::PlanResult& /*result*/, double /*t*/) {}
+  virtual void onStep(const StepRecord& /*record*/, const core::GuidanceController& /*guidance*/) {}
+  virtual void onEnd(const EpisodeSummary& /*summary*/) {}
+};
+
+struct EpisodeOptions {
+  std::uint64_t seed = 1;  ///< seeds every plan of the deterministic schedule
+  core::GuidanceMode mode = core::GuidanceMode::Proposed;
+  std::string condition = "proposed";
+};
+
+class EpisodeRunner {
+ public:
+  EpisodeRunner(const core::Params& params, core::Plant& plant, core::Operator& op, core::LocalPlanner& planner,
+                Scenario scenario, EpisodeOptions options = {});
+  void addObserver(EpisodeObserver* observer) { observers_.push_back(observer); }
+  EpisodeSummary run();
+
+ private:
+  core::Params params_;
+  core::Plant& plant_;
+  core::Operator& operator_;
+  core::LocalPlanner& planner_;
+  Scenario scenario_;
+  EpisodeOptions options_;
+  std::vector<EpisodeObserver*> observers_;
+};
+
+/// Median and percentile of a sample (nearest-rank); 0 for an empty sample.
+double percentile(std::vector<double> values, double p);
+
+}  // namespace conav::sim

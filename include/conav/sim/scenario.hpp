@@ -1,0 +1,74 @@
+// Scenarios: start, goal, cylindrical obstacles and an optional arena, either
+// drawn at random by the paper's protocol (Section VI-A) or read from YAML:
+//
+//     start: [x, y, theta]
+//     goal: [x, y, theta]
+//     obstacles:
+//       - {x: 1.0, y: 0.5, radius: 0.3}
+//     arena: {xmin: -3, xmax: 3, ymin: -3, ymax: 3}   # optional
+//
+// Unknown keys are errors.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "conav/core/geometry.hpp"
+#include "conav/core/params.hpp"
+
+namespace conav::sim {
+
+struct Arena {
+  double xmin = -2.5, xmax = 2.5, ymin = -2.5, ymax = 2.5;
+};
+
+struct Scenario {
+  core::Pose2 start;
+  core::Pose2 goal;
+  std::vector<core::Circle> obstacles;
+  std::optional<Arena> arena;
+  std::string source;  ///< file name or "random seed N", for messages and logs
+};
+
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& source, std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+/// Problems with a scenario for a given robot: non-finite numbers, radii ≤ 0,
+/// an empty arena, start or goal inside (or touching, with the robot's
+/// radius) an obstacle. Empty when usable.
+std::vector<std::string> checkScenario(const Scenario& scenario, const core::Params& params);
+
+Scenario parseScenario(const std::string& yaml_text, const core::Params& params,
+                       const std::string& source = "<string>");
+Scenario loadScenario(const std::string& path, const core::Params& params);
+/// YAML in the schema above; parseScenario reads it back exactly.
+std::string dumpScenario(const Scenario& scenario);
+
+/// The paper's protocol (Section VI-A), with our documented choices.
+struct RandomScenarioOptions {
+  Arena arena;                      ///< 5 m × 5 m, centred
+  int obstacles = 5;                ///< paper: 5
+  double min_radius = 0.2;          ///< obstacle radii ~ U[min, max]
+  double max_radius = 0.5;
+  double min_start_goal = 3.0;      ///< start and goal at least this far apart (m)
+  double start_heading_spread = 0.7853981633974483;  ///< start heading = bearing to goal ± U(spread)
+};
+
+/// Deterministic for a seed: 5 non-overlapping circles inside the arena;
+/// start and goal at least λ_a from every obstacle edge (paper) and inside the
+/// arena by the robot radius. Platform-independent (own uniform sampler).
+Scenario randomScenario(std::uint64_t seed, const core::Params& params, const RandomScenarioOptions& options = {});
+
+/// splitmix64: the seed scrambler used for scenarios and per-plan seeds.
+std::uint64_t mixSeed(std::uint64_t x);
+
+}  // namespace conav::sim

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package conav builds, tests and renders with (run as root).
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  build-essential cmake ninja-build pkg-config git ca-certificates \
+  libeigen3-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev \
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  libmujoco-dev libqhull-dev \
+  libosmesa6-dev libglfw3-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev liblodepng-dev \
+  ffmpeg xvfb >/dev/null
+echo "conav: Debian packages installed"

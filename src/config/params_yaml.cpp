@@ -1,0 +1,159 @@
+#include "conav/config/params_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace conav::config {
+
+namespace {
+
+std::string joinProblems(const std::string& source, const std::vector<std::string>& problems) {
+  std::ostringstream os;
+  os << source << ": " << problems.size() << (problems.size() == 1 ? " problem" : " problems");
+  for (const auto& p : problems) os << "\n  " << p;
+  return os.str();
+}
+
+// Levenshtein distance, for "did you mean" hints on typos.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggestion(const std::string& key) {
+  std::string best;
+  std::size_t best_d = 4;  // only close matches
+  for (const auto& info : core::paramTable()) {
+    const std::size_t d = editDistance(key, info.key);
+    if (d < best_d) {
+      best_d = d;
+      best = info.key;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+bool isGroup(const std::string& name) {
+  const std::string prefix = name + ".";
+  for (const auto& info : core::paramTable())
+    if (std::string(info.key).rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+std::string lineOf(const YAML::Node& n) {
+  return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : "";
+}
+
+bool parseNumber(const std::string& text, double& out) {
+  // YAML spellings of special floats, so that `.nan` is caught as non-finite, not as a typo.
+  if (text == ".nan" || text == ".NaN" || text == ".NAN" || text == "nan" || text == "NaN") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  if (text == ".inf" || text == ".Inf" || text == "+.inf" || text == "inf") {
+    out = std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (text == "-.inf" || text == "-.Inf" || text == "-inf") {
+    out = -std::numeric_limits<double>::infinity();
+    return true;
+  }
+  std::istringstream is(text);
+  is.imbue(std::locale::classic());
+  is >> out;
+  return !is.fail() && is.eof();
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::string source, std::vector<std::string> problems)
+    : std::runtime_error(joinProblems(source, problems)), source_(std::move(source)), problems_(std::move(problems)) {}
+
+core::Params parseParams(const std::string& text, const std::string& source) {
+  core::Params params;
+  std::vector<std::string> problems;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source, {std::string("not valid YAML: ") + e.what()});
+  }
+  if (root.IsNull()) return params;  // an empty file: all defaults
+  if (!root.IsMap()) throw ConfigError(source, {"the top level must be a map of parameter groups"});
+
+  for (const auto& group : root) {
+    const std::string gname = group.first.as<std::string>();
+    if (!isGroup(gname)) {
+      problems.push_back("unknown group '" + gname + "'" + lineOf(group.first) + suggestion(gname + "."));
+      continue;
+    }
+    if (!group.second.IsMap()) {
+      problems.push_back("'" + gname + "' must be a map of parameters" + lineOf(group.second));
+      continue;
+    }
+    for (const auto& item : group.second) {
+      const std::string key = gname + "." + item.first.as<std::string>();
+      const core::ParamInfo* info = core::findParam(key);
+      if (info == nullptr) {
+        problems.push_back("unknown key '" + key + "'" + lineOf(item.first) + suggestion(key));
+        continue;
+      }
+      double value = 0.0;
+      if (!item.second.IsScalar() || !parseNumber(item.second.Scalar(), value)) {
+        problems.push_back(key + ": expected a number, got '" +
+                           (item.second.IsScalar() ? item.second.Scalar() : std::string("a non-scalar")) + "'" +
+                           lineOf(item.second));
+        continue;
+      }
+      if (info->integer != nullptr) {
+        if (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 1e9) {
+          problems.push_back(key + " = " + item.second.Scalar() + ": must be an integer" + lineOf(item.second));
+          continue;
+        }
+        *info->integer(params) = static_cast<int>(value);
+      } else {
+        *info->real(params) = value;
+      }
+    }
+  }
+  for (const auto& e : core::validate(params)) problems.push_back(e.message());
+  if (!problems.empty()) throw ConfigError(source, problems);
+  return params;
+}
+
+core::Params loadParams(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, {"cannot open the file (does it exist and is it readable?)"});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseParams(ss.str(), path);
+}
+
+std::string dumpParams(const core::Params& params) {
+  std::ostringstream os;
+  os.precision(17);
+  std::string group;
+  for (const auto& info : core::paramTable()) {
+    const std::string key = info.key;
+    const auto dot = key.find('.');
+    if (key.substr(0, dot) != group) {
+      group = key.substr(0, dot);
+      os << group << ":\n";
+    }
+    os << "  " << key.substr(dot + 1) << ": " << core::paramValue(params, info) << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace conav::config

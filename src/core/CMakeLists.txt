@@ -1,0 +1,25 @@
+# conav::core — pure computation: geometry, control law, forces, guidance, pilot,
+# kinematic plant, parameters, NH-RRT*. Needs Eigen and OMPL, nothing else.
+add_library(conav_core
+  geometry.cpp
+  control_law.cpp
+  goal_prediction.cpp
+  obstacles.cpp
+  path.cpp
+  forces.cpp
+  guidance.cpp
+  pilot.cpp
+  kinematic_plant.cpp
+  params.cpp
+  local_planner.cpp
+)
+add_library(conav::core ALIAS conav_core)
+set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)
+target_include_directories(conav_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(conav_core PUBLIC Eigen3::Eigen conav_ompl Threads::Threads)
+conav_warnings(conav_core)
+install(TARGETS conav_core conav_ompl EXPORT conavTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,86 @@
+#include "conav/core/guidance.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace conav::core {
+
+GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, std::size_t max_path_points,
+                                       std::size_t max_obstacles)
+    : params_(params), mode_(mode) {
+  path_.reserve(max_path_points);
+  active_.reserve(max_obstacles);
+}
+
+void GuidanceController::reset() {
+  path_.clear();
+  active_.clear();
+  out_ = GuidanceOutput{};
+}
+
+const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const GuidanceParams& g = params_.guidance;
+  out_.path_swapped = false;
+  out_.input_valid = in.pose.isFinite() && in.velocity.isFinite();
+  if (!out_.input_valid) {
+    // A non-finite pose gives no force at all rather than a NaN force.
+    out_.fc = out_.fo = out_.f = {};
+    out_.fc_world = out_.fo_world = out_.f_world = Vec2::Zero();
+    out_.lambda_o = out_.lambda_p = kInf;
+    out_.nearest_obstacle = -1;
+    return out_;
+  }
+  const Vec2 p = in.pose.position();
+
+  // Line 5–6: active obstacles, q_g.
+  out_.active_obstacles = selectActive(p, in.obstacles, g.detection_radius, active_);
+  out_.goal = extendGoal(in.pose, in.velocity, params_.tAhead(), active_, params_.planner.lambda_sf_obs,
+                         params_.planner.goal_extension_step, params_.planner.max_t_ahead);
+
+  // Lines 1–4: swap to P_new when it is no longer than P (ties go to the
+  // fresher path) or P is irrelevant: its end is far from q_g, or the robot
+  // has run past its end (an exhausted path would pull the robot back to a
+  // point behind it; with a stopped pilot that is a deadlock, since q_g = q_r).
+  PathProjection proj = projectOntoPath(path_, p);
+  const bool exhausted = proj.valid && remainingLength(path_, proj) <= 1e-9;
+  if (in.new_path != nullptr && !in.new_path->empty()) {
+    bool swap = !proj.valid || exhausted;
+    if (!swap) {
+      const double current = remainingLength(path_, proj);
+      const double candidate = remainingLength(*in.new_path, projectOntoPath(*in.new_path, p));
+      const bool irrelevant = (path_.back().position() - out_.goal.goal.position()).norm() > g.path_irrelevance;
+      swap = candidate <= current || irrelevant;
+    }
+    if (swap) {
+      path_.assign(Span<Pose2>(in.new_path->poses()));
+      out_.path_swapped = true;
+      proj = projectOntoPath(path_, p);
+    }
+  } else if (exhausted) {
+    path_.clear();  // no allocation: keeps capacity
+    proj = PathProjection{};
+  }
+
+  // Line 6: λ_o, λ_p.
+  const NearestObstacle nearest = nearestObstacle(p, active_);
+  out_.lambda_o = nearest.distance;
+  out_.nearest_obstacle = nearest.index;
+  out_.has_path = proj.valid;
+  out_.lambda_p = proj.valid ? proj.distance : kInf;
+  out_.path_remaining = remainingLength(path_, proj);
+
+  // Lines 7–8: f = k(f_o + f_c).
+  const bool use_fc = mode_ != GuidanceMode::None;
+  const bool use_fo = mode_ == GuidanceMode::Proposed;
+  out_.fc_world = use_fc && nearest.index >= 0 ? Vec2(g.k * collisionForce(nearest.away, nearest.distance, g.lambda_a))
+                                               : Vec2::Zero();
+  out_.fo_world = use_fo && proj.valid ? Vec2(g.k * obstacleForce(proj.toward, proj.distance, g)) : Vec2::Zero();
+  out_.f_world = out_.fc_world + out_.fo_world;
+  out_.fc = worldToCommand(out_.fc_world, in.pose.theta, g.angular_gain);
+  out_.fo = worldToCommand(out_.fo_world, in.pose.theta, g.angular_gain);
+  out_.f = {out_.fc.v + out_.fo.v, out_.fc.w + out_.fo.w};
+  return out_;
+}
+
+}  // namespace conav::core

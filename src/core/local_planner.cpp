@@ -1,0 +1,74 @@
+#include "conav/core/local_planner.hpp"
+
+#include <chrono>
+
+#include "conav/core/obstacles.hpp"
+#include "conav/core/steering.hpp"
+
+namespace conav::core {
+
+const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Found: return "found";
+    case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::GoalBlocked: return "goal_blocked";
+    case PlanStatus::StartInCollision: return "start_in_collision";
+    case PlanStatus::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+bool preparePlan(const Params& params, const PlanRequest& req, PlanResult& res) {
+  res.path.clear();
+  if (!req.pose.isFinite() || !req.velocity.isFinite()) {
+    res.status = PlanStatus::InvalidInput;
+    return false;
+  }
+  for (const Circle& c : req.obstacles) {
+    if (!std::isfinite(c.center.x()) || !std::isfinite(c.center.y()) || !std::isfinite(c.radius)) {
+      res.status = PlanStatus::InvalidInput;
+      return false;
+    }
+  }
+  const PlannerParams& pp = params.planner;
+  if (insideAny(req.pose.position(), req.obstacles, pp.lambda_sf_obs)) {
+    res.status = PlanStatus::StartInCollision;
+    return false;
+  }
+  res.goal = extendGoal(req.pose, req.velocity, params.tAhead(), req.obstacles, pp.lambda_sf_obs,
+                        pp.goal_extension_step, pp.max_t_ahead);
+  res.area = searchArea(req.pose, res.goal.goal, pp.epsilon, pp.psi);
+  if (!res.goal.free) {
+    res.status = PlanStatus::GoalBlocked;
+    return false;
+  }
+  return true;
+}
+
+PlanResult DirectRolloutPlanner::plan(const PlanRequest& req, const PlanBudget& /*budget*/) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult res;
+  if (preparePlan(params_, req, res)) {
+    const PlannerParams& pp = params_.planner;
+    RolloutLimits lim;
+    lim.step = pp.rollout_step;
+    lim.max_curvature = pp.max_curvature;
+    lim.reach_position = pp.goal_tolerance;
+    lim.max_length = 4.0 * (res.goal.goal.position() - req.pose.position()).norm() + 1.0;
+    res.path.push_back(req.pose);
+    const RolloutResult r = rollout(req.pose, res.goal.goal, params_.control_law, lim, [&](const Pose2& q) {
+      if (insideAny(q.position(), req.obstacles, pp.lambda_sf_obs) || !res.area.containsPosition(q.position()))
+        return false;
+      res.path.push_back(q);
+      return true;
+    });
+    res.iterations = 1;
+    res.status = r.reached ? PlanStatus::Found : PlanStatus::NoPath;
+    if (!r.reached) res.path.clear();
+  }
+  res.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (res.found()) res.first_solution_s = res.total_s;
+  return res;
+}
+
+}  // namespace conav::core

@@ -1,0 +1,173 @@
+#include "conav/core/params.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace conav::core {
+
+#define CONAV_REAL(group, name, unit, desc) \
+  ParamInfo{#group "." #name, unit, desc, [](Params& p) { return &p.group.name; }, nullptr}
+#define CONAV_INT(group, name, unit, desc) \
+  ParamInfo{#group "." #name, unit, desc, nullptr, [](Params& p) { return &p.group.name; }}
+
+const std::vector<ParamInfo>& paramTable() {
+  static const std::vector<ParamInfo> table = {
+      CONAV_REAL(control_law, k_phi, "-", "eq. 5 / control law weight of phi"),
+      CONAV_REAL(control_law, k_delta, "-", "eq. 5 / control law weight of delta"),
+      CONAV_REAL(control_law, beta, "-", "speed reduction with curvature"),
+      CONAV_REAL(control_law, lambda, "-", "speed reduction exponent"),
+      CONAV_REAL(robot, radius, "m", "robot footprint radius R"),
+      CONAV_REAL(robot, v_max, "m/s", "maximum linear speed"),
+      CONAV_REAL(robot, a_max, "m/s^2", "maximum linear acceleration"),
+      CONAV_REAL(robot, w_max, "rad/s", "maximum angular speed"),
+      CONAV_REAL(guidance, k, "-", "total force gain (eq. 2)"),
+      CONAV_REAL(guidance, lambda_a, "m", "collision force activation distance (eq. 6)"),
+      CONAV_REAL(guidance, c_min, "m", "obstacle force dead band (eq. 7)"),
+      CONAV_REAL(guidance, c_max, "m", "obstacle force saturation distance (eq. 7)"),
+      CONAV_REAL(guidance, c_act, "m", "obstacle force cut-off distance (eq. 7)"),
+      CONAV_REAL(guidance, detection_radius, "m", "obstacle detection radius d"),
+      CONAV_REAL(guidance, angular_gain, "-", "gain of f_w = F.n"),
+      CONAV_REAL(guidance, path_irrelevance, "m", "path end farther than this from q_g is irrelevant"),
+      CONAV_REAL(planner, lambda_sf_obs, "m", "obstacle inflation for planning (Remark 1)"),
+      CONAV_REAL(planner, epsilon, "m", "search box margin (Alg. 1)"),
+      CONAV_REAL(planner, psi, "rad", "search heading half-window (Alg. 1)"),
+      CONAV_REAL(planner, goal_extension_step, "s", "t_ahead increment Delta (Alg. 1)"),
+      CONAV_REAL(planner, max_t_ahead, "s", "largest extended look-ahead"),
+      CONAV_INT(planner, iterations, "-", "RRT* iterations per plan (deterministic)"),
+      CONAV_REAL(planner, time_budget, "s", "wall-clock budget per plan (real time)"),
+      CONAV_REAL(planner, goal_bias, "-", "probability of sampling the goal"),
+      CONAV_REAL(planner, goal_tolerance, "m", "goal region radius"),
+      CONAV_REAL(planner, goal_heading_tolerance, "rad", "goal region heading half-width"),
+      CONAV_REAL(planner, max_edge_length, "m", "longest steering rollout"),
+      CONAV_REAL(planner, rollout_step, "m", "rollout integration and check step"),
+      CONAV_REAL(planner, near_radius, "-", "eq. 5 radius of the neighbour sets"),
+      CONAV_REAL(planner, max_curvature, "1/m", "curvature limit of rollouts"),
+      CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
+      CONAV_REAL(pilot, kp, "1/s", "pilot heading proportional gain"),
+      CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),
+      CONAV_REAL(pilot, max_turn_rate, "rad/s", "pilot turn rate limit"),
+      CONAV_REAL(pilot, stop_distance, "m", "pilot stops this close to the goal"),
+      CONAV_REAL(sim, dt, "s", "physics and force-loop step"),
+      CONAV_REAL(sim, timeout, "s", "episode time limit"),
+      CONAV_REAL(sim, replan_period, "s", "planning period (deterministic schedule)"),
+  };
+  return table;
+}
+
+#undef CONAV_REAL
+#undef CONAV_INT
+
+const ParamInfo* findParam(const std::string& key) {
+  for (const auto& info : paramTable())
+    if (key == info.key) return &info;
+  return nullptr;
+}
+
+double paramValue(const Params& params, const ParamInfo& info) {
+  auto& p = const_cast<Params&>(params);
+  return info.real ? *info.real(p) : static_cast<double>(*info.integer(p));
+}
+
+std::string ParamError::message() const {
+  std::ostringstream os;
+  os.precision(6);
+  os << key << " = " << value << ": " << rule;
+  return os.str();
+}
+
+double forceComponentBound(double lambda_a) { return std::exp(lambda_a) - 1.0; }
+double totalForceBound(const GuidanceParams& g) { return 2.0 * g.k * forceComponentBound(g.lambda_a); }
+double proposition3Bound(double lambda_a, double k, double v_u) {
+  return lambda_a - std::log((v_u + k) / k);
+}
+double proposition3MinGain(double lambda_a, double v_u) { return v_u / forceComponentBound(lambda_a); }
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+class Checker {
+ public:
+  Checker(const Params& p, std::vector<ParamError>& out) : p_(p), out_(out) {}
+  double v(const char* key) const { return paramValue(p_, *findParam(key)); }
+  void fail(const char* key, const std::string& rule) { out_.push_back({key, v(key), rule}); }
+  void positive(const char* key) {
+    if (!(v(key) > 0.0)) fail(key, "must be > 0");
+  }
+  void nonNegative(const char* key) {
+    if (!(v(key) >= 0.0)) fail(key, "must be >= 0");
+  }
+
+ private:
+  const Params& p_;
+  std::vector<ParamError>& out_;
+};
+
+}  // namespace
+
+std::vector<ParamError> validate(const Params& p) {
+  std::vector<ParamError> errors;
+  Checker c(p, errors);
+  bool all_finite = true;
+  for (const auto& info : paramTable()) {
+    if (!std::isfinite(paramValue(p, info))) {
+      c.fail(info.key, "must be a finite number");
+      all_finite = false;
+    }
+  }
+  if (!all_finite) return errors;  // the relational rules are meaningless with NaN/inf
+
+  for (const char* key : {"control_law.k_phi", "control_law.k_delta", "control_law.lambda", "robot.radius",
+                          "robot.v_max", "robot.a_max", "robot.w_max", "guidance.k", "guidance.lambda_a",
+                          "guidance.detection_radius", "guidance.angular_gain", "guidance.path_irrelevance",
+                          "planner.lambda_sf_obs", "planner.goal_extension_step", "planner.max_t_ahead",
+                          "planner.time_budget", "planner.goal_tolerance", "planner.goal_heading_tolerance",
+                          "planner.max_edge_length", "planner.rollout_step", "planner.near_radius",
+                          "planner.max_curvature", "pilot.speed", "pilot.max_turn_rate", "pilot.stop_distance",
+                          "sim.dt", "sim.timeout", "sim.replan_period"})
+    c.positive(key);
+  for (const char* key : {"control_law.beta", "planner.epsilon", "pilot.kp", "pilot.kd"}) c.nonNegative(key);
+
+  if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
+  if (p.planner.psi <= 0.0 || p.planner.psi > kPi) c.fail("planner.psi", "must lie in (0, pi]");
+  if (p.planner.goal_bias < 0.0 || p.planner.goal_bias > 1.0)
+    c.fail("planner.goal_bias", "must lie in [0, 1]");
+
+  const auto& g = p.guidance;
+  if (g.c_min < 0.0) c.fail("guidance.c_min", "must be >= 0 (rule 0 <= C_min < C_max <= C_act)");
+  if (!(g.c_min < g.c_max))
+    c.fail("guidance.c_max", "must be > guidance.c_min = " + num(g.c_min) + " (rule 0 <= C_min < C_max <= C_act)");
+  if (!(g.c_max <= g.c_act))
+    c.fail("guidance.c_act", "must be >= guidance.c_max = " + num(g.c_max) + " (rule 0 <= C_min < C_max <= C_act)");
+  if (g.detection_radius < g.lambda_a)
+    c.fail("guidance.detection_radius",
+           "must be >= guidance.lambda_a = " + num(g.lambda_a) + " or f_c never sees the obstacle it acts on");
+
+  // Section III: λ_sf_obs > v_max Δt + R, or one step can carry the robot into an obstacle.
+  const double sf_min = p.robot.v_max * p.sim.dt + p.robot.radius;
+  if (!(p.planner.lambda_sf_obs > sf_min))
+    c.fail("planner.lambda_sf_obs", "must be > robot.v_max * sim.dt + robot.radius = " + num(sf_min) +
+                                        " (Section III: lambda_sf_obs > v_max dt + R)");
+
+  // Proposition 3, eq. 16 with pilot speed v_u: k > v_u / (e^{λ_a} − 1).
+  const double k_min = proposition3MinGain(g.lambda_a, p.pilot.speed);
+  if (!(g.k > k_min)) {
+    c.fail("guidance.k", "must be > pilot.speed / (e^guidance.lambda_a - 1) = " + num(k_min) +
+                             " (Proposition 3, eq. 16)");
+  } else {
+    // With eq. 16 met, Proposition 3's closest approach must still clear the robot itself.
+    const double bound = proposition3Bound(g.lambda_a, g.k, p.pilot.speed);
+    if (!(bound > p.robot.radius))
+      c.fail("guidance.k", "gives the Proposition 3 bound lambda_a - ln((v_u + k)/k) = " + num(bound) +
+                               " which must exceed robot.radius = " + num(p.robot.radius) +
+                               " (raise k or lambda_a, or lower pilot.speed)");
+  }
+  return errors;
+}
+
+}  // namespace conav::core

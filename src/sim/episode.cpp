@@ -1,0 +1,139 @@
+#include "conav/sim/episode.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "conav/core/obstacles.hpp"
+
+namespace conav::sim {
+
+const char* toString(Outcome o) {
+  switch (o) {
+    case Outcome::ReachedGoal: return "reached_goal";
+    case Outcome::Collided: return "collided";
+    case Outcome::Timeout: return "timeout";
+    case Outcome::OperatorStopped: return "operator_stopped";
+  }
+  return "unknown";
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()));
+  const std::size_t i = rank < 1.0 ? 0 : std::min(v.size() - 1, static_cast<std::size_t>(rank) - 1);
+  return v[i];
+}
+
+EpisodeRunner::EpisodeRunner(const core::Params& params, core::Plant& plant, core::Operator& op,
+                             core::LocalPlanner& planner, Scenario scenario, EpisodeOptions options)
+    : params_(params),
+      plant_(plant),
+      operator_(op),
+      planner_(planner),
+      scenario_(std::move(scenario)),
+      options_(std::move(options)) {}
+
+EpisodeSummary EpisodeRunner::run() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double dt = params_.sim.dt;
+  const auto replan_every = std::max<std::int64_t>(1, std::llround(params_.sim.replan_period / dt));
+  const auto max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
+  const double goal_radius = params_.pilot.stop_distance;  // paper: the pilot stops 0.25 from the goal
+
+  core::GuidanceController guidance(params_, options_.mode);
+  std::vector<core::Circle> active;
+  active.reserve(scenario_.obstacles.size());
+  const core::Span<core::Circle> all(scenario_.obstacles);
+
+  plant_.reset(scenario_.start);
+  operator_.reset(scenario_.start, scenario_.goal);
+  for (auto* o : observers_) o->onStart(scenario_, params_);
+
+  EpisodeSummary sum;
+  sum.seed = options_.seed;
+  sum.plant = plant_.name();
+  sum.operator_name = operator_.name();
+  sum.planner = planner_.name();
+  sum.condition = options_.condition;
+  sum.scenario = scenario_.source;
+  sum.min_obstacle_distance = std::numeric_limits<double>::infinity();
+  sum.min_clearance = std::numeric_limits<double>::infinity();
+
+  core::PlanResult plan;
+  StepRecord rec;
+  std::int64_t step = 0;
+  for (;; ++step) {
+    const core::PlantState& s = plant_.state();
+    const double lambda_all = core::nearestObstacle(s.pose.position(), all).distance;
+    sum.min_obstacle_distance = std::min(sum.min_obstacle_distance, lambda_all);
+    sum.min_clearance = std::min(sum.min_clearance, s.clearance);
+    const double goal_distance = (s.pose.position() - scenario_.goal.position()).norm();
+    sum.final_goal_distance = goal_distance;
+    if (s.collided) {
+      sum.outcome = Outcome::Collided;
+      break;
+    }
+    if (goal_distance <= goal_radius) {
+      sum.outcome = Outcome::ReachedGoal;
+      break;
+    }
+    if (operator_.finished()) {
+      sum.outcome = Outcome::OperatorStopped;
+      break;
+    }
+    if (step >= max_steps || !s.pose.isFinite()) {
+      sum.outcome = Outcome::Timeout;
+      break;
+    }
+
+    // Algorithm 1 on the deterministic schedule; guidance never waits longer than one plan.
+    const core::Path* new_path = nullptr;
+    if (options_.mode == core::GuidanceMode::Proposed && step % replan_every == 0) {
+      core::selectActive(s.pose.position(), all, params_.guidance.detection_radius, active);
+      core::PlanBudget budget;
+      budget.iterations = params_.planner.iterations;
+      budget.seed = mixSeed(options_.seed ^ mixSeed(static_cast<std::uint64_t>(sum.plans)));
+      plan = planner_.plan({s.pose, s.velocity, active}, budget);
+      ++sum.plans;
+      sum.plan_times_s.push_back(plan.total_s);
+      if (!plan.found()) ++sum.plan_failures;
+      else new_path = &plan.path;
+      for (auto* o : observers_) o->onPlan(plan, s.t);
+    }
+
+    const core::GuidanceOutput& g = guidance.update({s.pose, s.velocity, all, new_path});
+    const core::OperatorOutput u = operator_.act({s.t, dt, s.pose, s.velocity, g.f});
+    sum.max_force = std::max(sum.max_force, g.f.norm());
+
+    rec.step = step;
+    rec.t = s.t;
+    rec.pose = s.pose;
+    rec.user = u.user;
+    rec.command = u.command;
+    rec.fc = g.fc;
+    rec.fo = g.fo;
+    rec.f = g.f;
+    rec.lambda_o = lambda_all;
+    rec.lambda_p = g.lambda_p;
+    rec.clearance = s.clearance;
+    rec.goal = g.goal.goal;
+    rec.path_length = g.path_remaining;
+    rec.has_path = g.has_path;
+    for (auto* o : observers_) o->onStep(rec, guidance);
+
+    plant_.step(u.command, dt);
+  }
+  const core::PlantState& s = plant_.state();
+  sum.reached_goal = sum.outcome == Outcome::ReachedGoal;
+  sum.collided = sum.outcome == Outcome::Collided;
+  sum.duration_s = s.t;
+  sum.steps = step;
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  for (auto* o : observers_) o->onEnd(sum);
+  return sum;
+}
+
+}  // namespace conav::sim

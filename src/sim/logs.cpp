@@ -1,0 +1,105 @@
+#include "conav/sim/logs.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace conav::sim {
+
+namespace fs = std::filesystem;
+
+void prepareOutputDir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
+  if (!fs::is_directory(dir)) throw OutputError("output path '" + dir.string() + "' exists and is not a directory");
+  const fs::path probe = dir / ".conav-write-test";
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (f == nullptr)
+    throw OutputError("output directory '" + dir.string() + "' is not writable: " + std::strerror(errno));
+  std::fclose(f);
+  fs::remove(probe, ec);
+}
+
+void writeFileAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw OutputError("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+    out << text;
+    out.flush();
+    if (!out) throw OutputError("write to '" + tmp.string() + "' failed (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw OutputError("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+}
+
+const char* logCsvHeader() {
+  return "t,x,y,theta,v_user,w_user,v_cmd,w_cmd,fc_v,fc_w,fo_v,fo_w,f_v,f_w,lambda_o,lambda_p,"
+         "goal_x,goal_y,goal_theta,path_len,clearance,has_path";
+}
+
+CsvLogWriter::CsvLogWriter(fs::path path) : path_(std::move(path)), partial_(path_.string() + ".partial") {
+  file_ = std::fopen(partial_.c_str(), "w");
+  if (file_ == nullptr) throw OutputError("cannot write '" + partial_.string() + "': " + std::strerror(errno));
+  std::fprintf(file_, "%s\n", logCsvHeader());
+}
+
+CsvLogWriter::~CsvLogWriter() {
+  if (file_ != nullptr) {  // the episode did not finish: leave only the .partial file
+    std::fclose(file_);
+  }
+}
+
+void CsvLogWriter::onStep(const StepRecord& r, const core::GuidanceController& /*guidance*/) {
+  // %.9g: enough digits to replay, and the same text for the same doubles everywhere.
+  std::fprintf(file_,
+               "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+               "%.9g,%.9g,%d\n",
+               r.t, r.pose.x, r.pose.y, r.pose.theta, r.user.v, r.user.w, r.command.v, r.command.w, r.fc.v, r.fc.w,
+               r.fo.v, r.fo.w, r.f.v, r.f.w, r.lambda_o, r.lambda_p, r.goal.x, r.goal.y, r.goal.theta, r.path_length,
+               r.clearance, r.has_path ? 1 : 0);
+}
+
+void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) {
+  if (file_ == nullptr) return;
+  const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!ok) throw OutputError("write to '" + partial_.string() + "' failed (disk full?)");
+  std::error_code ec;
+  fs::rename(partial_, path_, ec);
+  if (ec) throw OutputError("cannot rename '" + partial_.string() + "': " + ec.message());
+}
+
+std::string summaryJson(const EpisodeSummary& s) {
+  auto finite = [](double v) -> nlohmann::json { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json j;
+  j["outcome"] = toString(s.outcome);
+  j["reached_goal"] = s.reached_goal;
+  j["collided"] = s.collided;
+  j["min_obstacle_distance"] = finite(s.min_obstacle_distance);
+  j["min_clearance"] = finite(s.min_clearance);
+  j["final_goal_distance"] = s.final_goal_distance;
+  j["duration_s"] = s.duration_s;
+  j["wall_s"] = s.wall_s;
+  j["steps"] = s.steps;
+  j["plans"] = s.plans;
+  j["plan_failures"] = s.plan_failures;
+  j["plan_time_median_s"] = percentile(s.plan_times_s, 50);
+  j["plan_time_p99_s"] = percentile(s.plan_times_s, 99);
+  j["max_force"] = s.max_force;
+  j["seed"] = s.seed;
+  j["plant"] = s.plant;
+  j["operator"] = s.operator_name;
+  j["planner"] = s.planner;
+  j["condition"] = s.condition;
+  j["scenario"] = s.scenario;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace conav::sim

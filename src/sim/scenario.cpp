@@ -1,0 +1,265 @@
+#include "conav/sim/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace conav::sim {
+
+namespace {
+
+std::string join(const std::string& source, const std::vector<std::string>& problems) {
+  std::ostringstream os;
+  os << source << ": " << problems.size() << (problems.size() == 1 ? " problem" : " problems");
+  for (const auto& p : problems) os << "\n  " << p;
+  return os.str();
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+std::string at(const YAML::Node& n) {
+  return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : "";
+}
+
+bool readNumber(const YAML::Node& n, double& out) {
+  if (!n.IsScalar()) return false;
+  const std::string& s = n.Scalar();
+  if (s == ".nan" || s == ".NaN" || s == "nan" || s == "NaN") {
+    out = std::nan("");
+    return true;
+  }
+  std::istringstream is(s);
+  is.imbue(std::locale::classic());
+  is >> out;
+  return !is.fail() && is.eof();
+}
+
+void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where,
+               std::vector<std::string>& problems) {
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      problems.push_back(where + "unknown key '" + k + "'" + at(kv.first) + " (allowed: " + list + ")");
+    }
+  }
+}
+
+bool readPose(const YAML::Node& root, const char* key, core::Pose2& pose, std::vector<std::string>& problems) {
+  const YAML::Node n = root[key];
+  if (!n) {
+    problems.push_back(std::string("missing key '") + key + "' (expected [x, y, theta])");
+    return false;
+  }
+  if (!n.IsSequence() || n.size() != 3) {
+    problems.push_back(std::string(key) + ": expected [x, y, theta]" + at(n));
+    return false;
+  }
+  double v[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!readNumber(n[i], v[i])) {
+      problems.push_back(std::string(key) + "[" + std::to_string(i) + "]: expected a number" + at(n[i]));
+      return false;
+    }
+  }
+  pose = {v[0], v[1], v[2]};
+  return true;
+}
+
+// Uniform double in [0, 1) from 53 random bits: the same on every platform.
+class Uniform {
+ public:
+  explicit Uniform(std::uint64_t seed) : state_(seed) {}
+  double operator()() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double operator()(double lo, double hi) { return lo + (hi - lo) * (*this)(); }
+
+ private:
+  std::uint64_t next() {
+    state_ += 0x9E3779B97F4A7C15ull;
+    return mixSeed(state_);
+  }
+  std::uint64_t state_;
+};
+
+}  // namespace
+
+std::uint64_t mixSeed(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+ScenarioError::ScenarioError(const std::string& source, std::vector<std::string> problems)
+    : std::runtime_error(join(source, problems)), problems_(std::move(problems)) {}
+
+std::vector<std::string> checkScenario(const Scenario& s, const core::Params& params) {
+  std::vector<std::string> problems;
+  if (!s.start.isFinite()) problems.push_back("start: every value must be a finite number");
+  if (!s.goal.isFinite()) problems.push_back("goal: every value must be a finite number");
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const auto& c = s.obstacles[i];
+    const std::string name = "obstacles[" + std::to_string(i) + "]";
+    if (!std::isfinite(c.center.x()) || !std::isfinite(c.center.y()) || !std::isfinite(c.radius))
+      problems.push_back(name + ": x, y and radius must be finite numbers");
+    else if (!(c.radius > 0.0))
+      problems.push_back(name + ".radius = " + num(c.radius) + ": must be > 0");
+  }
+  if (s.arena) {
+    const Arena& a = *s.arena;
+    if (!(std::isfinite(a.xmin) && std::isfinite(a.xmax) && std::isfinite(a.ymin) && std::isfinite(a.ymax)))
+      problems.push_back("arena: bounds must be finite numbers");
+    else if (!(a.xmin < a.xmax) || !(a.ymin < a.ymax))
+      problems.push_back("arena: needs xmin < xmax and ymin < ymax");
+  }
+  if (!problems.empty()) return problems;
+  const double R = params.robot.radius;
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const auto& c = s.obstacles[i];
+    const double ds = core::distanceToEdge(s.start.position(), c);
+    if (ds <= R)
+      problems.push_back("start is " + num(ds) + " m from the edge of obstacles[" + std::to_string(i) +
+                         "]; it must be more than robot.radius = " + num(R) + " (the robot would start in contact)");
+    const double dg = core::distanceToEdge(s.goal.position(), c);
+    if (dg <= R)
+      problems.push_back("goal is " + num(dg) + " m from the edge of obstacles[" + std::to_string(i) +
+                         "]; it must be more than robot.radius = " + num(R));
+  }
+  if (s.arena) {
+    const Arena& a = *s.arena;
+    auto inside = [&](const core::Pose2& p) { return p.x >= a.xmin && p.x <= a.xmax && p.y >= a.ymin && p.y <= a.ymax; };
+    if (!inside(s.start)) problems.push_back("start lies outside the arena");
+    if (!inside(s.goal)) problems.push_back("goal lies outside the arena");
+  }
+  return problems;
+}
+
+Scenario parseScenario(const std::string& text, const core::Params& params, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source, {std::string("not valid YAML: ") + e.what()});
+  }
+  if (!root.IsMap()) throw ScenarioError(source, {"the top level must be a map with start, goal and obstacles"});
+  std::vector<std::string> problems;
+  checkKeys(root, {"start", "goal", "obstacles", "arena"}, "", problems);
+  Scenario s;
+  s.source = source;
+  readPose(root, "start", s.start, problems);
+  readPose(root, "goal", s.goal, problems);
+  const YAML::Node obs = root["obstacles"];
+  if (!obs) {
+    problems.push_back("missing key 'obstacles' (a list of {x, y, radius}; [] for none)");
+  } else if (!obs.IsSequence()) {
+    problems.push_back("obstacles: expected a list of {x, y, radius}" + at(obs));
+  } else {
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const std::string where = "obstacles[" + std::to_string(i) + "]: ";
+      const YAML::Node o = obs[i];
+      if (!o.IsMap()) {
+        problems.push_back(where + "expected {x, y, radius}" + at(o));
+        continue;
+      }
+      checkKeys(o, {"x", "y", "radius"}, where, problems);
+      double v[3];
+      bool ok = true;
+      const char* names[3] = {"x", "y", "radius"};
+      for (int k = 0; k < 3; ++k) {
+        if (!o[names[k]]) {
+          problems.push_back(where + "missing key '" + names[k] + "'" + at(o));
+          ok = false;
+        } else if (!readNumber(o[names[k]], v[k])) {
+          problems.push_back(where + names[k] + ": expected a number" + at(o[names[k]]));
+          ok = false;
+        }
+      }
+      if (ok) s.obstacles.push_back({core::Vec2(v[0], v[1]), v[2]});
+    }
+  }
+  if (const YAML::Node a = root["arena"]) {
+    if (!a.IsMap()) {
+      problems.push_back("arena: expected {xmin, xmax, ymin, ymax}" + at(a));
+    } else {
+      checkKeys(a, {"xmin", "xmax", "ymin", "ymax"}, "arena: ", problems);
+      Arena arena;
+      double* fields[4] = {&arena.xmin, &arena.xmax, &arena.ymin, &arena.ymax};
+      const char* names[4] = {"xmin", "xmax", "ymin", "ymax"};
+      bool ok = true;
+      for (int k = 0; k < 4; ++k) {
+        if (!a[names[k]] || !readNumber(a[names[k]], *fields[k])) {
+          problems.push_back(std::string("arena: '") + names[k] + "' must be a number" + at(a));
+          ok = false;
+        }
+      }
+      if (ok) s.arena = arena;
+    }
+  }
+  if (problems.empty()) problems = checkScenario(s, params);
+  if (!problems.empty()) throw ScenarioError(source, problems);
+  return s;
+}
+
+Scenario loadScenario(const std::string& path, const core::Params& params) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, {"cannot open the file (does it exist and is it readable?)"});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseScenario(ss.str(), params, path);
+}
+
+std::string dumpScenario(const Scenario& s) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "# " << s.source << "\n";
+  os << "start: [" << s.start.x << ", " << s.start.y << ", " << s.start.theta << "]\n";
+  os << "goal: [" << s.goal.x << ", " << s.goal.y << ", " << s.goal.theta << "]\n";
+  os << "obstacles:" << (s.obstacles.empty() ? " []" : "") << "\n";
+  for (const auto& c : s.obstacles)
+    os << "  - {x: " << c.center.x() << ", y: " << c.center.y() << ", radius: " << c.radius << "}\n";
+  if (s.arena)
+    os << "arena: {xmin: " << s.arena->xmin << ", xmax: " << s.arena->xmax << ", ymin: " << s.arena->ymin
+       << ", ymax: " << s.arena->ymax << "}\n";
+  return os.str();
+}
+
+Scenario randomScenario(std::uint64_t seed, const core::Params& params, const RandomScenarioOptions& opt) {
+  Uniform u(mixSeed(seed));
+  const Arena& a = opt.arena;
+  const double R = params.robot.radius;
+  const double clearance = params.guidance.lambda_a;  // paper: start and goal at least λ_a from any obstacle
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    Scenario s;
+    s.arena = a;
+    s.source = "random seed " + std::to_string(seed);
+    // Start and goal first, inside the arena by the robot radius and far enough apart.
+    s.start = {u(a.xmin + R, a.xmax - R), u(a.ymin + R, a.ymax - R), 0.0};
+    s.goal = {u(a.xmin + R, a.xmax - R), u(a.ymin + R, a.ymax - R), u(-core::kPi, core::kPi)};
+    const core::Vec2 d = s.goal.position() - s.start.position();
+    if (d.norm() < opt.min_start_goal) continue;
+    s.start.theta = core::wrapAngle(std::atan2(d.y(), d.x()) + u(-opt.start_heading_spread, opt.start_heading_spread));
+    // Obstacles: rejection-sample non-overlapping circles inside the arena.
+    int tries = 0;
+    while (static_cast<int>(s.obstacles.size()) < opt.obstacles && tries++ < 1000) {
+      const double r = u(opt.min_radius, opt.max_radius);
+      const core::Circle c{core::Vec2(u(a.xmin + r, a.xmax - r), u(a.ymin + r, a.ymax - r)), r};
+      bool ok = core::distanceToEdge(s.start.position(), c) >= clearance &&
+                core::distanceToEdge(s.goal.position(), c) >= clearance;
+      for (const auto& o : s.obstacles) ok = ok && (c.center - o.center).norm() >= c.radius + o.radius;
+      if (ok) s.obstacles.push_back(c);
+    }
+    if (static_cast<int>(s.obstacles.size()) == opt.obstacles) return s;
+  }
+  throw ScenarioError("random seed " + std::to_string(seed), {"could not place the obstacles; enlarge the arena"});
+}
+
+}  // namespace conav::sim

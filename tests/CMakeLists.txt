@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(conav_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(sim)
+
+# find_package(conav) from an installed tree (needs the libraries built first).
+add_test(NAME install.consumer_builds_against_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/install ${PROJECT_BINARY_DIR}/install-test)
+set_tests_properties(install.consumer_builds_against_package PROPERTIES
+  LABELS "no-sanitizer" TIMEOUT 300 RUN_SERIAL TRUE)

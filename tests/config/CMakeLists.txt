@@ -1,0 +1,1 @@
+conav_test(test_config_params_yaml test_params_yaml.cpp)

@@ -1,0 +1,99 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "conav/config/params_yaml.hpp"
+
+using namespace conav;
+
+namespace {
+// The problems of a YAML text, or an empty list when it parses.
+std::vector<std::string> problemsOf(const std::string& yaml) {
+  try {
+    config::parseParams(yaml, "test.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+bool mentions(const std::vector<std::string>& problems, const std::string& a, const std::string& b = "") {
+  for (const auto& p : problems)
+    if (p.find(a) != std::string::npos && p.find(b) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST(ParamsYaml, PaperConfigLoadsWithPaperValues) {
+  const core::Params p = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
+  // The paper's own values (Sections III, V, VI).
+  EXPECT_DOUBLE_EQ(p.control_law.k_phi, 6.0);
+  EXPECT_DOUBLE_EQ(p.control_law.k_delta, 3.0);
+  EXPECT_DOUBLE_EQ(p.guidance.lambda_a, 0.4);
+  EXPECT_DOUBLE_EQ(p.guidance.k, 3.0);
+  EXPECT_DOUBLE_EQ(p.pilot.stop_distance, 0.25);
+  EXPECT_DOUBLE_EQ(p.pilot.speed, 1.0);
+}
+
+TEST(ParamsYaml, PaperConfigSetsEveryParameter) {
+  // Every key of the table appears in configs/paper.yaml, so each choice is documented there.
+  core::Params poisoned;
+  for (const auto& info : core::paramTable()) {
+    if (info.real) *info.real(poisoned) = -12345.0;
+    else *info.integer(poisoned) = -12345;
+  }
+  const core::Params p = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
+  for (const auto& info : core::paramTable())
+    EXPECT_NE(core::paramValue(p, info), -12345.0) << info.key;
+}
+
+TEST(ParamsYaml, DumpRoundTrips) {
+  core::Params p;
+  p.guidance.k = 3.25;
+  p.planner.iterations = 777;
+  p.planner.psi = 1.0 / 3.0;
+  const core::Params q = config::parseParams(config::dumpParams(p));
+  for (const auto& info : core::paramTable())
+    EXPECT_EQ(core::paramValue(p, info), core::paramValue(q, info)) << info.key;
+}
+
+TEST(ParamsYaml, EmptyFileGivesDefaults) { EXPECT_TRUE(problemsOf("").empty()); }
+
+TEST(ParamsYaml, UnknownKeyIsAnErrorWithSuggestion) {
+  const auto p = problemsOf("guidance:\n  kk: 3.0\n");
+  EXPECT_TRUE(mentions(p, "unknown key 'guidance.kk'", "did you mean 'guidance.k'"));
+  EXPECT_TRUE(mentions(p, "line 2"));
+}
+
+TEST(ParamsYaml, UnknownGroupIsAnError) {
+  EXPECT_TRUE(mentions(problemsOf("guidence:\n  k: 3.0\n"), "unknown group 'guidence'"));
+}
+
+TEST(ParamsYaml, NonNumberIsAnError) {
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  k: three\n"), "guidance.k", "expected a number"));
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  k: [1, 2]\n"), "guidance.k", "expected a number"));
+}
+
+TEST(ParamsYaml, IntegerParameterRejectsFractions) {
+  EXPECT_TRUE(mentions(problemsOf("planner:\n  iterations: 10.5\n"), "planner.iterations", "integer"));
+}
+
+TEST(ParamsYaml, NanIsCaughtByValidation) {
+  EXPECT_TRUE(mentions(problemsOf("robot:\n  radius: .nan\n"), "robot.radius", "finite"));
+}
+
+TEST(ParamsYaml, RuleViolationsNameTheKey) {
+  const auto p = problemsOf("guidance:\n  k: 1.0\nplanner:\n  lambda_sf_obs: 0.05\n");
+  EXPECT_TRUE(mentions(p, "guidance.k = 1", "Proposition 3"));
+  EXPECT_TRUE(mentions(p, "planner.lambda_sf_obs = 0.05", "v_max dt + R"));
+}
+
+TEST(ParamsYaml, MalformedYamlAndMissingFile) {
+  EXPECT_TRUE(mentions(problemsOf("guidance: {k: 3"), "not valid YAML"));
+  EXPECT_TRUE(mentions(problemsOf("- 1\n- 2\n"), "top level"));
+  try {
+    config::loadParams("/nonexistent/conav.yaml");
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/conav.yaml"), std::string::npos);
+  }
+}

@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "conav/core/guidance.hpp"
+
+using namespace conav::core;
+
+// Counts heap allocations made while `g_counting` is set.
+static std::atomic<long> g_allocations{0};
+static std::atomic<bool> g_counting{false};
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+Path straightPath(double x0, double x1, double y, int n) {
+  std::vector<Pose2> poses;
+  for (int i = 0; i < n; ++i) poses.push_back({x0 + (x1 - x0) * i / (n - 1), y, 0.0});
+  return Path(poses);
+}
+
+}  // namespace
+
+TEST(Guidance, FirstPathIsTaken) {
+  GuidanceController c(Params{});
+  const Path p = straightPath(0, 1, 0.2, 20);
+  const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, {}, &p});
+  EXPECT_TRUE(out.path_swapped);
+  EXPECT_TRUE(out.has_path);
+  EXPECT_NEAR(out.lambda_p, 0.2, 1e-12);
+  // f_o alone, toward the path (+y): f = k·(e^{α(0.2 − 0.05)} − 1), α = 0.4/0.25; robot faces +x → f_ω > 0.
+  const double expected = 3.0 * (std::exp(1.6 * 0.15) - 1.0);
+  EXPECT_NEAR(out.f.w, expected, 1e-12);
+  EXPECT_NEAR(out.f.v, 0.0, 1e-12);
+  EXPECT_FALSE(std::isfinite(out.lambda_o));
+}
+
+TEST(Guidance, KeepsShorterRelevantPath) {
+  GuidanceController c(Params{});
+  const Path current = straightPath(0, 1, 0, 20);  // ends at q_g = (1, 0)
+  c.update({{0, 0, 0}, {1, 0, 0}, {}, &current});
+  const Path longer = straightPath(0, 1.3, 0, 20);  // ends 0.3 from q_g: still relevant-looking
+  const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, {}, &longer});
+  EXPECT_FALSE(out.path_swapped);
+  EXPECT_NEAR(c.path().length(), 1.0, 1e-12);
+}
+
+TEST(Guidance, SwapsToShorterPath) {
+  GuidanceController c(Params{});
+  const Path current = straightPath(0, 1.3, 0, 20);
+  c.update({{0, 0, 0}, {1, 0, 0}, {}, &current});
+  const Path shorter = straightPath(0, 1.0, 0, 20);
+  EXPECT_TRUE(c.update({{0, 0, 0}, {1, 0, 0}, {}, &shorter}).path_swapped);
+  EXPECT_NEAR(c.path().length(), 1.0, 1e-12);
+}
+
+TEST(Guidance, SwapsAwayFromIrrelevantPath) {
+  Params params;
+  params.guidance.path_irrelevance = 0.5;
+  GuidanceController c(params);
+  const Path old_path = straightPath(0, 0.4, 0, 10);  // ends 0.6 m short of q_g = (1, 0): irrelevant
+  c.update({{0, 0, 0}, {1, 0, 0}, {}, &old_path});
+  const Path longer = straightPath(0, 1.0, 0, 30);
+  EXPECT_TRUE(c.update({{0, 0, 0}, {1, 0, 0}, {}, &longer}).path_swapped);
+  EXPECT_NEAR(c.path().length(), 1.0, 1e-12);
+}
+
+TEST(Guidance, CollisionForcePushesAwayFromNearestObstacle) {
+  GuidanceController c(Params{}, GuidanceMode::CollisionOnly);
+  const std::vector<Circle> obstacles{{Vec2(0.5, 0.0), 0.3}, {Vec2(-3.0, 0.0), 0.3}};
+  const GuidanceOutput& out = c.update({{0, 0, 0}, {0, 0, 0}, obstacles, nullptr});
+  EXPECT_EQ(out.active_obstacles, 1u);  // the far one is beyond d = 1.5
+  EXPECT_NEAR(out.lambda_o, 0.2, 1e-12);
+  EXPECT_NEAR(out.f.v, -3.0 * (std::exp(0.2) - 1.0), 1e-12);  // facing it: pushed back
+  EXPECT_NEAR(out.f.w, 0.0, 1e-12);
+}
+
+TEST(Guidance, ModesSwitchComponents) {
+  const Path p = straightPath(0, 1, 0.2, 20);
+  const std::vector<Circle> obstacles{{Vec2(0.5, -0.4), 0.2}};
+  GuidanceController none(Params{}, GuidanceMode::None), only_c(Params{}, GuidanceMode::CollisionOnly),
+      both(Params{}, GuidanceMode::Proposed);
+  const GuidanceInput in{{0.4, 0, 0}, {1, 0, 0}, obstacles, &p};
+  EXPECT_DOUBLE_EQ(none.update(in).f.norm(), 0.0);
+  const GuidanceOutput oc = only_c.update(in);
+  EXPECT_GT(oc.fc.norm(), 0.0);
+  EXPECT_DOUBLE_EQ(oc.fo.norm(), 0.0);
+  const GuidanceOutput ob = both.update(in);
+  EXPECT_GT(ob.fo.norm(), 0.0);
+  EXPECT_NEAR(ob.f.v, ob.fc.v + ob.fo.v, 1e-15);
+}
+
+TEST(Guidance, NonFinitePoseGivesZeroForce) {
+  GuidanceController c(Params{});
+  const std::vector<Circle> obstacles{{Vec2(0.5, 0.0), 0.3}};
+  const GuidanceOutput& out = c.update({{NAN, 0, 0}, {0, 0, 0}, obstacles, nullptr});
+  EXPECT_FALSE(out.input_valid);
+  EXPECT_DOUBLE_EQ(out.f.v, 0.0);
+  EXPECT_DOUBLE_EQ(out.f.w, 0.0);
+}
+
+TEST(Guidance, UpdateDoesNotAllocate) {
+  GuidanceController c(Params{});
+  std::vector<Circle> obstacles;
+  for (int i = 0; i < 10; ++i) obstacles.push_back({Vec2(0.8 * std::cos(i), 0.8 * std::sin(i)), 0.1});
+  const Path p1 = straightPath(0, 2, 0.1, 200), p2 = straightPath(0, 1.5, -0.1, 300);
+  c.update({{0, 0, 0}, {1, 0, 0}, obstacles, &p1});  // warm up
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 1000; ++i) {
+    const Path* offered = (i % 10 == 0) ? (i % 20 == 0 ? &p1 : &p2) : nullptr;
+    c.update({{0.001 * i, 0.0, 0.01 * i}, {1, 0, 0.1}, obstacles, offered});
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}

@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+#include <string>
+
+#include "conav/core/params.hpp"
+
+using namespace conav::core;
+
+namespace {
+
+// Returns the messages for a parameter set changed by `edit`.
+std::vector<ParamError> errorsAfter(const std::function<void(Params&)>& edit) {
+  Params p;
+  edit(p);
+  return validate(p);
+}
+
+bool names(const std::vector<ParamError>& errors, const std::string& key, const std::string& fragment) {
+  for (const auto& e : errors)
+    if (e.key == key && e.message().find(key) != std::string::npos && e.message().find(fragment) != std::string::npos)
+      return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(Params, DefaultsAreValid) { EXPECT_TRUE(validate(Params{}).empty()); }
+
+TEST(Params, TableCoversEveryKeyOnce) {
+  std::set<std::string> keys;
+  for (const auto& info : paramTable()) {
+    EXPECT_TRUE(keys.insert(info.key).second) << info.key;
+    EXPECT_TRUE((info.real == nullptr) != (info.integer == nullptr)) << info.key;
+  }
+  EXPECT_NE(findParam("guidance.k"), nullptr);
+  EXPECT_EQ(findParam("guidance.kk"), nullptr);
+  EXPECT_EQ(keys.size(), paramTable().size());
+}
+
+TEST(Params, SafeDistanceRule) {
+  // λ_sf_obs > v_max Δt + R: 0.09 + 1.0·0.001 = 0.091.
+  const auto e = errorsAfter([](Params& p) { p.planner.lambda_sf_obs = 0.091; });
+  EXPECT_TRUE(names(e, "planner.lambda_sf_obs", "v_max dt + R")) << e.front().message();
+  EXPECT_TRUE(errorsAfter([](Params& p) { p.planner.lambda_sf_obs = 0.0915; }).empty());
+  // A larger time step tightens it: 0.09 + 1.0·0.05 = 0.14.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.sim.dt = 0.15; }), "planner.lambda_sf_obs", "0.24"));
+}
+
+TEST(Params, Proposition3GainRule) {
+  // k > v_u/(e^{λ_a} − 1) = 1/0.49182 = 2.0332.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.k = 2.0; }), "guidance.k", "2.0332"));
+  EXPECT_NEAR(proposition3MinGain(0.4, 1.0), 2.033244, 1e-6);
+  // A slower pilot needs less gain: v_u = 0.5 → 1.0166.
+  EXPECT_TRUE(errorsAfter([](Params& p) {
+                p.guidance.k = 2.0;
+                p.pilot.speed = 0.5;
+              }).empty());
+}
+
+TEST(Params, Proposition3BoundMustClearRobot) {
+  // k = 2.1 satisfies eq. 16 but λ_a − ln(3.1/2.1) = 0.0105 < R = 0.09.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.k = 2.1; }), "guidance.k", "robot.radius"));
+}
+
+TEST(Params, ForceBandOrdering) {
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.c_min = -0.1; }), "guidance.c_min", "C_min"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.c_max = 0.05; }), "guidance.c_max", "C_min < C_max"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.c_act = 0.2; }), "guidance.c_act", "C_max <= C_act"));
+  EXPECT_TRUE(errorsAfter([](Params& p) { p.guidance.c_act = p.guidance.c_max; }).empty());
+}
+
+TEST(Params, PositiveRadiiRatesAndGains) {
+  for (const char* key : {"robot.radius", "robot.v_max", "robot.a_max", "guidance.lambda_a",
+                          "guidance.detection_radius", "sim.dt", "sim.replan_period", "pilot.speed",
+                          "control_law.k_phi", "planner.rollout_step"}) {
+    Params p;
+    *findParam(key)->real(p) = 0.0;
+    EXPECT_TRUE(names(validate(p), key, "> 0")) << key;
+    *findParam(key)->real(p) = -1.0;
+    EXPECT_TRUE(names(validate(p), key, "> 0")) << key;
+  }
+}
+
+TEST(Params, FiniteNumbers) {
+  for (const auto& info : paramTable()) {
+    if (info.real == nullptr) continue;
+    Params p;
+    *info.real(p) = std::nan("");
+    EXPECT_TRUE(names(validate(p), info.key, "finite")) << info.key;
+    *info.real(p) = INFINITY;
+    EXPECT_TRUE(names(validate(p), info.key, "finite")) << info.key;
+  }
+}
+
+TEST(Params, RangesOfPlannerSettings) {
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.iterations = 0; }), "planner.iterations", ">= 1"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.psi = 4.0; }), "planner.psi", "(0, pi]"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.goal_bias = 1.5; }), "planner.goal_bias", "[0, 1]"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.epsilon = -0.1; }), "planner.epsilon", ">= 0"));
+}
+
+TEST(Params, DetectionRadiusCoversActivation) {
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.detection_radius = 0.3; }), "guidance.detection_radius",
+                    "lambda_a"));
+}
+
+TEST(Params, LemmaOneBoundByHand) {
+  GuidanceParams g;
+  EXPECT_NEAR(totalForceBound(g), 2 * 3.0 * (std::exp(0.4) - 1), 1e-12);
+  EXPECT_NEAR(forceComponentBound(0.4), 0.4918246976412703, 1e-15);
+}

@@ -1,0 +1,5 @@
+conav_test(test_sim_scenario test_scenario.cpp)
+conav_test(test_sim_episode test_episode.cpp)
+conav_test(test_sim_cli test_cli.cpp)
+target_compile_definitions(test_sim_cli PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
+add_dependencies(test_sim_cli conav)

@@ -1,0 +1,91 @@
+// The conav command line: exit codes and messages, as a user sees them.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(CONAV_EXE) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path writeTemp(const std::string& name, const std::string& text) {
+  const fs::path p = fs::path(testing::TempDir()) / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const std::string kPaper = CONAV_SOURCE_DIR "/configs/paper.yaml";
+
+}  // namespace
+
+TEST(Cli, ValidateAcceptsPaperConfig) {
+  const Result r = run("validate --config " + kPaper);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("valid"), std::string::npos);
+}
+
+TEST(Cli, ValidateRejectsBadConfigWithExit2) {
+  const fs::path bad = writeTemp("bad.yaml", "guidance:\n  k: 1.0\n  c_act: 0.1\n");
+  const Result r = run("validate --config " + bad.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("guidance.k = 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("guidance.c_act = 0.1"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunWritesTheThreeFiles) {
+  const fs::path out = fs::path(testing::TempDir()) / "conav_cli_run";
+  fs::remove_all(out);
+  const Result r = run("run --config " + kPaper + " --seed 4 --plant kinematic --operator pilot --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "log.csv"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "scenario.yaml"));
+  // The scenario as run replays to the same log.
+  const fs::path again = fs::path(testing::TempDir()) / "conav_cli_rerun";
+  fs::remove_all(again);
+  const Result r2 = run("run --config " + kPaper + " --scenario " + (out / "scenario.yaml").string() +
+                        " --out " + again.string());
+  EXPECT_EQ(r2.code, 0) << r2.output;
+  std::ifstream a(out / "log.csv"), b(again / "log.csv");
+  const std::string la((std::istreambuf_iterator<char>(a)), {}), lb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(la, lb);
+}
+
+TEST(Cli, RunRejectsBadScenario) {
+  const fs::path bad = writeTemp("bad_scenario.yaml", "start: [0, 0, 0]\ngoal: [1, 1, 0]\nobstacles: [{x: 0, y: 0, radius: 0.5}]\n");
+  const Result r = run("run --config " + kPaper + " --scenario " + bad.string() + " --out " +
+                       (fs::path(testing::TempDir()) / "conav_cli_bad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("start is"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunRejectsUnwritableOutput) {
+  const Result r = run("run --config " + kPaper + " --seed 1 --out /proc/conav-no");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/proc/conav-no"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunNeedsAScenario) {
+  const Result r = run("run --config " + kPaper + " --out /tmp/x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--scenario"), std::string::npos);
+}

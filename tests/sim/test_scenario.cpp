@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "conav/core/obstacles.hpp"
+#include "conav/sim/scenario.hpp"
+
+using namespace conav;
+
+namespace {
+std::vector<std::string> problemsOf(const std::string& yaml) {
+  try {
+    sim::parseScenario(yaml, core::Params{}, "s.yaml");
+  } catch (const sim::ScenarioError& e) {
+    return e.problems();
+  }
+  return {};
+}
+bool mentions(const std::vector<std::string>& problems, const std::string& a, const std::string& b = "") {
+  for (const auto& p : problems)
+    if (p.find(a) != std::string::npos && p.find(b) != std::string::npos) return true;
+  return false;
+}
+const char* kGood = "start: [0, 0, 0]\ngoal: [3, 0, 0]\nobstacles:\n  - {x: 1.5, y: 0.1, radius: 0.3}\n";
+}  // namespace
+
+TEST(Scenario, ParsesTheSchema) {
+  const sim::Scenario s = sim::parseScenario(std::string(kGood) + "arena: {xmin: -1, xmax: 4, ymin: -2, ymax: 2}\n",
+                                             core::Params{});
+  EXPECT_DOUBLE_EQ(s.goal.x, 3.0);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].radius, 0.3);
+  ASSERT_TRUE(s.arena.has_value());
+  EXPECT_DOUBLE_EQ(s.arena->ymax, 2.0);
+}
+
+TEST(Scenario, DumpRoundTrips) {
+  const sim::Scenario s = sim::randomScenario(17, core::Params{});
+  const sim::Scenario t = sim::parseScenario(sim::dumpScenario(s), core::Params{});
+  EXPECT_EQ(s.start.x, t.start.x);
+  EXPECT_EQ(s.goal.theta, t.goal.theta);
+  ASSERT_EQ(s.obstacles.size(), t.obstacles.size());
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) EXPECT_EQ(s.obstacles[i].radius, t.obstacles[i].radius);
+}
+
+TEST(Scenario, MissingKeys) {
+  EXPECT_TRUE(mentions(problemsOf("goal: [3, 0, 0]\nobstacles: []\n"), "missing key 'start'"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\n"), "missing key 'obstacles'"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles: [{x: 1, radius: 0.2}]\n"),
+                       "obstacles[0]", "missing key 'y'"));
+}
+
+TEST(Scenario, UnknownKeys) {
+  EXPECT_TRUE(mentions(problemsOf(std::string(kGood) + "goals: [1, 1, 0]\n"), "unknown key 'goals'"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles: [{x: 1, y: 1, r: 0.2, radius: 0.2}]\n"),
+                       "obstacles[0]", "unknown key 'r'"));
+}
+
+TEST(Scenario, StartInsideObstacle) {
+  EXPECT_TRUE(mentions(problemsOf("start: [1.5, 0, 0]\ngoal: [3, 0, 0]\nobstacles: [{x: 1.5, y: 0, radius: 0.3}]\n"),
+                       "start is", "robot.radius"));
+}
+
+TEST(Scenario, NegativeRadiusAndNaN) {
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles: [{x: 1, y: 1, radius: -0.2}]\n"),
+                       "obstacles[0].radius = -0.2", "> 0"));
+  EXPECT_TRUE(mentions(problemsOf("start: [.nan, 0, 0]\ngoal: [3,0,0]\nobstacles: []\n"), "start", "finite"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0, 0]\ngoal: [3,0,0]\nobstacles: []\n"), "start", "[x, y, theta]"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0, zero, 0]\ngoal: [3,0,0]\nobstacles: []\n"), "start[1]", "number"));
+}
+
+TEST(Scenario, MalformedYaml) { EXPECT_TRUE(mentions(problemsOf("start: [0, 0"), "not valid YAML")); }
+
+TEST(Scenario, RandomFollowsThePaperProtocol) {
+  const core::Params params;
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    const sim::Scenario s = sim::randomScenario(seed, params);
+    ASSERT_EQ(s.obstacles.size(), 5u);
+    EXPECT_GE((s.goal.position() - s.start.position()).norm(), 3.0);
+    for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+      const auto& c = s.obstacles[i];
+      EXPECT_GE(core::distanceToEdge(s.start.position(), c), params.guidance.lambda_a);
+      EXPECT_GE(core::distanceToEdge(s.goal.position(), c), params.guidance.lambda_a);
+      EXPECT_GE(c.radius, 0.2);
+      EXPECT_LE(c.radius, 0.5);
+      EXPECT_GE(c.center.x() - c.radius, s.arena->xmin);
+      EXPECT_LE(c.center.y() + c.radius, s.arena->ymax);
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GE((c.center - s.obstacles[j].center).norm(), c.radius + s.obstacles[j].radius);
+    }
+    EXPECT_TRUE(sim::checkScenario(s, params).empty());
+  }
+}
+
+TEST(Scenario, RandomIsDeterministicPerSeed) {
+  const sim::Scenario a = sim::randomScenario(99, core::Params{}), b = sim::randomScenario(99, core::Params{}),
+                      c = sim::randomScenario(100, core::Params{});
+  EXPECT_EQ(sim::dumpScenario(a), sim::dumpScenario(b));
+  EXPECT_NE(sim::dumpScenario(a), sim::dumpScenario(c));
+}
