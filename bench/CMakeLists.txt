@@ -1,2 +1,4 @@
 add_executable(conav_bench_guidance bench_guidance.cpp)
 target_link_libraries(conav_bench_guidance PRIVATE conav_core benchmark::benchmark_main)
+add_executable(conav_bench_planner bench_planner.cpp)
+target_link_libraries(conav_bench_planner PRIVATE conav_core benchmark::benchmark_main)

@@ -23,12 +23,13 @@ guidance:
   c_max: 0.30       # full f_o at 30 cm off the path, i.e. once the robot is clear of its own width twice
   c_act: 1.0        # paths more than 1 m away (one t_ahead of travel) are ignored, as eq. 7 intends
   detection_radius: 1.5   # d: covers q_g (1 m ahead) plus the largest obstacle radius of the protocol
-  angular_gain: 1.0       # design brief default: f_w = F . n
+  angular_gain: 5.0       # f_w = 5 F.n (brief's default is 1): with 1, f_v = F.h opposes an oblique approach only by cos(delta)
+                          # and the pilot's PD turns back in; 30 random seeds: 10 collisions at 1, 2 at 3, 0 at 5
   path_irrelevance: 0.5   # Alg. 2 line 2: P whose end is > 0.5 m from q_g (half a look-ahead) is irrelevant
 
 planner:
   lambda_sf_obs: 0.20     # > v_max dt + R = 0.091 (Section III); 0.2 leaves C_min and the Prop. 3 margin
-  epsilon: 0.5            # search box margin: room to pass a 0.5 m obstacle beside the straight line
+  epsilon: 1.0            # search box margin: room to pass the largest obstacle (0.5) + lambda_sf_obs + R beside the line
   psi: 1.5707963267948966 # heading window +-90 deg: enough to swing around an obstacle, never reverse
   goal_extension_step: 0.1  # Delta: extends q_g by 0.1 m per step at unit speed
   max_t_ahead: 4.0        # stop extending after 4 m of look-ahead: beyond the detection radius
@@ -36,7 +37,7 @@ planner:
   time_budget: 0.010      # real-time schedule: 10 ms per plan, 30-60x the paper's 300-600 ms
   goal_bias: 0.1          # usual RRT* goal bias
   goal_tolerance: 0.05    # a path ends within 5 cm of q_g
-  goal_heading_tolerance: 0.5  # and within ~30 deg of its heading (q_g's heading is a guess)
+  goal_heading_tolerance: 1.5707963267948966  # within 90 deg of q_g's heading: a constant-velocity guess; an extended q_g behind an obstacle is reachable only from the side
   max_edge_length: 0.6    # steering rollouts up to 0.6 m
   rollout_step: 0.02      # 2 cm collision-check step, well under lambda_sf_obs - R = 0.11
   near_radius: 0.8        # eq. 5 neighbourhood for choose-parent and rewire

@@ -9,6 +9,7 @@
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/kinematic_plant.hpp"
 #include "conav/core/local_planner.hpp"
+#include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/pilot.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/logs.hpp"
@@ -37,7 +38,7 @@ int cmdValidate(const std::string& config_path) {
 }
 
 struct RunArgs {
-  std::string config, scenario, plant = "kinematic", op = "pilot", out, planner = "direct",
+  std::string config, scenario, plant = "kinematic", op = "pilot", out, planner = "nh-rrt",
                                 condition = "proposed";
   std::int64_t seed = -1;
 };
@@ -67,12 +68,15 @@ int cmdRun(const RunArgs& a) {
     sim::prepareOutputDir(a.out);
     core::KinematicPlant plant(params.robot.radius, scenario.obstacles);
     core::ReasonableHumanOperator op(params.pilot);
-    core::DirectRolloutPlanner planner(params);
+    std::unique_ptr<core::LocalPlanner> planner;
+    if (a.planner == "direct") planner = std::make_unique<core::DirectRolloutPlanner>(params);
+    else if (a.planner == "rs-rrt") planner = std::make_unique<core::ReedsSheppRrtStarPlanner>(params);
+    else planner = std::make_unique<core::NhRrtStarPlanner>(params);
     sim::EpisodeOptions opt;
     opt.seed = seed;
     opt.mode = modeOf(a.condition);
     opt.condition = a.condition;
-    sim::EpisodeRunner runner(params, plant, op, planner, scenario, opt);
+    sim::EpisodeRunner runner(params, plant, op, *planner, scenario, opt);
     sim::CsvLogWriter log(fs::path(a.out) / "log.csv");
     runner.addObserver(&log);
     sim::writeFileAtomic(fs::path(a.out) / "scenario.yaml", sim::dumpScenario(scenario));
@@ -115,6 +119,11 @@ int main(int argc, char** argv) {
   run->add_option("--operator", run_args.op, "who steers")->check(CLI::IsMember({"pilot"}))->capture_default_str();
   run->add_option("--condition", run_args.condition, "which forces are fed back")
       ->check(CLI::IsMember({"proposed", "collision-only", "none"}))
+      ->capture_default_str();
+  run->add_option("--planner", run_args.planner,
+                  "local planner: nh-rrt (the paper's NH-RRT*), rs-rrt (OMPL RRT* on Reeds-Shepp, baseline; "
+                  "wall-clock budget, so not deterministic), direct (one control-law rollout)")
+      ->check(CLI::IsMember({"nh-rrt", "rs-rrt", "direct"}))
       ->capture_default_str();
   run->add_option("--out", run_args.out, "output directory (created if missing)")->required();
 

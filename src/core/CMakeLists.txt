@@ -12,6 +12,7 @@ add_library(conav_core
   kinematic_plant.cpp
   params.cpp
   local_planner.cpp
+  nh_rrt_star.cpp
 )
 add_library(conav::core ALIAS conav_core)
 set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "conav/core/random.hpp"
+
 namespace conav::sim {
 
 namespace {
@@ -75,29 +77,9 @@ bool readPose(const YAML::Node& root, const char* key, core::Pose2& pose, std::v
   return true;
 }
 
-// Uniform double in [0, 1) from 53 random bits: the same on every platform.
-class Uniform {
- public:
-  explicit Uniform(std::uint64_t seed) : state_(seed) {}
-  double operator()() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double operator()(double lo, double hi) { return lo + (hi - lo) * (*this)(); }
-
- private:
-  std::uint64_t next() {
-    state_ += 0x9E3779B97F4A7C15ull;
-    return mixSeed(state_);
-  }
-  std::uint64_t state_;
-};
-
 }  // namespace
 
-std::uint64_t mixSeed(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+std::uint64_t mixSeed(std::uint64_t z) { return core::mixSeed(z); }
 
 ScenarioError::ScenarioError(const std::string& source, std::vector<std::string> problems)
     : std::runtime_error(join(source, problems)), problems_(std::move(problems)) {}
@@ -233,7 +215,8 @@ std::string dumpScenario(const Scenario& s) {
 }
 
 Scenario randomScenario(std::uint64_t seed, const core::Params& params, const RandomScenarioOptions& opt) {
-  Uniform u(mixSeed(seed));
+  core::Random rng(seed);
+  auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const Arena& a = opt.arena;
   const double R = params.robot.radius;
   const double clearance = params.guidance.lambda_a;  // paper: start and goal at least λ_a from any obstacle

@@ -31,7 +31,7 @@ struct GuidanceParams {
 
 struct PlannerParams {
   double lambda_sf_obs = 0.20;      ///< obstacle inflation (Remark 1)
-  double epsilon = 0.5;             ///< Alg. 1 line 6: xy search box margin (m)
+  double epsilon = 1.0;             ///< Alg. 1 line 6: xy search box margin (m)
   double psi = 1.5707963267948966;  ///< Alg. 1 line 7: heading window half-width (rad)
   double goal_extension_step = 0.1; ///< Δ: t_ahead increment (s)
   double max_t_ahead = 4.0;         ///< give up extending q_g past this look-ahead (s)
@@ -39,7 +39,7 @@ struct PlannerParams {
   double time_budget = 0.010;       ///< real-time schedule: wall-clock budget per plan (s)
   double goal_bias = 0.1;           ///< probability of sampling q_g
   double goal_tolerance = 0.05;     ///< goal region radius (m)
-  double goal_heading_tolerance = 0.5; ///< goal region heading half-width (rad)
+  double goal_heading_tolerance = 1.5707963267948966; ///< goal region heading half-width (rad)
   double max_edge_length = 0.6;     ///< steering rollouts stop after this arc length (m)
   double rollout_step = 0.02;       ///< integration/collision-check step along rollouts (m)
   double near_radius = 0.8;         ///< eq. 5 radius of the parent/rewire neighbour sets

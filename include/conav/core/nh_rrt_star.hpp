@@ -1,0 +1,120 @@
+// The non-holonomic RRT* of Park et al. (IROS 2015; the paper's [20]) as an
+// ompl::base::Planner (Algorithm 1, line 8), and the LocalPlanner adapters for
+// it and for the baseline, OMPL's stock RRTstar on a Reeds–Shepp space.
+//
+// Differences from stock RRT*, all required by the asymmetric eq. 5 distance:
+//  - nearest neighbour = argmin over tree nodes n of Dist(n → x_rand);
+//  - the parent set is "near to x_new" {n : Dist(n → x_new) ≤ r} and the
+//    rewire set is "near from x_new" {n : Dist(x_new → n) ≤ r}: two sets;
+//  - every edge is a rollout of the Park–Kuipers law (steering.hpp), checked
+//    pose by pose along the rollout; no check is reused across directions;
+//  - edge cost = rollout arc length in metres (what the person drives and what
+//    Algorithm 2's length(P) compares); eq. 5 is the steering metric only.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/SpaceInformation.h>
+
+#include "conav/core/local_planner.hpp"
+#include "conav/core/steering.hpp"
+
+namespace conav::core {
+
+class NhRrtStar : public ompl::base::Planner {
+ public:
+  struct Settings {
+    ControlLawGains gains;
+    RolloutLimits rollout;          ///< step, max_length (edge), max_curvature, reach_position
+    Pose2 goal;                     ///< q_g
+    double goal_position_tolerance = 0.05;
+    double goal_heading_tolerance = 0.5;
+    double connect_heading_tolerance = 0.15;  ///< rewire/parent rollouts must arrive this aligned (rad)
+    double goal_bias = 0.1;
+    double near_radius = 0.8;       ///< cap of the shrinking eq. 5 neighbour radius
+    double theta_min = -kPi, theta_max = kPi;  ///< heading window of the sampler
+    int max_iterations = 1000;
+    std::uint64_t seed = 1;
+  };
+
+  explicit NhRrtStar(const ompl::base::SpaceInformationPtr& si);
+  void setSettings(const Settings& settings) { settings_ = settings; }
+  const Settings& settings() const { return settings_; }
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  /// Results of the last solve.
+  int iterations() const { return iterations_; }
+  double firstSolutionSeconds() const { return first_solution_s_; }
+  double bestCost() const { return best_cost_; }
+  std::size_t treeSize() const { return nodes_.size(); }
+  /// The solution sampled densely along its rollouts (q_r first); empty if none.
+  const std::vector<Pose2>& densePath() const { return dense_; }
+
+ private:
+  struct Node {
+    Pose2 pose;
+    int parent = -1;
+    double cost = 0.0;       ///< arc length from the root (m)
+    Pose2 edge_target;       ///< what the incoming rollout aimed at (re-rolled for the dense path)
+    double edge_max = 0.0;   ///< its length limit
+    std::vector<int> children;
+  };
+
+  bool poseValid(const Pose2& pose) const;
+  /// Rollout from `from` aiming at `target`, every pose checked. Returns true and
+  /// the length if collision-free and (when `must_reach`) arriving at `target`.
+  bool edge(const Pose2& from, const Pose2& target, double max_length, bool must_reach, RolloutResult& out) const;
+  bool inGoal(const Pose2& pose) const;
+  void propagateCost(int node, double delta);
+  void tryConnectGoal(int node, std::chrono::steady_clock::time_point t0);
+  void buildDensePath(int goal_node);
+  double nearRadius() const;
+
+  Settings settings_;
+  std::vector<Node> nodes_;
+  std::vector<int> goal_nodes_;
+  std::vector<Pose2> dense_;
+  ompl::base::State* scratch_ = nullptr;
+  int iterations_ = 0;
+  double first_solution_s_ = -1.0;
+  double best_cost_ = 0.0;
+  double best_cost_bound_ = 0.0;  ///< cheapest goal connection so far (pruning only)
+};
+
+/// Algorithm 1 with the NH-RRT*: goal prediction and extension, search area,
+/// OMPL problem set-up, solve, dense path. Deterministic for a budget without
+/// `seconds` (same inputs and seed → same path, bit for bit).
+class NhRrtStarPlanner final : public LocalPlanner {
+ public:
+  explicit NhRrtStarPlanner(const Params& params);
+  ~NhRrtStarPlanner() override;
+  PlanResult plan(const PlanRequest& request, const PlanBudget& budget) override;
+  const char* name() const override { return "nh-rrt*"; }
+
+ private:
+  struct Impl;
+  Params params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The baseline: OMPL's stock RRTstar on ReedsSheppStateSpace (turning radius
+/// 1/planner.max_curvature), the same search area, inflated obstacles and goal
+/// region. Its path is interpolated at planner.rollout_step.
+class ReedsSheppRrtStarPlanner final : public LocalPlanner {
+ public:
+  explicit ReedsSheppRrtStarPlanner(const Params& params) : params_(params) {}
+  PlanResult plan(const PlanRequest& request, const PlanBudget& budget) override;
+  const char* name() const override { return "rrt*-reeds-shepp"; }
+
+ private:
+  Params params_;
+};
+
+}  // namespace conav::core

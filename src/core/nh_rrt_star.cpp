@@ -1,0 +1,509 @@
+#include "conav/core/nh_rrt_star.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include "conav/core/obstacles.hpp"
+#include "conav/core/random.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace conav::core {
+
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+Pose2 toPose(const ob::State* s) {
+  const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+  return {se2->getX(), se2->getY(), se2->getYaw()};
+}
+
+void fromPose(const Pose2& p, ob::State* s) {
+  auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+  se2->setXY(p.x, p.y);
+  se2->setYaw(p.theta);
+}
+
+/// State validity for the planners: the robot centre stays λ_sf_obs from every obstacle edge.
+class InflatedCircleChecker final : public ob::StateValidityChecker {
+ public:
+  InflatedCircleChecker(const ob::SpaceInformationPtr& si, std::vector<Circle> obstacles, double inflation)
+      : ob::StateValidityChecker(si), obstacles_(std::move(obstacles)), inflation_(inflation) {}
+  bool isValid(const ob::State* s) const override {
+    const Pose2 p = toPose(s);
+    return si_->satisfiesBounds(s) && !insideAny(p.position(), obstacles_, inflation_);
+  }
+  double clearance(const ob::State* s) const override {
+    return nearestObstacle(toPose(s).position(), obstacles_).distance - inflation_;
+  }
+
+ private:
+  std::vector<Circle> obstacles_;
+  double inflation_;
+};
+
+/// Goal region: position within `pos_tol` of q_g and heading within `heading_tol`.
+class PoseGoalRegion final : public ob::GoalSampleableRegion {
+ public:
+  PoseGoalRegion(const ob::SpaceInformationPtr& si, const Pose2& goal, double pos_tol, double heading_tol)
+      : ob::GoalSampleableRegion(si), goal_(goal), pos_tol_(pos_tol), heading_tol_(heading_tol) {
+    setThreshold(1.0);
+  }
+  /// Normalised so that ≤ 1 means inside the region.
+  double distanceGoal(const ob::State* s) const override {
+    const Pose2 p = toPose(s);
+    const double dp = (p.position() - goal_.position()).norm() / pos_tol_;
+    const double dh = std::abs(wrapAngle(p.theta - goal_.theta)) / heading_tol_;
+    return std::max(dp, dh);
+  }
+  void sampleGoal(ob::State* s) const override { fromPose(goal_, s); }
+  unsigned int maxSampleCount() const override { return 1; }
+
+ private:
+  Pose2 goal_;
+  double pos_tol_, heading_tol_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+NhRrtStar::NhRrtStar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "NhRrtStar") {
+  specs_.approximateSolutions = false;
+  specs_.optimizingPaths = true;
+  specs_.directed = true;
+  specs_.canReportIntermediateSolutions = false;
+  // Introspectable like OMPL's own planners (PlannerParams).
+  params_.declareParam<double>(
+      "goal_bias", [this](double v) { settings_.goal_bias = v; }, [this] { return settings_.goal_bias; });
+  params_.declareParam<double>(
+      "near_radius", [this](double v) { settings_.near_radius = v; }, [this] { return settings_.near_radius; });
+  params_.declareParam<double>(
+      "max_edge_length", [this](double v) { settings_.rollout.max_length = v; },
+      [this] { return settings_.rollout.max_length; });
+  params_.declareParam<int>(
+      "max_iterations", [this](int v) { settings_.max_iterations = v; }, [this] { return settings_.max_iterations; });
+}
+
+void NhRrtStar::clear() {
+  Planner::clear();
+  nodes_.clear();
+  goal_nodes_.clear();
+  dense_.clear();
+  iterations_ = 0;
+  first_solution_s_ = -1.0;
+  best_cost_ = 0.0;
+}
+
+bool NhRrtStar::poseValid(const Pose2& pose) const {
+  fromPose(pose, scratch_);
+  return si_->isValid(scratch_);  // the checker tests bounds and inflated obstacles
+}
+
+bool NhRrtStar::edge(const Pose2& from, const Pose2& target, double max_length, bool must_reach,
+                     RolloutResult& out) const {
+  RolloutLimits lim = settings_.rollout;
+  lim.max_length = max_length;
+  out = rollout(from, target, settings_.gains, lim, [this](const Pose2& q) { return poseValid(q); });
+  if (out.blocked || out.length <= 0.0) return false;
+  if (must_reach && (!out.reached || std::abs(out.heading_error) > settings_.connect_heading_tolerance)) return false;
+  return true;
+}
+
+bool NhRrtStar::inGoal(const Pose2& p) const {
+  return (p.position() - settings_.goal.position()).norm() <= settings_.goal_position_tolerance &&
+         std::abs(wrapAngle(p.theta - settings_.goal.theta)) <= settings_.goal_heading_tolerance;
+}
+
+double NhRrtStar::nearRadius() const {
+  // RRT*'s shrinking ball in 3 dimensions, capped by near_radius.
+  const double n = static_cast<double>(nodes_.size()) + 1.0;
+  return std::min(settings_.near_radius, 2.0 * settings_.near_radius * std::cbrt(std::log(n) / n));
+}
+
+void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
+  // Goal connection: one full control-law rollout from the new node to q_g.
+  // Cheap next to the neighbour searches, and it turns every node that sees
+  // the goal into a solution at once.
+  const Node& from = nodes_[id];
+  const double e = (from.pose.position() - settings_.goal.position()).norm();
+  if (!goal_nodes_.empty() && from.cost + e >= best_cost_bound_) return;  // cannot improve
+  const double max_len = 2.0 * e + settings_.rollout.max_length;
+  // q_g's heading is only a guess (eq. 4): aim at it and at the edges of the
+  // heading tolerance, since an extended goal right behind an obstacle is
+  // often reachable only from the side.
+  RolloutResult ro;
+  Pose2 target = settings_.goal;
+  bool found = false;
+  for (const double dh : {0.0, -0.8, 0.8}) {
+    target.theta = wrapAngle(settings_.goal.theta + dh * settings_.goal_heading_tolerance);
+    if (edge(from.pose, target, max_len, false, ro) && inGoal(ro.end)) {
+      found = true;
+      break;
+    }
+  }
+  if (!found) return;
+  Node g;
+  g.pose = ro.end;
+  g.parent = id;
+  g.cost = from.cost + ro.length;
+  g.edge_target = target;
+  g.edge_max = max_len;
+  const int gid = static_cast<int>(nodes_.size());
+  nodes_.push_back(g);
+  nodes_[id].children.push_back(gid);
+  goal_nodes_.push_back(gid);
+  best_cost_bound_ = std::min(best_cost_bound_, g.cost);
+  if (first_solution_s_ < 0.0) first_solution_s_ = seconds(t0);
+}
+
+void NhRrtStar::propagateCost(int node, double delta) {
+  for (int c : nodes_[node].children) {
+    nodes_[c].cost += delta;
+    propagateCost(c, delta);
+  }
+}
+
+ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  const auto t0 = Clock::now();
+  const ob::State* start_state = pis_.nextStart();
+  if (start_state == nullptr) return ob::PlannerStatus::INVALID_START;
+  scratch_ = si_->allocState();
+  struct FreeScratch {
+    NhRrtStar* self;
+    ~FreeScratch() {
+      self->si_->freeState(self->scratch_);
+      self->scratch_ = nullptr;
+    }
+  } free_scratch{this};
+
+  nodes_.clear();
+  goal_nodes_.clear();
+  dense_.clear();
+  iterations_ = 0;
+  first_solution_s_ = -1.0;
+  best_cost_bound_ = std::numeric_limits<double>::infinity();
+  Node root;
+  root.pose = toPose(start_state);
+  nodes_.push_back(root);
+  if (inGoal(root.pose)) {
+    goal_nodes_.push_back(0);
+    first_solution_s_ = seconds(t0);
+  } else {
+    tryConnectGoal(0, t0);  // the direct control-law path, when it is free, is found at once
+  }
+
+  const auto* bounds_space = si_->getStateSpace()->as<ob::SE2StateSpace>();
+  const ob::RealVectorBounds& b = bounds_space->getBounds();
+  Random rng(settings_.seed);
+  const ControlLawGains& g = settings_.gains;
+  std::vector<std::pair<double, int>> candidates;
+  RolloutResult ro;
+
+  while (iterations_ < settings_.max_iterations && !ptc) {
+    ++iterations_;
+    // Sample: the goal with probability goal_bias, else uniform in the search box and heading window.
+    Pose2 sample;
+    if (rng.uniform() < settings_.goal_bias) {
+      sample = settings_.goal;  // anywhere in the goal region's heading band
+      sample.theta = wrapAngle(sample.theta + rng.uniform(-1.0, 1.0) * settings_.goal_heading_tolerance);
+    } else {
+      sample = {rng.uniform(b.low[0], b.high[0]), rng.uniform(b.low[1], b.high[1]),
+                wrapAngle(rng.uniform(settings_.theta_min, settings_.theta_max))};
+    }
+    if (!poseValid(sample)) continue;
+
+    // Nearest by eq. 5 from node to sample; Dist ≥ Euclidean distance prunes most nodes.
+    int nearest = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      const double e2 = (nodes_[i].pose.position() - sample.position()).squaredNorm();
+      if (e2 >= best * best) continue;
+      const double d = poseDistance(nodes_[i].pose, sample, g);
+      if (d < best) {
+        best = d;
+        nearest = static_cast<int>(i);
+      }
+    }
+    if (nearest < 0) continue;
+
+    // Steer: a control-law rollout toward the sample, at most one edge long.
+    if (!edge(nodes_[nearest].pose, sample, settings_.rollout.max_length, false, ro)) continue;
+    Node fresh;
+    fresh.pose = ro.end;
+    fresh.parent = nearest;
+    fresh.cost = nodes_[nearest].cost + ro.length;
+    fresh.edge_target = sample;
+    fresh.edge_max = settings_.rollout.max_length;
+
+    // Choose parent among "near to x_new": Dist(n → x_new) ≤ r, cheapest first by a lower bound.
+    const double r = nearRadius();
+    candidates.clear();
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (static_cast<int>(i) == nearest) continue;
+      const double e = (nodes_[i].pose.position() - fresh.pose.position()).norm();
+      if (e > r || e < 1e-9) continue;
+      if (poseDistance(nodes_[i].pose, fresh.pose, g) > r) continue;
+      candidates.emplace_back(nodes_[i].cost + e, static_cast<int>(i));
+    }
+    std::sort(candidates.begin(), candidates.end());
+    const double connect_max = 2.0 * r + settings_.rollout.max_length;
+    for (const auto& [lower_bound, i] : candidates) {
+      if (lower_bound >= fresh.cost) break;  // no later candidate can be cheaper
+      if (!edge(nodes_[i].pose, fresh.pose, connect_max, true, ro)) continue;
+      const double c = nodes_[i].cost + ro.length;
+      if (c < fresh.cost) {
+        fresh.cost = c;
+        fresh.parent = i;
+        fresh.edge_target = fresh.pose;
+        fresh.edge_max = connect_max;
+      }
+    }
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back(fresh);
+    nodes_[fresh.parent].children.push_back(id);
+
+    // Rewire "near from x_new": Dist(x_new → n) ≤ r, its own rollouts (no reuse of the checks above).
+    for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
+      if (static_cast<int>(i) == fresh.parent || i == 0) continue;
+      Node& n = nodes_[i];
+      const double e = (n.pose.position() - fresh.pose.position()).norm();
+      if (e > r || e < 1e-9 || fresh.cost + e >= n.cost) continue;
+      if (poseDistance(fresh.pose, n.pose, g) > r) continue;
+      if (!edge(fresh.pose, n.pose, connect_max, true, ro)) continue;
+      const double c = fresh.cost + ro.length;
+      if (c >= n.cost) continue;
+      // Re-parent n under x_new unless that would close a cycle (x_new descends from n).
+      bool cycle = false;
+      for (int a = fresh.parent; a >= 0; a = nodes_[a].parent)
+        if (a == static_cast<int>(i)) {
+          cycle = true;
+          break;
+        }
+      if (cycle) continue;
+      auto& siblings = nodes_[n.parent].children;
+      siblings.erase(std::find(siblings.begin(), siblings.end(), static_cast<int>(i)));
+      const double delta = c - n.cost;
+      n.parent = id;
+      n.cost = c;
+      n.edge_target = n.pose;
+      n.edge_max = connect_max;
+      nodes_[id].children.push_back(static_cast<int>(i));
+      propagateCost(static_cast<int>(i), delta);
+    }
+
+    if (inGoal(nodes_[id].pose)) {
+      goal_nodes_.push_back(id);
+      if (first_solution_s_ < 0.0) first_solution_s_ = seconds(t0);
+    } else {
+      tryConnectGoal(id, t0);
+    }
+  }
+
+  if (goal_nodes_.empty()) return ob::PlannerStatus::TIMEOUT;  // "no path": never an approximate one
+  int best_goal = goal_nodes_.front();
+  for (int id : goal_nodes_)
+    if (nodes_[id].cost < nodes_[best_goal].cost) best_goal = id;
+  best_cost_ = nodes_[best_goal].cost;
+  buildDensePath(best_goal);
+
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  for (const Pose2& p : dense_) {
+    ob::State* s = si_->allocState();
+    fromPose(p, s);
+    path->append(s);
+    si_->freeState(s);
+  }
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void NhRrtStar::buildDensePath(int goal_node) {
+  std::vector<int> chain;
+  for (int id = goal_node; id >= 0; id = nodes_[id].parent) chain.push_back(id);
+  std::reverse(chain.begin(), chain.end());
+  dense_.clear();
+  dense_.push_back(nodes_[chain.front()].pose);
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    const Node& child = nodes_[chain[k]];
+    // Re-roll the very rollout that made this edge: same start, target and limit.
+    RolloutLimits lim = settings_.rollout;
+    lim.max_length = child.edge_max;
+    Pose2 from = nodes_[chain[k - 1]].pose;
+    rollout(from, child.edge_target, settings_.gains, lim, [this](const Pose2& q) {
+      dense_.push_back(q);
+      return true;
+    });
+  }
+}
+
+void NhRrtStar::getPlannerData(ob::PlannerData& data) const {
+  Planner::getPlannerData(data);
+  ob::State* s = si_->allocState();
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    fromPose(nodes_[i].pose, s);
+    if (i == 0) data.addStartVertex(ob::PlannerDataVertex(s, 0));
+    else {
+      ob::State* p = si_->allocState();
+      fromPose(nodes_[nodes_[i].parent].pose, p);
+      data.addEdge(ob::PlannerDataVertex(p, nodes_[i].parent), ob::PlannerDataVertex(s, static_cast<int>(i)));
+      si_->freeState(p);
+    }
+  }
+  si_->freeState(s);
+}
+
+// ---------------------------------------------------------------------------
+namespace {
+
+/// Builds SpaceInformation and ProblemDefinition for one local problem on `space`.
+struct OmplProblem {
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+};
+
+OmplProblem makeProblem(const ob::StateSpacePtr& space, const Params& params, const PlanRequest& req,
+                        const PlanResult& prepared) {
+  // OMPL rejects empty bounds: a zero-size area (ε = 0, robot at rest) gets a sliver.
+  const double pad = 1e-6;
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, prepared.area.xmin - pad);
+  bounds.setHigh(0, prepared.area.xmax + pad);
+  bounds.setLow(1, prepared.area.ymin - pad);
+  bounds.setHigh(1, prepared.area.ymax + pad);
+  space->as<ob::SE2StateSpace>()->setBounds(bounds);
+  OmplProblem p;
+  p.si = std::make_shared<ob::SpaceInformation>(space);
+  std::vector<Circle> obstacles(req.obstacles.begin(), req.obstacles.end());
+  p.si->setStateValidityChecker(
+      std::make_shared<InflatedCircleChecker>(p.si, std::move(obstacles), params.planner.lambda_sf_obs));
+  p.si->setStateValidityCheckingResolution(std::min(0.5, params.planner.rollout_step / space->getMaximumExtent()));
+  p.si->setup();
+  p.pdef = std::make_shared<ob::ProblemDefinition>(p.si);
+  ob::ScopedState<> start(space);
+  fromPose(req.pose, start.get());
+  p.pdef->addStartState(start);
+  p.pdef->setGoal(std::make_shared<PoseGoalRegion>(p.si, prepared.goal.goal, params.planner.goal_tolerance,
+                                                   params.planner.goal_heading_tolerance));
+  return p;
+}
+
+ob::PlannerTerminationCondition budgetCondition(const PlanBudget& budget) {
+  return budget.seconds < 1e299 ? ob::timedPlannerTerminationCondition(budget.seconds)
+                                : ob::plannerNonTerminatingCondition();
+}
+
+struct QuietOmpl {
+  QuietOmpl() { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); }
+};
+
+}  // namespace
+
+struct NhRrtStarPlanner::Impl {
+  QuietOmpl quiet;
+  ob::StateSpacePtr space = std::make_shared<ob::SE2StateSpace>();
+};
+
+NhRrtStarPlanner::NhRrtStarPlanner(const Params& params) : params_(params), impl_(std::make_unique<Impl>()) {}
+NhRrtStarPlanner::~NhRrtStarPlanner() = default;
+
+PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budget) {
+  const auto t0 = Clock::now();
+  PlanResult res;
+  if (!preparePlan(params_, req, res)) {
+    res.total_s = seconds(t0);
+    return res;
+  }
+  const OmplProblem prob = makeProblem(impl_->space, params_, req, res);
+  NhRrtStar planner(prob.si);
+  NhRrtStar::Settings s;
+  const PlannerParams& pp = params_.planner;
+  s.gains = params_.control_law;
+  s.rollout.step = pp.rollout_step;
+  s.rollout.max_length = pp.max_edge_length;
+  s.rollout.max_curvature = pp.max_curvature;
+  s.rollout.reach_position = 0.25 * pp.goal_tolerance;
+  s.goal = res.goal.goal;
+  s.goal_position_tolerance = pp.goal_tolerance;
+  s.goal_heading_tolerance = pp.goal_heading_tolerance;
+  s.goal_bias = pp.goal_bias;
+  s.near_radius = pp.near_radius;
+  s.theta_min = res.area.theta_min;
+  s.theta_max = res.area.theta_max;
+  s.max_iterations = budget.iterations;
+  s.seed = budget.seed;
+  planner.setSettings(s);
+  planner.setProblemDefinition(prob.pdef);
+  planner.setup();
+  const ob::PlannerStatus status = planner.solve(budgetCondition(budget));
+  res.iterations = planner.iterations();
+  res.first_solution_s = planner.firstSolutionSeconds();
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+    res.status = PlanStatus::Found;
+    res.path.assign(Span<Pose2>(planner.densePath()));
+  } else {
+    res.status = PlanStatus::NoPath;
+  }
+  res.total_s = seconds(t0);
+  return res;
+}
+
+PlanResult ReedsSheppRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budget) {
+  static const QuietOmpl quiet;
+  const auto t0 = Clock::now();
+  PlanResult res;
+  if (!preparePlan(params_, req, res)) {
+    res.total_s = seconds(t0);
+    return res;
+  }
+  auto space = std::make_shared<ob::ReedsSheppStateSpace>(1.0 / params_.planner.max_curvature);
+  const OmplProblem prob = makeProblem(space, params_, req, res);
+  auto planner = std::make_shared<og::RRTstar>(prob.si);
+  planner->setRange(params_.planner.max_edge_length);
+  planner->setGoalBias(params_.planner.goal_bias);
+  planner->setProblemDefinition(prob.pdef);
+  planner->setup();
+  // The stock planner has no iteration budget: the deterministic schedule gets
+  // the same wall-clock time the real-time one would.
+  const double secs = budget.seconds < 1e299 ? budget.seconds : params_.planner.time_budget;
+  bool first_found = false;
+  const ob::PlannerTerminationCondition ptc(
+      [&] {
+        if (!first_found && prob.pdef->hasExactSolution()) {
+          first_found = true;
+          res.first_solution_s = seconds(t0);
+        }
+        return seconds(t0) > secs;
+      },
+      0.0005);
+  const ob::PlannerStatus status = planner->solve(ptc);
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+    auto path = prob.pdef->getSolutionPath()->as<og::PathGeometric>();
+    const double len = path->length();
+    path->interpolate(static_cast<unsigned>(std::max(2.0, std::ceil(len / params_.planner.rollout_step))));
+    res.status = PlanStatus::Found;
+    for (std::size_t i = 0; i < path->getStateCount(); ++i) res.path.push_back(toPose(path->getState(static_cast<unsigned>(i))));
+    if (res.first_solution_s < 0.0) res.first_solution_s = seconds(t0);
+  } else {
+    res.status = PlanStatus::NoPath;
+  }
+  res.total_s = seconds(t0);
+  return res;
+}
+
+}  // namespace conav::core
