@@ -59,10 +59,10 @@ TEST(Cli, RunWritesTheThreeFiles) {
   EXPECT_TRUE(fs::exists(out / "log.csv"));
   EXPECT_TRUE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "scenario.yaml"));
-  // The scenario as run replays to the same log.
+  // The scenario as run, with the run's seed, replays to the same log.
   const fs::path again = fs::path(testing::TempDir()) / "conav_cli_rerun";
   fs::remove_all(again);
-  const Result r2 = run("run --config " + kPaper + " --scenario " + (out / "scenario.yaml").string() +
+  const Result r2 = run("run --config " + kPaper + " --seed 4 --scenario " + (out / "scenario.yaml").string() +
                         " --out " + again.string());
   EXPECT_EQ(r2.code, 0) << r2.output;
   std::ifstream a(out / "log.csv"), b(again / "log.csv");
