@@ -109,12 +109,11 @@ int main(int argc, char** argv) {
   RunArgs run_args;
   auto* run = app.add_subcommand("run", "Run one episode and write log.csv, summary.json and scenario.yaml");
   run->add_option("--config", run_args.config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
-  auto* scen = run->add_option("--scenario", run_args.scenario, "scenario file (YAML)");
+  run->add_option("--scenario", run_args.scenario, "scenario file (YAML)");
   run->add_option("--seed", run_args.seed,
                   "seeds the planner (default 1); without --scenario also draws a random scenario by the paper's "
                   "protocol (Section VI-A). A scenario file plus the seed of a run replays it exactly")
       ->check(CLI::NonNegativeNumber);
-  (void)scen;
   run->add_option("--plant", run_args.plant, "what is driven")
       ->check(CLI::IsMember({"kinematic"}))
       ->capture_default_str();
