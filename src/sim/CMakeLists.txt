@@ -4,6 +4,7 @@ add_library(conav_sim
   scenario.cpp
   episode.cpp
   logs.cpp
+  episode_setup.cpp
 )
 add_library(conav::sim ALIAS conav_sim)
 set_target_properties(conav_sim PROPERTIES EXPORT_NAME sim)

@@ -1,0 +1,44 @@
+// The `conav` program's subcommands. Each lives in its own cmd_*.cpp and
+// registers itself on the CLI11 app; main() runs the one that was parsed.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "conav/sim/episode_setup.hpp"
+
+namespace conav::app {
+
+/// Exit code for bad input (config, scenario, option, output path). A finished
+/// episode exits 0 whatever its outcome.
+inline constexpr int kExitBadInput = 2;
+
+using Action = std::function<int()>;
+
+struct Registry {
+  std::vector<std::pair<CLI::App*, Action>> commands;
+  void add(CLI::App* sub, Action action) { commands.emplace_back(sub, std::move(action)); }
+};
+
+/// The options every episode-running command shares (run, batch, render's live mode).
+struct EpisodeArgs {
+  std::string config, scenario, plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
+  std::int64_t seed = -1;
+};
+/// Adds --config, --scenario (if `with_scenario`), --seed, --plant, --operator, --condition, --planner.
+void addEpisodeOptions(CLI::App* sub, EpisodeArgs& args, bool with_scenario = true);
+/// Loads config and scenario (file, or random from --seed). Throws std::runtime_error
+/// with the file, the offending value and the rule; callers exit kExitBadInput.
+sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& args);
+
+void addValidateCommand(CLI::App& app, Registry& registry);
+void addRunCommand(CLI::App& app, Registry& registry);
+/// `conav bench <what>`: registered on the `bench` subcommand.
+void addBenchCommands(CLI::App& bench, Registry& registry);
+
+}  // namespace conav::app

@@ -1,0 +1,28 @@
+// conav: validate configs, run episodes and batches, render, benchmark.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"conav: haptic-guided co-navigation testbed (after \"Reactive and Safe Co-Navigation with "
+               "Haptic Guidance\", IROS 2023).\nExample: conav run --config configs/paper.yaml --seed 7 --out out/"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "conav 0.1.0");
+  conav::app::Registry registry;
+  conav::app::addValidateCommand(app, registry);
+  conav::app::addRunCommand(app, registry);
+  auto* bench = app.add_subcommand("bench", "Measure conav's own speed (medians and p99)");
+  bench->require_subcommand(1);
+  conav::app::addBenchCommands(*bench, registry);
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    for (auto& [sub, action] : registry.commands)
+      if (sub->parsed()) return action();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,82 @@
+#include "conav/sim/episode_setup.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "conav/core/kinematic_plant.hpp"
+#include "conav/core/nh_rrt_star.hpp"
+#include "conav/core/pilot.hpp"
+
+namespace conav::sim {
+
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+[[noreturn]] void unknown(const char* what, const std::string& value, const std::vector<std::string>& names) {
+  throw std::invalid_argument(std::string("unknown ") + what + " '" + value + "' (expected one of: " +
+                              joined(names) + ")");
+}
+
+}  // namespace
+
+const std::vector<std::string>& plantNames() {
+  static const std::vector<std::string> n{"kinematic"};
+  return n;
+}
+const std::vector<std::string>& operatorNames() {
+  static const std::vector<std::string> n{"pilot"};
+  return n;
+}
+const std::vector<std::string>& plannerNames() {
+  static const std::vector<std::string> n{"nh-rrt", "rs-rrt", "direct"};
+  return n;
+}
+const std::vector<std::string>& conditionNames() {
+  static const std::vector<std::string> n{"proposed", "collision-only", "none"};
+  return n;
+}
+
+core::GuidanceMode parseCondition(const std::string& c) {
+  if (c == "proposed") return core::GuidanceMode::Proposed;
+  if (c == "collision-only") return core::GuidanceMode::CollisionOnly;
+  if (c == "none") return core::GuidanceMode::None;
+  unknown("condition", c, conditionNames());
+}
+
+std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec) {
+  if (spec.plant == "kinematic")
+    return std::make_unique<core::KinematicPlant>(spec.params.robot.radius, spec.scenario.obstacles);
+  unknown("plant", spec.plant, plantNames());
+}
+
+std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
+  if (spec.op == "pilot") return std::make_unique<core::ReasonableHumanOperator>(spec.params.pilot);
+  unknown("operator", spec.op, operatorNames());
+}
+
+std::unique_ptr<core::LocalPlanner> makePlanner(const EpisodeSpec& spec) {
+  if (spec.planner == "nh-rrt") return std::make_unique<core::NhRrtStarPlanner>(spec.params);
+  if (spec.planner == "rs-rrt") return std::make_unique<core::ReedsSheppRrtStarPlanner>(spec.params);
+  if (spec.planner == "direct") return std::make_unique<core::DirectRolloutPlanner>(spec.params);
+  unknown("planner", spec.planner, plannerNames());
+}
+
+EpisodeSummary runEpisode(const EpisodeSpec& spec, const std::vector<EpisodeObserver*>& observers) {
+  auto plant = makePlant(spec);
+  auto op = makeOperator(spec);
+  auto planner = makePlanner(spec);
+  EpisodeOptions opt;
+  opt.seed = spec.seed;
+  opt.mode = parseCondition(spec.condition);
+  opt.condition = spec.condition;
+  EpisodeRunner runner(spec.params, *plant, *op, *planner, spec.scenario, opt);
+  for (auto* o : observers) runner.addObserver(o);
+  return runner.run();
+}
+
+}  // namespace conav::sim
