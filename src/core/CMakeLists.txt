@@ -13,6 +13,7 @@ add_library(conav_core
   params.cpp
   local_planner.cpp
   nh_rrt_star.cpp
+  realtime_planner.cpp
 )
 add_library(conav::core ALIAS conav_core)
 set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)

@@ -1,0 +1,70 @@
+#include "conav/core/realtime_planner.hpp"
+
+#include <chrono>
+
+#include "conav/core/obstacles.hpp"
+#include "conav/core/random.hpp"
+
+namespace conav::core {
+
+RealtimePlanner::RealtimePlanner(LocalPlanner& planner, const Params& params, std::vector<Circle> obstacles,
+                                 RealtimePlannerOptions options)
+    : planner_(planner), params_(params), options_(options), obstacles_(obstacles) {}
+
+RealtimePlanner::~RealtimePlanner() { stop(); }
+
+void RealtimePlanner::start() {
+  if (running_.exchange(true)) return;
+  stop_.store(false);
+  thread_ = std::thread([this] { loop(); });
+}
+
+void RealtimePlanner::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+  running_.store(false);
+}
+
+void RealtimePlanner::publishState(const Pose2& pose, const PoseRate& velocity) {
+  State& s = state_.back();
+  s.pose = pose;
+  s.velocity = velocity;
+  s.sequence = ++state_sequence_;
+  state_.publish();
+}
+
+const PlanResult* RealtimePlanner::takeNewest() { return result_.update() ? &result_.front() : nullptr; }
+
+void RealtimePlanner::setObstacles(const std::vector<Circle>& obstacles) {
+  obstacles_.back() = obstacles;
+  obstacles_.publish();
+}
+
+void RealtimePlanner::loop() {
+  using Clock = std::chrono::steady_clock;
+  std::vector<Circle> active;
+  std::uint64_t last_sequence = 0;
+  auto last_start = Clock::now() - std::chrono::hours(1);
+  while (!stop_.load(std::memory_order_relaxed)) {
+    state_.update();
+    obstacles_.update();
+    const State& s = state_.front();
+    const auto since = std::chrono::duration<double>(Clock::now() - last_start).count();
+    if (s.sequence == 0 || s.sequence == last_sequence || since < options_.min_period_s) {
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      continue;
+    }
+    last_sequence = s.sequence;
+    last_start = Clock::now();
+    selectActive(s.pose.position(), Span<Circle>(obstacles_.front()), params_.guidance.detection_radius, active);
+    PlanBudget budget;
+    budget.iterations = 1 << 30;
+    budget.seconds = options_.budget_s;
+    budget.seed = mixSeed(options_.seed ^ mixSeed(plans_.load(std::memory_order_relaxed)));
+    result_.back() = planner_.plan({s.pose, s.velocity, Span<Circle>(active)}, budget);
+    result_.publish();
+    plans_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+}  // namespace conav::core
