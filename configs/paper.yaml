@@ -54,3 +54,11 @@ sim:
   dt: 0.001           # 1 kHz physics and force loop (the paper's loop ran at 300-400 Hz)
   timeout: 60.0       # an episode of the protocol takes ~5-10 s at unit speed
   replan_period: 0.1  # deterministic schedule: 10 Hz, 3-6x the paper's replanning rate
+
+stylus:               # the virtual Geomagic Touch (models/stylus.xml) held by the pilot's hand; --operator stylus
+  v_at_limit: 2.0     # full forward travel (80 mm) = 2 m/s: the pilot's 1 m/s sits mid-travel, so f_v shows both ways
+  w_at_limit: 10.0    # full left travel = 10 rad/s = robot.w_max
+  force_scale: 3.3    # a force worth a full-travel command renders 3.3 N, the Touch's peak (larger forces clip there)
+  hand_stiffness: 2000.0  # a firm grip: 1.6 mm of yield at the Touch's 3.3 N, so the hand's own target dominates
+  hand_damping: 19.0  # 2 sqrt(K m) with the 45 g tip: critically damped, settles in ~10 ms
+  reaction_delay: 0.0 # 0 reproduces eq. 9; a person's 0.1-0.2 s is an experiment to run, not the default

@@ -21,8 +21,8 @@ void addEpisodeOptions(CLI::App* sub, EpisodeArgs& a, bool with_scenario) {
                   "seeds the planner (default 1); without --scenario also draws a random scenario by the paper's "
                   "protocol (Section VI-A). A scenario file plus the seed of a run replays it exactly")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--plant", a.plant, "what is driven")->check(CLI::IsMember(sim::plantNames()))->capture_default_str();
-  sub->add_option("--operator", a.op, "who steers: pilot (eq. 9 virtual pilot)")
+  sub->add_option("--plant", a.plant, "what is driven: kinematic (eq. 8, the paper's model), mujoco (Jetbot physics)")->check(CLI::IsMember(sim::plantNames()))->capture_default_str();
+  sub->add_option("--operator", a.op, "who steers: pilot (eq. 9 virtual pilot), stylus (the pilot's hand on the MuJoCo stylus)")
       ->check(CLI::IsMember(sim::operatorNames()))
       ->capture_default_str();
   sub->add_option("--condition", a.condition,

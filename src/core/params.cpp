@@ -47,6 +47,12 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),
       CONAV_REAL(pilot, max_turn_rate, "rad/s", "pilot turn rate limit"),
       CONAV_REAL(pilot, stop_distance, "m", "pilot stops this close to the goal"),
+      CONAV_REAL(stylus, v_at_limit, "m/s", "v at full forward stylus travel"),
+      CONAV_REAL(stylus, w_at_limit, "rad/s", "omega at full left stylus travel"),
+      CONAV_REAL(stylus, force_scale, "N", "stylus force for a full-travel command"),
+      CONAV_REAL(stylus, hand_stiffness, "N/m", "hand stiffness holding the stylus"),
+      CONAV_REAL(stylus, hand_damping, "N s/m", "hand damping"),
+      CONAV_REAL(stylus, reaction_delay, "s", "hand reaction delay"),
       CONAV_REAL(sim, dt, "s", "physics and force-loop step"),
       CONAV_REAL(sim, timeout, "s", "episode time limit"),
       CONAV_REAL(sim, replan_period, "s", "planning period (deterministic schedule)"),
@@ -129,9 +135,13 @@ std::vector<ParamError> validate(const Params& p) {
                           "planner.time_budget", "planner.goal_tolerance", "planner.goal_heading_tolerance",
                           "planner.max_edge_length", "planner.rollout_step", "planner.near_radius",
                           "planner.max_curvature", "pilot.speed", "pilot.max_turn_rate", "pilot.stop_distance",
+                          "stylus.v_at_limit", "stylus.w_at_limit", "stylus.force_scale", "stylus.hand_stiffness",
                           "sim.dt", "sim.timeout", "sim.replan_period"})
     c.positive(key);
-  for (const char* key : {"control_law.beta", "planner.epsilon", "pilot.kp", "pilot.kd"}) c.nonNegative(key);
+  for (const char* key : {"control_law.beta", "planner.epsilon", "pilot.kp", "pilot.kd", "stylus.hand_damping",
+                          "stylus.reaction_delay"})
+    c.nonNegative(key);
+  if (p.stylus.reaction_delay > 1.0) c.fail("stylus.reaction_delay", "must be <= 1 s (a human reacts in 0.1-0.3 s)");
 
   if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
   if (p.planner.psi <= 0.0 || p.planner.psi > kPi) c.fail("planner.psi", "must lie in (0, pi]");

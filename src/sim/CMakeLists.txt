@@ -6,6 +6,15 @@ add_library(conav_sim
   logs.cpp
   episode_setup.cpp
 )
+if(CONAV_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)  # Debian: libmujoco-dev (+ libqhull-dev to configure)
+  target_sources(conav_sim PRIVATE mujoco_scene.cpp mujoco_plant.cpp stylus_operator.cpp)
+  target_link_libraries(conav_sim PUBLIC mujoco::mujoco)
+  target_compile_definitions(conav_sim PUBLIC CONAV_WITH_MUJOCO=1)
+  target_compile_definitions(conav_sim PRIVATE
+    CONAV_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    CONAV_INSTALL_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/conav/models")
+endif()
 add_library(conav::sim ALIAS conav_sim)
 set_target_properties(conav_sim PROPERTIES EXPORT_NAME sim)
 target_link_libraries(conav_sim PUBLIC conav_core conav_config PRIVATE yaml-cpp nlohmann_json::nlohmann_json)

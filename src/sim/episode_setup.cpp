@@ -6,6 +6,10 @@
 #include "conav/core/kinematic_plant.hpp"
 #include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/pilot.hpp"
+#ifdef CONAV_WITH_MUJOCO
+#include "conav/sim/mujoco_plant.hpp"
+#include "conav/sim/stylus_operator.hpp"
+#endif
 
 namespace conav::sim {
 
@@ -25,11 +29,19 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 const std::vector<std::string>& plantNames() {
+  #ifdef CONAV_WITH_MUJOCO
+  static const std::vector<std::string> n{"kinematic", "mujoco"};
+#else
   static const std::vector<std::string> n{"kinematic"};
+#endif
   return n;
 }
 const std::vector<std::string>& operatorNames() {
+  #ifdef CONAV_WITH_MUJOCO
+  static const std::vector<std::string> n{"pilot", "stylus"};
+#else
   static const std::vector<std::string> n{"pilot"};
+#endif
   return n;
 }
 const std::vector<std::string>& plannerNames() {
@@ -51,11 +63,17 @@ core::GuidanceMode parseCondition(const std::string& c) {
 std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec) {
   if (spec.plant == "kinematic")
     return std::make_unique<core::KinematicPlant>(spec.params.robot.radius, spec.scenario.obstacles);
+#ifdef CONAV_WITH_MUJOCO
+  if (spec.plant == "mujoco") return std::make_unique<MujocoPlant>(spec.scenario, spec.params);
+#endif
   unknown("plant", spec.plant, plantNames());
 }
 
 std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
   if (spec.op == "pilot") return std::make_unique<core::ReasonableHumanOperator>(spec.params.pilot);
+#ifdef CONAV_WITH_MUJOCO
+  if (spec.op == "stylus") return std::make_unique<StylusOperator>(spec.params);
+#endif
   unknown("operator", spec.op, operatorNames());
 }
 

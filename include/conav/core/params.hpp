@@ -54,6 +54,17 @@ struct PilotParams {
   double stop_distance = 0.25; ///< pilot stops this close to the goal (paper: 0.25)
 };
 
+/// The virtual haptic stylus (a Geomagic Touch stand-in, models/stylus.xml) and
+/// the pilot's hand holding it. Forward/back travel ↔ v, left/right ↔ ω.
+struct StylusParams {
+  double v_at_limit = 2.0;        ///< v commanded at full forward travel (m/s)
+  double w_at_limit = 10.0;       ///< ω commanded at full left travel (rad/s)
+  double force_scale = 3.3;       ///< N rendered for a force equal to a full-travel command (Touch peak: 3.3 N)
+  double hand_stiffness = 2000.0; ///< the hand as a spring toward where the person wants the stylus (N/m)
+  double hand_damping = 19.0;     ///< hand damping (N·s/m), ≈ critical with the 45 g tip
+  double reaction_delay = 0.0;    ///< the hand acts on what it intended and felt this long ago (s)
+};
+
 struct SimParams {
   double dt = 0.001;           ///< Δt: physics and force-loop step (s), 1 kHz
   double timeout = 60.0;       ///< episode time limit (s)
@@ -67,6 +78,7 @@ struct Params {
   GuidanceParams guidance;
   PlannerParams planner;
   PilotParams pilot;
+  StylusParams stylus;
   SimParams sim;
 
   /// t_ahead = v_max / a_max (Table I).

@@ -1,0 +1,41 @@
+// The physics plant: the Jetbot in MuJoCo. A unicycle command [v, ω] is
+// limited to v_max, a_max and w_max, turned into wheel speeds through the
+// Jetbot's kinematics (v = r(ω_l + ω_r)/2, ω = r(ω_r − ω_l)/b) and sent to the
+// wheels' velocity servos; contact and friction do the rest. Collision = any
+// contact between a robot geom and an obstacle geom; clearance = the smallest
+// floor-plane distance between the robot's collision geoms and the obstacles.
+#pragma once
+
+#include <memory>
+
+#include "conav/core/plant.hpp"
+#include "conav/sim/mujoco_scene.hpp"
+
+namespace conav::sim {
+
+class MujocoPlant final : public core::Plant {
+ public:
+  MujocoPlant(const Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
+  void reset(const core::Pose2& start) override;
+  /// Advances round(dt / timestep) physics steps (one at dt = sim.dt).
+  void step(const core::Twist& command, double dt) override;
+  const core::PlantState& state() const override { return state_; }
+  const char* name() const override { return "mujoco"; }
+
+  MujocoScene& scene() { return *scene_; }
+  /// The command after the v_max, a_max, w_max limits (what the wheels were asked for).
+  const core::Twist& limitedCommand() const { return limited_; }
+
+ private:
+  void readState();
+  core::Params params_;
+  std::unique_ptr<MujocoScene> scene_;
+  core::Twist limited_;
+  core::PlantState state_;
+};
+
+/// Floor-plane distance from a robot collision geom (sphere or box, upright) to
+/// a circle's edge; negative when they overlap.
+double geomCircleDistance(const mjModel* m, const mjData* d, int geom, const core::Circle& circle);
+
+}  // namespace conav::sim

@@ -1,0 +1,66 @@
+// The virtual pilot holding the MuJoCo stylus (models/stylus.xml, a Geomagic
+// Touch stand-in), as an Operator. Every tick:
+//   1. the pilot forms its intent q̇_u (eq. 9's PD pilot, VirtualPilot);
+//   2. the device renders the feedback f as motor forces on the stylus:
+//      F_x = force_scale · f_v / v_at_limit, F_y = force_scale · f_ω / w_at_limit
+//      (clipped to the device's ±3.3 N);
+//   3. the hand, a spring-damper of stiffness K_h, pulls the stylus toward where
+//      the person wants it: the position of the intent, moved by the force it
+//      feels (the "reasonable human" of Assumption 3 goes along with f), both as
+//      they were reaction_delay ago; it also holds against the centring spring;
+//   4. one physics step of the stylus; its travel maps back to the command:
+//      v = v_at_limit · x / x_range, ω = w_at_limit · y / y_range.
+// At equilibrium x = x(q̇_u + f) + F/(K_h + k_spring): with a stiff, delay-free
+// hand the command tends to eq. 9's q̇_u + f (tests/sim/test_stylus_operator.cpp).
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <string>
+
+#include "conav/core/operator.hpp"
+#include "conav/core/pilot.hpp"
+#include "conav/sim/mujoco_scene.hpp"
+
+namespace conav::sim {
+
+/// The stylus's state, for renderers and logs.
+struct StylusState {
+  double x = 0.0, y = 0.0;            ///< tip travel (m): + forward, + left
+  double device_fx = 0.0, device_fy = 0.0;  ///< rendered feedback force (N)
+  double hand_fx = 0.0, hand_fy = 0.0;      ///< the hand's force (N)
+};
+
+class StylusOperator final : public core::Operator {
+ public:
+  explicit StylusOperator(const core::Params& params, const std::string& models_dir = modelsDir());
+  ~StylusOperator() override;
+  void reset(const core::Pose2& start, const core::Pose2& goal) override;
+  core::OperatorOutput act(const core::OperatorInput& input) override;
+  bool finished() const override { return pilot_.arrived(); }
+  const char* name() const override { return "stylus"; }
+
+  const StylusState& stylus() const { return stylus_; }
+  double rangeX() const { return range_x_; }
+  double rangeY() const { return range_y_; }
+  /// Stylus travel ↔ command, the device's mapping (both ways).
+  core::Twist commandOf(double x, double y) const;
+  void travelOf(const core::Twist& command, double& x, double& y) const;
+
+ private:
+  struct Felt {
+    core::Twist intent;
+    double fx = 0.0, fy = 0.0;
+  };
+  core::Params params_;
+  core::VirtualPilot pilot_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  int qx_ = -1, qy_ = -1, vx_ = -1, vy_ = -1;
+  int motor_x_ = -1, motor_y_ = -1, hand_x_ = -1, hand_y_ = -1;
+  double range_x_ = 0.0, range_y_ = 0.0, spring_x_ = 0.0, spring_y_ = 0.0, max_device_force_ = 0.0;
+  std::deque<Felt> delay_line_;
+  StylusState stylus_;
+};
+
+}  // namespace conav::sim

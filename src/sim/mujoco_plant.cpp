@@ -1,0 +1,95 @@
+#include "conav/sim/mujoco_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace conav::sim {
+
+MujocoPlant::MujocoPlant(const Scenario& scenario, const core::Params& params, const std::string& models_dir)
+    : params_(params), scene_(std::make_unique<MujocoScene>(scenario, params, models_dir)) {
+  reset(scenario.start);
+}
+
+void MujocoPlant::reset(const core::Pose2& start) {
+  mj_resetData(scene_->model(), scene_->data());
+  scene_->setRobotPose(start);
+  limited_ = {};
+  readState();
+}
+
+void MujocoPlant::step(const core::Twist& command, double dt) {
+  mjModel* m = scene_->model();
+  mjData* d = scene_->data();
+  const JetbotGeometry& j = scene_->jetbot();
+  const auto& r = params_.robot;
+
+  // Limits: |v| ≤ v_max, |dv/dt| ≤ a_max, |ω| ≤ w_max. A non-finite command stops the robot.
+  const double v_in = std::isfinite(command.v) ? command.v : 0.0;
+  const double w_in = std::isfinite(command.w) ? command.w : 0.0;
+  const double v_target = std::clamp(v_in, -r.v_max, r.v_max);
+  limited_.v += std::clamp(v_target - limited_.v, -r.a_max * dt, r.a_max * dt);
+  limited_.w = std::clamp(w_in, -r.w_max, r.w_max);
+
+  // Unicycle → wheel speeds; scale both down together (same curvature) if a wheel saturates.
+  double wl = (limited_.v - 0.5 * j.track * limited_.w) / j.wheel_radius;
+  double wr = (limited_.v + 0.5 * j.track * limited_.w) / j.wheel_radius;
+  const double peak = std::max(std::abs(wl), std::abs(wr));
+  if (peak > j.max_wheel_speed) {
+    wl *= j.max_wheel_speed / peak;
+    wr *= j.max_wheel_speed / peak;
+  }
+  d->ctrl[scene_->leftMotor()] = wl;
+  d->ctrl[scene_->rightMotor()] = wr;
+
+  const int n = std::max(1, static_cast<int>(std::lround(dt / m->opt.timestep)));
+  for (int i = 0; i < n; ++i) mj_step(m, d);
+  readState();
+}
+
+double geomCircleDistance(const mjModel* m, const mjData* d, int g, const core::Circle& c) {
+  const mjtNum* p = d->geom_xpos + 3 * g;
+  const mjtNum* size = m->geom_size + 3 * g;
+  const double dx = c.center.x() - p[0], dy = c.center.y() - p[1];
+  if (m->geom_type[g] == mjGEOM_BOX) {
+    // Circle centre in the box frame (upright robot: the box's x and y axes lie in the floor plane).
+    const mjtNum* R = d->geom_xmat + 9 * g;  // row-major; columns are the box axes in world
+    const double lx = R[0] * dx + R[3] * dy, ly = R[1] * dx + R[4] * dy;
+    const double qx = std::abs(lx) - size[0], qy = std::abs(ly) - size[1];
+    const double outside = std::hypot(std::max(qx, 0.0), std::max(qy, 0.0));
+    const double inside = std::min(std::max(qx, qy), 0.0);
+    return outside + inside - c.radius;
+  }
+  // Spheres and anything else: its bounding sphere.
+  const double radius = m->geom_type[g] == mjGEOM_SPHERE ? size[0] : m->geom_rbound[g];
+  return std::hypot(dx, dy) - c.radius - radius;
+}
+
+void MujocoPlant::readState() {
+  const mjModel* m = scene_->model();
+  const mjData* d = scene_->data();
+  state_.t = d->time;
+  state_.pose = scene_->robotPose();
+  const mjtNum* qv = d->qvel + scene_->robotDofAddress();
+  // Free joint: linear velocity in the world frame, angular velocity in the body frame (z ≈ world z on the floor).
+  const double yaw_rate = qv[5];
+  state_.velocity = {qv[0], qv[1], yaw_rate};
+  const double c = std::cos(state_.pose.theta), s = std::sin(state_.pose.theta);
+  state_.twist = {qv[0] * c + qv[1] * s, yaw_rate};
+
+  state_.collided = false;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    if ((scene_->isRobotGeom(con.geom1) && scene_->isObstacleGeom(con.geom2)) ||
+        (scene_->isRobotGeom(con.geom2) && scene_->isObstacleGeom(con.geom1))) {
+      state_.collided = true;
+      break;
+    }
+  }
+  double clearance = std::numeric_limits<double>::infinity();
+  for (int g : scene_->robotCollisionGeoms())
+    for (const core::Circle& o : scene_->obstacles()) clearance = std::min(clearance, geomCircleDistance(m, d, g, o));
+  state_.clearance = clearance;
+}
+
+}  // namespace conav::sim

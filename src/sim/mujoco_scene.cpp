@@ -1,0 +1,211 @@
+#include "conav/sim/mujoco_scene.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace conav::sim {
+
+namespace {
+
+using ModelPtr = std::unique_ptr<mjModel, void (*)(mjModel*)>;
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MujocoError(path.string() + ": cannot read the model file (set CONAV_MODELS_DIR to conav's models/)");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// mjVFS is ~2 MB: keep it on the heap and always delete its files.
+struct Vfs {
+  std::unique_ptr<mjVFS> vfs = std::make_unique<mjVFS>();
+  Vfs() { mj_defaultVFS(vfs.get()); }
+  ~Vfs() { mj_deleteVFS(vfs.get()); }
+  void add(const std::string& name, const std::string& contents, const std::string& source) {
+    const int rc = mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(contents.size()));
+    if (rc != 0)
+      throw MujocoError(source + ": cannot add '" + name + "' to MuJoCo's VFS (" +
+                        (rc == 2 ? "repeated name" : "VFS full") + ")");
+    const int i = mj_findFileVFS(vfs.get(), name.c_str());
+    std::memcpy(vfs->filedata[i], contents.data(), contents.size());
+  }
+};
+
+int requireId(const mjModel* m, mjtObj type, const char* name) {
+  const int id = mj_name2id(m, type, name);
+  if (id < 0) throw MujocoError(std::string("conav scene: the model has no ") + mju_type2Str(type) + " '" + name + "'");
+  return id;
+}
+
+}  // namespace
+
+std::string modelsDir() {
+  if (const char* env = std::getenv("CONAV_MODELS_DIR"); env != nullptr && *env != '\0') return env;
+#ifdef CONAV_SOURCE_MODELS_DIR
+  if (fs::exists(fs::path(CONAV_SOURCE_MODELS_DIR) / "jetbot_robot.xml")) return CONAV_SOURCE_MODELS_DIR;
+#endif
+#ifdef CONAV_INSTALL_MODELS_DIR
+  return CONAV_INSTALL_MODELS_DIR;
+#else
+  return "models";
+#endif
+}
+
+ModelPtr loadModelFile(const std::string& path) {
+  if (!fs::exists(path)) throw MujocoError(path + ": no such model file");
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  if (m == nullptr) throw MujocoError(path + ": MuJoCo cannot load it: " + error);
+  return ModelPtr(m, mj_deleteModel);
+}
+
+ModelPtr loadModelText(const std::string& text, const std::vector<std::pair<std::string, std::string>>& files,
+                       const std::string& source) {
+  Vfs vfs;
+  const std::string top = "conav_top.xml";
+  vfs.add(top, text, source);
+  for (const auto& [name, contents] : files) vfs.add(name, contents, source);
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(top.c_str(), vfs.vfs.get(), error, sizeof error);
+  if (m == nullptr) throw MujocoError(source + ": MuJoCo cannot load it: " + error);
+  return ModelPtr(m, mj_deleteModel);
+}
+
+std::string composeSceneXml(const Scenario& sc, const core::Params& params) {
+  const Arena a = sc.arena.value_or(Arena{-3.0, 3.0, -3.0, 3.0});
+  const double cx = 0.5 * (a.xmin + a.xmax), cy = 0.5 * (a.ymin + a.ymax);
+  const double hx = 0.5 * (a.xmax - a.xmin) + 1.0, hy = 0.5 * (a.ymax - a.ymin) + 1.0;
+  // Top camera (fovy 45°): high enough that the arena plus 0.3 m fits a 4:3 frame.
+  const double half_view = std::max(0.5 * (a.ymax - a.ymin), 0.75 * 0.5 * (a.xmax - a.xmin)) + 0.3;
+  const double cam_z = half_view / std::tan(22.5 * M_PI / 180.0);
+  std::ostringstream x;
+  x << "<mujoco model=\"conav_scene\">\n"
+    << "  <compiler angle=\"radian\"/>\n"
+    << "  <!-- physics step = the force-loop step (sim.dt); implicit: stiff wheel servos and stylus stay stable -->\n"
+    << "  <option timestep=\"" << num(params.sim.dt) << "\" integrator=\"implicit\"/>\n"
+    << "  <statistic center=\"" << num(cx) << " " << num(cy) << " 0\" extent=\"" << num(2.0 * std::max(hx, hy))
+    << "\"/>\n"
+    << "  <visual>\n"
+    << "    <global offwidth=\"1920\" offheight=\"1080\"/>\n"
+    << "    <map znear=\"0.002\" zfar=\"60\"/>\n"
+    << "    <quality shadowsize=\"0\" offsamples=\"0\"/>\n"
+    << "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.45 0.45 0.45\" specular=\"0.05 0.05 0.05\"/>\n"
+    << "  </visual>\n"
+    << "  <asset>\n"
+    << "    <texture name=\"floor_grid\" type=\"2d\" builtin=\"checker\" width=\"512\" height=\"512\"\n"
+    << "             rgb1=\"0.86 0.86 0.86\" rgb2=\"0.78 0.78 0.78\" mark=\"edge\" markrgb=\"0.6 0.6 0.6\"/>\n"
+    << "    <material name=\"floor_mat\" texture=\"floor_grid\" texrepeat=\"2 2\" texuniform=\"true\"/>\n"
+    << "    <material name=\"obstacle_mat\" rgba=\"0.85 0.35 0.1 1\" specular=\"0.2\"/>\n"
+    << "  </asset>\n"
+    << "  <worldbody>\n"
+    << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 10\" dir=\"0.2 0.3 -1\" diffuse=\"0.4 0.4 0.4\""
+       " castshadow=\"false\"/>\n"
+    << "    <geom name=\"floor\" type=\"plane\" pos=\"" << num(cx) << " " << num(cy) << " 0\" size=\"" << num(hx)
+    << " " << num(hy) << " 0.05\" material=\"floor_mat\"/>\n"
+    << "    <camera name=\"top\" pos=\"" << num(cx) << " " << num(cy) << " " << num(cam_z)
+    << "\" xyaxes=\"1 0 0 0 1 0\" fovy=\"45\"/>\n"
+    << "    <camera name=\"stylus_view\" mode=\"targetbody\" target=\"stylus_base\" pos=\"0.2 -7.3 0.75\""
+       " fovy=\"45\"/>\n";
+  for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
+    const core::Circle& c = sc.obstacles[i];
+    x << "    <geom name=\"obstacle_" << i << "\" type=\"cylinder\" size=\"" << num(c.radius)
+      << " 0.15\" pos=\"" << num(c.center.x()) << " " << num(c.center.y())
+      << " 0.15\" material=\"obstacle_mat\"/>\n";
+  }
+  x << "  </worldbody>\n"
+    << "  <include file=\"jetbot_robot.xml\"/>\n"
+    << "  <include file=\"stylus.xml\"/>\n"
+    << "</mujoco>\n";
+  return x.str();
+}
+
+MujocoScene::MujocoScene(const Scenario& scenario, const core::Params& params, const std::string& models_dir)
+    : obstacles_(scenario.obstacles) {
+  const fs::path dir(models_dir);
+  auto m = loadModelText(composeSceneXml(scenario, params),
+                         {{"jetbot_robot.xml", readFile(dir / "jetbot_robot.xml")},
+                          {"stylus.xml", readFile(dir / "stylus.xml")}},
+                         "conav scene for " + scenario.source + " (models from " + models_dir + ")");
+  model_ = m.release();
+  data_ = mj_makeData(model_);
+
+  const int body = requireId(model_, mjOBJ_BODY, "jetbot");
+  const int root = model_->body_jntadr[body];
+  if (root < 0 || model_->jnt_type[root] != mjJNT_FREE)
+    throw MujocoError("conav scene: body 'jetbot' needs a free joint as its first joint");
+  robot_qpos_ = model_->jnt_qposadr[root];
+  robot_dof_ = model_->jnt_dofadr[root];
+  left_motor_ = requireId(model_, mjOBJ_ACTUATOR, "left_motor");
+  right_motor_ = requireId(model_, mjOBJ_ACTUATOR, "right_motor");
+  stylus_x_qpos_ = model_->jnt_qposadr[requireId(model_, mjOBJ_JOINT, "stylus_x")];
+  stylus_y_qpos_ = model_->jnt_qposadr[requireId(model_, mjOBJ_JOINT, "stylus_y")];
+
+  const int tyre = requireId(model_, mjOBJ_GEOM, "jetbot_left_tyre");
+  jetbot_.wheel_radius = model_->geom_size[3 * tyre];
+  const int lw = requireId(model_, mjOBJ_BODY, "jetbot_left_wheel");
+  const int rw = requireId(model_, mjOBJ_BODY, "jetbot_right_wheel");
+  jetbot_.track = std::abs(model_->body_pos[3 * lw + 1] - model_->body_pos[3 * rw + 1]);
+  jetbot_.max_wheel_speed = model_->actuator_ctrlrange[2 * left_motor_ + 1];
+
+  // Robot geoms: every geom of the jetbot's subtree; the colliding ones have contype bit 2.
+  is_robot_.assign(static_cast<std::size_t>(model_->ngeom), 0);
+  is_obstacle_.assign(static_cast<std::size_t>(model_->ngeom), 0);
+  for (int g = 0; g < model_->ngeom; ++g) {
+    int b = model_->geom_bodyid[g];
+    while (b > 0 && b != body) b = model_->body_parentid[b];
+    if (b == body) {
+      is_robot_[static_cast<std::size_t>(g)] = 1;
+      if ((model_->geom_contype[g] & 2) != 0) robot_geoms_.push_back(g);
+    }
+    const char* name = mj_id2name(model_, mjOBJ_GEOM, g);
+    if (name != nullptr && std::strncmp(name, "obstacle_", 9) == 0) is_obstacle_[static_cast<std::size_t>(g)] = 1;
+  }
+  setRobotPose(scenario.start);
+}
+
+MujocoScene::~MujocoScene() {
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+}
+
+void MujocoScene::setRobotPose(const core::Pose2& pose) {
+  mjtNum* q = data_->qpos + robot_qpos_;
+  q[0] = pose.x;
+  q[1] = pose.y;
+  q[2] = jetbot_.wheel_radius;  // the axle centre sits one wheel radius above the floor
+  q[3] = std::cos(0.5 * pose.theta);
+  q[4] = 0.0;
+  q[5] = 0.0;
+  q[6] = std::sin(0.5 * pose.theta);
+  for (int i = 0; i < 6; ++i) data_->qvel[robot_dof_ + i] = 0.0;
+  mj_forward(model_, data_);
+}
+
+core::Pose2 MujocoScene::robotPose() const {
+  const mjtNum* q = data_->qpos + robot_qpos_;
+  // Yaw of the body quaternion (w, x, y, z).
+  const double yaw = std::atan2(2.0 * (q[3] * q[6] + q[4] * q[5]), 1.0 - 2.0 * (q[5] * q[5] + q[6] * q[6]));
+  return {q[0], q[1], yaw};
+}
+
+void MujocoScene::setStylus(double x, double y) {
+  data_->qpos[stylus_x_qpos_] = x;
+  data_->qpos[stylus_y_qpos_] = y;
+  mj_kinematics(model_, data_);
+}
+
+}  // namespace conav::sim
