@@ -4,8 +4,7 @@
 namespace conav::app {
 
 void addBenchCommands(CLI::App& bench, Registry& registry) {
-  (void)bench;
-  (void)registry;
+  addBenchSimCommand(bench, registry);
 }
 
 }  // namespace conav::app

@@ -40,5 +40,6 @@ void addValidateCommand(CLI::App& app, Registry& registry);
 void addRunCommand(CLI::App& app, Registry& registry);
 /// `conav bench <what>`: registered on the `bench` subcommand.
 void addBenchCommands(CLI::App& bench, Registry& registry);
+void addBenchSimCommand(CLI::App& bench, Registry& registry);
 
 }  // namespace conav::app

@@ -1,0 +1,97 @@
+// `conav bench sim`: real-time factor of a showcase episode per plant, with
+// guidance on (deterministic planner schedule, as in `conav run`).
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "conav/config/params_yaml.hpp"
+#include "conav/sim/episode.hpp"
+#include "conav/sim/episode_setup.hpp"
+
+namespace conav::app {
+
+namespace {
+
+struct BenchSimArgs {
+  std::string config = "configs/paper.yaml";
+  std::string scenario = "configs/scenarios/showcase_gap.yaml";
+  int repetitions = 5;
+  bool json = false;
+};
+
+int benchSim(const BenchSimArgs& a) {
+  sim::EpisodeSpec base;
+  try {
+    base.params = config::loadParams(a.config);
+    base.scenario = sim::loadScenario(a.scenario, base.params);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav bench sim: %s\n", e.what());
+    return kExitBadInput;
+  }
+  nlohmann::json out;
+  out["config"] = a.config;
+  out["scenario"] = a.scenario;
+  out["repetitions"] = a.repetitions;
+  if (!a.json)
+    std::printf("%-10s %-8s %12s %12s %16s %10s %s\n", "plant", "operator", "RTF median", "RTF p99-low",
+                "RTF w/o planner", "plan ms", "outcome");
+  for (const auto& [plant, op] : std::vector<std::pair<std::string, std::string>>{
+           {"kinematic", "pilot"}, {"mujoco", "pilot"}, {"mujoco", "stylus"}}) {
+    sim::EpisodeSpec spec = base;
+    spec.plant = plant;
+    spec.op = op;
+    std::vector<double> rtf, rtf_physics, plan_ms;
+    sim::EpisodeSummary last;
+    for (int r = 0; r < a.repetitions; ++r) {
+      std::fprintf(stderr, "\rconav bench sim: %s/%s %d/%d", plant.c_str(), op.c_str(), r + 1, a.repetitions);
+      last = sim::runEpisode(spec);
+      const double plan_s = std::accumulate(last.plan_times_s.begin(), last.plan_times_s.end(), 0.0);
+      rtf.push_back(last.duration_s / last.wall_s);
+      rtf_physics.push_back(last.duration_s / std::max(1e-9, last.wall_s - plan_s));
+      for (double t : last.plan_times_s) plan_ms.push_back(1e3 * t);
+    }
+    std::fprintf(stderr, "\r%60s\r", "");
+    // The slow tail of a real-time factor is its low percentile: report the 1st.
+    const double med = sim::percentile(rtf, 50), low = sim::percentile(rtf, 1);
+    const double med_phys = sim::percentile(rtf_physics, 50), plan_med = sim::percentile(plan_ms, 50);
+    out["results"].push_back({{"plant", plant},
+                              {"operator", op},
+                              {"sim_seconds", last.duration_s},
+                              {"steps", last.steps},
+                              {"plans", last.plans},
+                              {"rtf_median", med},
+                              {"rtf_p1", low},
+                              {"rtf_without_planner_median", med_phys},
+                              {"plan_ms_median", plan_med},
+                              {"plan_ms_p99", sim::percentile(plan_ms, 99)},
+                              {"outcome", sim::toString(last.outcome)}});
+    if (!a.json)
+      std::printf("%-10s %-8s %11.1fx %11.1fx %15.1fx %10.2f %s\n", plant.c_str(), op.c_str(), med, low, med_phys,
+                  plan_med, sim::toString(last.outcome));
+  }
+  if (a.json) std::printf("%s\n", out.dump(2).c_str());
+  else
+    std::printf("RTF = simulated seconds per wall second, one core, planner every sim.replan_period = %g s with "
+                "planner.iterations = %d; 'w/o planner' excludes the planner's time (physics + force loop only)\n",
+                base.params.sim.replan_period, base.params.planner.iterations);
+  return 0;
+}
+
+}  // namespace
+
+void addBenchSimCommand(CLI::App& bench, Registry& registry) {
+  auto a = std::make_shared<BenchSimArgs>();
+  auto* sub = bench.add_subcommand("sim", "Real-time factor of a showcase episode per plant, guidance on");
+  sub->add_option("--config", a->config, "parameter file")->capture_default_str();
+  sub->add_option("--scenario", a->scenario, "scenario file")->capture_default_str();
+  sub->add_option("--repetitions", a->repetitions, "episodes per plant")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_flag("--json", a->json, "print JSON instead of a table");
+  registry.add(sub, [a]() { return benchSim(*a); });
+}
+
+}  // namespace conav::app
