@@ -5,3 +5,4 @@ target_compile_definitions(test_sim_cli PRIVATE CONAV_EXE="$<TARGET_FILE:conav>"
 add_dependencies(test_sim_cli conav)
 conav_test(test_sim_mujoco test_mujoco.cpp)
 conav_test(test_sim_stylus_operator test_stylus_operator.cpp)
+conav_test(test_sim_showcase test_showcase.cpp)

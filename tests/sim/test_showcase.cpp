@@ -1,0 +1,58 @@
+// Issue acceptance: both showcase scenarios need real guidance (the straight
+// line from start to goal crosses an obstacle) and, on both plants with the
+// pilot, reach the goal without collision, never closer than Proposition 3's
+// bound λ_a − ln((v_u + k)/k).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "conav/config/params_yaml.hpp"
+#include "conav/core/obstacles.hpp"
+#include "conav/sim/episode_setup.hpp"
+
+using namespace conav;
+
+namespace {
+
+struct Case {
+  const char* scenario;
+  const char* plant;
+};
+
+class Showcase : public ::testing::TestWithParam<Case> {};
+
+bool segmentHitsCircle(const core::Vec2& a, const core::Vec2& b, const core::Circle& c) {
+  const core::Vec2 ab = b - a;
+  const double t = std::clamp((c.center - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - c.center).norm() < c.radius;
+}
+
+}  // namespace
+
+TEST_P(Showcase, ReachesTheGoalWithoutCollisionAboveTheProposition3Bound) {
+  sim::EpisodeSpec spec;
+  spec.params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
+  spec.scenario = sim::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + GetParam().scenario + ".yaml",
+                                    spec.params);
+  spec.plant = GetParam().plant;
+  bool blocked = false;
+  for (const auto& c : spec.scenario.obstacles)
+    blocked = blocked || segmentHitsCircle(spec.scenario.start.position(), spec.scenario.goal.position(), c);
+  EXPECT_TRUE(blocked) << "the straight line from start to goal must cross an obstacle";
+
+  const sim::EpisodeSummary s = sim::runEpisode(spec);
+  const auto& p = spec.params;
+  EXPECT_TRUE(s.reached_goal) << sim::toString(s.outcome) << " at " << s.duration_s << " s";
+  EXPECT_FALSE(s.collided);
+  EXPECT_GT(s.min_clearance, 0.0);
+  EXPECT_GE(s.min_obstacle_distance, core::proposition3Bound(p.guidance.lambda_a, p.guidance.k, p.pilot.speed));
+  EXPECT_LE(s.final_goal_distance, p.pilot.stop_distance + 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothScenariosBothPlants, Showcase,
+                         ::testing::Values(Case{"showcase_gap", "kinematic"}, Case{"showcase_gap", "mujoco"},
+                                           Case{"showcase_slalom", "kinematic"},
+                                           Case{"showcase_slalom", "mujoco"}),
+                         [](const auto& info) {
+                           return std::string(info.param.scenario) + "_" + info.param.plant;
+                         });
