@@ -16,7 +16,12 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   conav::app::addBenchCommands(*bench, registry);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every usage error is bad input (exit 2), with CLI11's message.
+    return app.exit(e) == 0 ? 0 : conav::app::kExitBadInput;
+  }
   try {
     for (auto& [sub, action] : registry.commands)
       if (sub->parsed()) return action();

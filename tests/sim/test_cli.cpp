@@ -89,3 +89,24 @@ TEST(Cli, RunNeedsAScenario) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--scenario"), std::string::npos);
 }
+
+TEST(Cli, RunsTheMujocoPlantWithTheStylus) {
+  const fs::path cfg = writeTemp("short.yaml", "sim:\n  timeout: 0.5\n");
+  const fs::path out = fs::path(testing::TempDir()) / "conav_cli_mujoco";
+  fs::remove_all(out);
+  const Result r = run("run --config " + cfg.string() + " --scenario " CONAV_SOURCE_DIR
+                       "/configs/scenarios/showcase_gap.yaml --plant mujoco --operator stylus --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out / "summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(summary.find("\"plant\": \"mujoco\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"operator\": \"stylus\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"outcome\": \"timeout\""), std::string::npos) << summary;
+}
+
+TEST(Cli, UnknownOptionValuesAreBadInput) {
+  const Result r = run("run --config " + kPaper + " --seed 1 --plant bogus --out /tmp/x");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bogus"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mujoco"), std::string::npos) << "the message should list the accepted values: " << r.output;
+}
