@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds conav and runs the whole test suite: a Release build, then the unit
 # tests again under AddressSanitizer + UndefinedBehaviorSanitizer, then the
-# real-time planner hand-over under ThreadSanitizer.
+# real-time planner hand-over under ThreadSanitizer, then the ROS hardware
+# backend (-DCONAV_WITH_ROS=ON, its own build dir) against a loopback ROS master.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
@@ -21,3 +22,11 @@ cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONAV_SANI
   -DCONAV_BUILD_BENCH=OFF >/dev/null
 cmake --build build-tsan -j"$JOBS" --target test_core_realtime_planner
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 build-tsan/tests/core/test_core_realtime_planner
+
+# The ROS backend: unit tests and the loopback integration test (tests/ros/run_ros_tests.sh:
+# rosmaster on 127.0.0.1, simulated robot and stylus nodes, conav-ros between them).
+# MuJoCo off: the ROS layer does not need it, and the stage builds only its own targets.
+cmake -S . -B build-ros -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONAV_WITH_ROS=ON -DCONAV_BUILD_BENCH=OFF \
+  -DCONAV_WITH_MUJOCO=OFF >/dev/null
+cmake --build build-ros -j"$JOBS" --target conav_ros_tests
+ctest --test-dir build-ros --output-on-failure -L ros

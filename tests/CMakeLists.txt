@@ -12,6 +12,9 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(sim)
+if(CONAV_WITH_ROS)
+  add_subdirectory(ros)
+endif()
 
 # find_package(conav) from an installed tree (needs the libraries built first).
 add_test(NAME install.consumer_builds_against_package

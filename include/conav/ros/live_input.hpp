@@ -1,0 +1,36 @@
+// A live measurement stream the real-time loop depends on (the robot pose from
+// motion capture, the stylus pose from the haptic device), seen from the loop:
+// poll() takes the newest message without waiting and says how healthy the
+// stream is, which is all the watchdog needs. ROS-free, so the runner and the
+// watchdog are testable without a master.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+
+namespace conav::ros {
+
+using Clock = std::chrono::steady_clock;
+
+struct StreamHealth {
+  bool received = false;          ///< at least one message arrived
+  bool valid = true;              ///< the newest message holds only finite, usable values
+  Clock::time_point last_receipt; ///< when the newest message arrived (this machine's steady clock)
+  std::uint64_t messages = 0;     ///< messages so far
+  std::uint64_t invalid_messages = 0;
+  char detail[160] = {};          ///< for an invalid newest message: what was wrong with it
+};
+
+class LiveInput {
+ public:
+  virtual ~LiveInput() = default;
+  /// "pose 'robot/pose'", for messages.
+  virtual const char* streamName() const = 0;
+  /// Loop thread only: takes the newest message (wait-free, no allocation) and
+  /// returns the stream's health; the owner's state (plant pose, stylus
+  /// position) reflects that message afterwards. An invalid message leaves the
+  /// last valid value in place.
+  virtual const StreamHealth& poll() = 0;
+};
+
+}  // namespace conav::ros

@@ -1,0 +1,111 @@
+// The real-time schedule of a hardware run (the counterpart of
+// sim::EpisodeRunner): the force loop at a fixed wall-clock rate (1 kHz) on the
+// calling thread, Algorithm 1 in core::RealtimePlanner's own thread, Algorithm 2
+// (core::GuidanceController) every tick, and the watchdog in front of both.
+// It drives any core::Plant and core::Operator through the seams; the streams
+// it watches are the LiveInputs it is given (for ROS: RosPlant and
+// RosHapticOperator). ROS-free: a test runs it on the kinematic plant.
+//
+// Per tick: sleep to the deadline → poll the streams → watchdog → (ok) publish
+// q_r, q̇_r to the planner, take its newest path, guidance.update, operator.act
+// with f, plant.step with the operator's command; (not ok) operator.act with
+// zero force and plant.step with a zero command → hand a log record to the
+// writer thread (observers' onStep runs there, never on the loop).
+//
+// The episode (t = 0) starts at the first tick on which every stream is
+// healthy; until then the loop commands zero. It ends on collision, goal
+// (pilot.stop_distance), operator finished, timeout, a stop request (SIGINT),
+// or when the streams never become healthy within wait_timeout_s.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "conav/core/guidance.hpp"
+#include "conav/core/local_planner.hpp"
+#include "conav/core/operator.hpp"
+#include "conav/core/plant.hpp"
+#include "conav/ros/live_input.hpp"
+#include "conav/ros/obstacle_board.hpp"
+#include "conav/ros/timing.hpp"
+#include "conav/ros/watchdog.hpp"
+#include "conav/sim/episode.hpp"
+
+namespace conav::ros {
+
+struct RealtimeRunnerOptions {
+  double rate_hz = 1000.0;          ///< force-loop rate
+  double max_age_s = 0.1;           ///< watchdog: a stream older than this stops the robot
+  double timeout_s = 60.0;          ///< episode length limit after the start
+  double wait_timeout_s = 0.0;      ///< give up when the streams are not healthy this long after run() (0: wait)
+  double planner_budget_s = 0.010;  ///< wall-clock budget of one replan
+  double planner_period_s = 0.1;    ///< at least this long between replan starts
+  std::uint64_t seed = 1;
+  core::GuidanceMode mode = core::GuidanceMode::Proposed;
+  std::string condition = "proposed";
+  int rt_priority = 0;              ///< SCHED_FIFO priority of the force loop (0: leave the scheduler alone)
+  std::size_t log_capacity = 1 << 15;  ///< records buffered between the loop and the writer thread
+  bool verbose = true;              ///< print start, watchdog and end lines on stderr
+};
+
+/// One watchdog transition, as printed and as written to ros_stats.json.
+struct WatchdogEvent {
+  double t = 0.0;           ///< episode time (s); negative before the start
+  bool tripped = false;     ///< true: guidance stopped; false: resumed
+  int stream = -1;
+  StreamFault fault = StreamFault::None;
+  double age_s = 0.0;       ///< the faulty stream's age at the trip
+  char text[320] = {};      ///< the log line
+};
+
+struct LoopStats {
+  std::uint64_t ticks = 0;
+  std::uint64_t overruns = 0;       ///< ticks that started more than a period late
+  double elapsed_s = 0.0;           ///< first to last tick
+  double rate_hz = 0.0;             ///< (ticks − 1) / elapsed
+  Histogram period{1e-6, 0.05};     ///< time between consecutive tick starts
+  Histogram jitter{1e-6, 0.05};     ///< |period − nominal|
+  Histogram wake_latency{1e-6, 0.05};  ///< tick start − its deadline
+  Histogram compute{1e-6, 0.05};    ///< tick start → tick work done
+  std::uint64_t watchdog_trips = 0;
+  std::vector<WatchdogEvent> events;   ///< first 256 transitions
+  std::size_t log_dropped = 0;
+  std::uint64_t plans = 0;
+  std::string scheduler;            ///< "SCHED_FIFO 80" or "SCHED_OTHER (...)"
+  bool started = false;             ///< the streams became healthy and the episode ran
+  double start_steady_s = 0.0;      ///< steady-clock time of the episode's t = 0 (s since the clock's epoch)
+};
+
+class RealtimeRunner {
+ public:
+  RealtimeRunner(const core::Params& params, core::Plant& plant, core::Operator& op, core::LocalPlanner& planner,
+                 sim::Scenario scenario, ObstacleBoard& obstacles, std::vector<LiveInput*> inputs,
+                 RealtimeRunnerOptions options = {});
+  /// Observers: onStart and onEnd on the calling thread, onStep on the log writer thread.
+  void addObserver(sim::EpisodeObserver* observer) { observers_.push_back(observer); }
+
+  /// Runs one episode on the calling thread until it ends or `stop` becomes true.
+  /// Before returning it sends a zero command and a zero force through the seams.
+  sim::EpisodeSummary run(const std::atomic<bool>& stop);
+
+  const LoopStats& stats() const { return stats_; }
+
+ private:
+  void event(double t, bool tripped, const WatchdogVerdict& v);
+
+  core::Params params_;
+  core::Plant& plant_;
+  core::Operator& operator_;
+  core::LocalPlanner& planner_;
+  sim::Scenario scenario_;
+  ObstacleBoard& obstacles_;
+  std::vector<LiveInput*> inputs_;
+  std::vector<const StreamHealth*> health_;
+  RealtimeRunnerOptions options_;
+  std::vector<sim::EpisodeObserver*> observers_;
+  LoopStats stats_;
+};
+
+}  // namespace conav::ros

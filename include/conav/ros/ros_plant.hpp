@@ -1,0 +1,113 @@
+// The hardware plant: the real Jetbot behind the Plant seam. step() publishes
+// the command as geometry_msgs/Twist (linear.x = v, angular.z = ω) on
+// `cmd_topic`; the pose comes from motion capture as geometry_msgs/PoseStamped
+// on `pose_topic` (a VRPN/OptiTrack client, Z-up world frame), converted to
+// q_r = [x, y, θ], with q̇_r estimated from consecutive poses
+// (VelocityEstimator). Contact is derived from the pose against the known
+// obstacles (the paper's obstacles were projected on the floor).
+//
+// Threads: the pose callback runs on a ROS spinner thread and hands each
+// sample to the loop through a wait-free triple buffer; poll(), step() and
+// state() belong to the force-loop thread; halt() may be called from any thread.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/ros.h>
+
+#include "conav/core/plant.hpp"
+#include "conav/core/triple_buffer.hpp"
+#include "conav/ros/live_input.hpp"
+#include "conav/ros/obstacle_board.hpp"
+#include "conav/ros/pose_conversion.hpp"
+#include "conav/ros/timing.hpp"
+#include "conav/ros/velocity_estimator.hpp"
+
+namespace conav::ros {
+
+struct RosPlantOptions {
+  std::string pose_topic = "robot/pose";
+  std::string cmd_topic = "cmd_vel";
+  double cmd_rate_hz = 1000.0;     ///< Twist rate (≤ the loop rate; a change to zero is sent at once)
+  BodyCalibration calibration;     ///< rigid body → robot reference point
+  double velocity_tau_s = 0.05;    ///< q̇_r low-pass time constant
+  double velocity_gap_s = 0.1;     ///< a pose gap longer than this restarts the q̇_r estimate
+  bool header_stamps = true;       ///< differentiate over header stamps (else over arrival times)
+  double robot_radius = 0.09;      ///< R: footprint for contact and clearance
+  double v_max = 1.0;              ///< |v| clamp of every command sent
+  double w_max = 10.0;             ///< |ω| clamp
+};
+
+/// Latency of the command path inside conav-ros, per pose message.
+struct CommandLatency {
+  Histogram receipt_to_command{1e-6, 0.2};  ///< pose message arrival → first Twist published after it
+  Histogram stamp_to_command{1e-6, 0.5};    ///< pose header stamp → that Twist (adds mocap + transport latency)
+  Histogram stamp_to_receipt{1e-6, 0.5};    ///< header stamp → arrival (clocks of both machines must agree)
+};
+
+class RosPlant final : public core::Plant, public LiveInput {
+ public:
+  RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const ObstacleBoard& obstacles);
+
+  // core::Plant
+  /// Hardware cannot be placed: restarts the plant clock and the q̇_r estimate.
+  void reset(const core::Pose2& start) override;
+  /// Publishes `command` (clamped; non-finite → zero) at cmd_rate_hz, a zero command at once.
+  void step(const core::Twist& command, double dt) override;
+  const core::PlantState& state() const override { return state_; }
+  const char* name() const override { return "ros"; }
+
+  // LiveInput
+  const char* streamName() const override { return stream_name_.c_str(); }
+  const StreamHealth& poll() override;
+
+  /// Publishes a zero Twist now (clean stop).
+  void halt();
+  const CommandLatency& latency() const { return latency_; }
+  std::uint64_t commandsSent() const { return commands_sent_.load(std::memory_order_relaxed); }
+  const RosPlantOptions& options() const { return options_; }
+
+ private:
+  struct Sample {
+    core::Pose2 pose;
+    VelocityEstimate velocity;
+    bool valid = false;
+    Clock::time_point receipt;
+    double stamp_age_s = 0.0;     ///< ros::Time::now() − header.stamp at arrival
+    std::uint64_t sequence = 0;
+    std::uint64_t messages = 0, invalid = 0;
+    char detail[160] = {};
+  };
+  void onPose(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void publish(double v, double w);
+
+  RosPlantOptions options_;
+  const ObstacleBoard& obstacles_;
+  std::string stream_name_;
+  ::ros::Publisher cmd_pub_;
+  ::ros::Subscriber pose_sub_;
+
+  // callback side
+  core::TripleBuffer<Sample> samples_;
+  VelocityEstimator estimator_;
+  std::uint64_t cb_sequence_ = 0, cb_messages_ = 0, cb_invalid_ = 0;
+  char last_detail_[160] = {};
+  std::atomic<bool> estimator_reset_{false};
+
+  // loop side
+  core::PlantState state_;
+  StreamHealth health_;
+  std::uint64_t seen_sequence_ = 0;
+  Clock::time_point t0_;
+  long steps_since_publish_ = 1 << 30;
+  bool last_sent_zero_ = false;
+  bool pending_latency_ = false;
+  Clock::time_point pending_receipt_;
+  double pending_stamp_age_ = 0.0;
+  CommandLatency latency_;
+  std::atomic<std::uint64_t> commands_sent_{0};
+};
+
+}  // namespace conav::ros

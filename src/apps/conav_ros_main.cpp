@@ -1,0 +1,349 @@
+// conav-ros: the guidance of `conav run`, unchanged, on the real robot. The
+// Jetbot is driven over ROS 1 (geometry_msgs/Twist), its pose comes from motion
+// capture (geometry_msgs/PoseStamped), the person steers with a Geomagic Touch
+// (stylus PoseStamped in, omni_msgs/OmniFeedback or WrenchStamped out), and the
+// obstacles come from the scenario file (and optionally a topic). Writes the
+// same DIR/log.csv, DIR/summary.json and DIR/scenario.yaml as `conav run`, plus
+// DIR/ros_stats.json (force-loop rate and jitter, pose → command latency,
+// watchdog events). README "Hardware (ROS)" documents the lab set-up.
+//
+// Exit codes: 0 an episode ran (whatever its outcome), 2 bad input, 3 the
+// streams never became healthy (--wait-timeout), 1 anything else.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "conav/config/params_yaml.hpp"
+#include "conav/core/nh_rrt_star.hpp"
+#include "conav/ros/realtime_runner.hpp"
+#include "conav/ros/ros_haptic_operator.hpp"
+#include "conav/ros/ros_obstacles.hpp"
+#include "conav/ros/ros_plant.hpp"
+#include "conav/sim/episode_setup.hpp"
+#include "conav/sim/logs.hpp"
+#include "conav/sim/scenario.hpp"
+
+namespace fs = std::filesystem;
+using conav::ros::Clock;
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitNoData = 3;
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void onStopSignal(int /*sig*/) { g_stop.store(true); }
+
+void installSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+nlohmann::json histogramJson(const conav::ros::Histogram& h) {
+  nlohmann::json j;
+  j["count"] = h.count();
+  j["p50"] = h.percentile(50);
+  j["p99"] = h.percentile(99);
+  j["max"] = h.max();
+  j["mean"] = h.mean();
+  return j;
+}
+
+conav::ros::Vec3 parseCenter(const std::string& text, bool& capture) {
+  capture = text == "capture";
+  if (capture) return conav::ros::Vec3::Zero();
+  std::stringstream in(text);
+  std::string item;
+  std::vector<double> v;
+  while (std::getline(in, item, ',')) v.push_back(std::stod(item));
+  if (v.size() != 3) throw std::invalid_argument("--stylus-center '" + text + "' is not X,Y,Z (metres) or 'capture'");
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // ros::init takes the ROS arguments (name:=value remappings, __name:=, __ns:=) out of argv.
+  ::ros::init(argc, argv, "conav_ros", ::ros::init_options::NoSigintHandler);
+  installSignalHandlers();
+
+  CLI::App app{"conav-ros: haptic-guided co-navigation on the real robot over ROS 1 (Jetbot + motion capture + "
+               "Geomagic Touch). Topics also take ROS remappings (cmd_vel:=/jetbot/cmd_vel).\nExample: conav-ros "
+               "--config configs/paper.yaml --scenario configs/scenarios/showcase_gap.yaml --out out/lab1"};
+  std::string config, scenario_file, out, condition = "proposed";
+  std::int64_t seed = 1;
+  double timeout = -1.0, wait_timeout = 0.0, rate = -1.0, max_age = 0.1, planner_budget = -1.0, planner_period = -1.0;
+  int rt_priority = 0;
+  bool quiet = false, arrival_times = false;
+  conav::ros::RosPlantOptions plant_opts;
+  conav::ros::RosHapticOptions haptic_opts;
+  conav::ros::HapticMapping& map = haptic_opts.mapping;
+  std::string force_msg = "omni", center = "0,0,0", forward_axis = "+y", left_axis = "-x", obstacles_topic;
+
+  app.add_option("--config", config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
+  app.add_option("--scenario", scenario_file, "scenario file (YAML): start, goal, obstacles (mocap frame, m)")
+      ->required();
+  app.add_option("--out", out, "output directory: log.csv, summary.json, scenario.yaml, ros_stats.json")->required();
+  app.add_option("--seed", seed, "seeds the planner")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--condition", condition, "forces fed back: proposed (f_c + f_o), collision-only, none")
+      ->check(CLI::IsMember(conav::sim::conditionNames()))
+      ->capture_default_str();
+  app.add_option("--timeout", timeout, "episode time limit (s); default sim.timeout of the config");
+  app.add_option("--wait-timeout", wait_timeout,
+                 "give up (exit 3) when the streams are not healthy this long after start (s); 0 waits")
+      ->capture_default_str();
+  app.add_option("--rate", rate, "force-loop rate (Hz); default 1/sim.dt of the config (1 kHz)");
+  app.add_option("--max-age", max_age,
+                 "watchdog: zero velocity and force when the pose or stylus stream is older than this (s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the force loop, 1-99 (0: normal scheduling)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
+  app.add_option("--planner-budget", planner_budget, "wall-clock budget of one replan (s); default planner.time_budget");
+  app.add_option("--planner-period", planner_period, "at least this long between replans (s); default sim.replan_period");
+
+  app.add_option("--pose-topic", plant_opts.pose_topic, "robot pose from motion capture (geometry_msgs/PoseStamped, Z-up)")
+      ->capture_default_str();
+  app.add_option("--cmd-topic", plant_opts.cmd_topic, "robot command (geometry_msgs/Twist)")->capture_default_str();
+  app.add_option("--cmd-rate", plant_opts.cmd_rate_hz, "Twist publish rate (Hz, at most the loop rate)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--yaw-offset", plant_opts.calibration.yaw_offset, "robot heading = rigid-body yaw + this (rad)")
+      ->capture_default_str();
+  app.add_option("--axle-offset", plant_opts.calibration.axle_offset,
+                 "wheel-axle centre = rigid-body origin + this along the heading (m)")
+      ->capture_default_str();
+  app.add_option("--velocity-tau", plant_opts.velocity_tau_s, "low-pass time constant of the q_r rate estimate (s)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--arrival-times", arrival_times,
+               "differentiate poses over their arrival times instead of their header stamps");
+
+  app.add_option("--stylus-topic", haptic_opts.stylus_topic, "stylus tip pose (geometry_msgs/PoseStamped, m)")
+      ->capture_default_str();
+  app.add_option("--force-topic", haptic_opts.force_topic, "feedback force to the haptic driver")->capture_default_str();
+  app.add_option("--force-msg", force_msg, "omni (omni_msgs/OmniFeedback) or wrench (geometry_msgs/WrenchStamped)")
+      ->check(CLI::IsMember({"omni", "wrench"}))
+      ->capture_default_str();
+  app.add_option("--wrench-frame", haptic_opts.wrench_frame, "WrenchStamped frame_id (default: the stylus pose's)");
+  app.add_option("--stylus-center", center, "neutral stylus position X,Y,Z (m), or 'capture' (first pose received)")
+      ->capture_default_str();
+  app.add_option("--stylus-forward", forward_axis, "stylus axis for +v: +x, -x, +y, -y, +z, -z")->capture_default_str();
+  app.add_option("--stylus-left", left_axis, "stylus axis for +omega (turn left)")->capture_default_str();
+  app.add_option("--forward-travel", map.forward_travel, "stylus half travel for |v| = --v-at-limit (m)")
+      ->capture_default_str();
+  app.add_option("--left-travel", map.left_travel, "stylus half travel for |omega| = --w-at-limit (m)")
+      ->capture_default_str();
+  app.add_option("--v-at-limit", map.v_at_limit, "v at full forward travel (m/s)")->capture_default_str();
+  app.add_option("--w-at-limit", map.w_at_limit, "omega at full left travel (rad/s)")->capture_default_str();
+  app.add_option("--deadband", map.deadband, "stylus dead band (m)")->capture_default_str();
+  app.add_option("--force-scale", map.force_scale, "N rendered for a force worth a full-travel command")
+      ->capture_default_str();
+  app.add_option("--force-max", map.force_max, "stylus force clamp (N)")->capture_default_str();
+  app.add_option("--obstacles-topic", obstacles_topic,
+                 "extra obstacles (geometry_msgs/PolygonStamped: x, y centre, z radius; each message replaces the "
+                 "last); off by default");
+  app.add_flag("--quiet", quiet, "no progress lines (watchdog trips are still reported)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; every usage error is bad input (exit 2), as for conav.
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+
+  conav::core::Params params;
+  conav::sim::Scenario scenario;
+  conav::ros::RealtimeRunnerOptions run_opts;
+  try {
+    params = conav::config::loadParams(config);
+    scenario = conav::sim::loadScenario(scenario_file, params);
+    run_opts.mode = conav::sim::parseCondition(condition);
+    map.center = parseCenter(center, haptic_opts.capture_center);
+    map.forward = conav::ros::parseAxis(forward_axis);
+    map.left = conav::ros::parseAxis(left_axis);
+    haptic_opts.force_message = conav::ros::parseForceMessage(force_msg);
+    const auto problems = map.problems();
+    if (!problems.empty()) {
+      std::string all;
+      for (const auto& p : problems) all += "\n  " + p;
+      throw std::invalid_argument("stylus mapping:" + all);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    return kExitBadInput;
+  }
+  run_opts.condition = condition;
+  run_opts.seed = static_cast<std::uint64_t>(seed);
+  run_opts.rate_hz = rate > 0.0 ? rate : 1.0 / params.sim.dt;
+  run_opts.timeout_s = timeout > 0.0 ? timeout : params.sim.timeout;
+  run_opts.wait_timeout_s = wait_timeout;
+  run_opts.max_age_s = max_age;
+  run_opts.planner_budget_s = planner_budget > 0.0 ? planner_budget : params.planner.time_budget;
+  run_opts.planner_period_s = planner_period >= 0.0 ? planner_period : params.sim.replan_period;
+  run_opts.rt_priority = rt_priority;
+  run_opts.verbose = !quiet;
+  plant_opts.header_stamps = !arrival_times;
+  plant_opts.velocity_gap_s = max_age;
+  plant_opts.robot_radius = params.robot.radius;
+  plant_opts.v_max = params.robot.v_max;
+  plant_opts.w_max = params.robot.w_max;
+  haptic_opts.v_max = params.robot.v_max;
+  haptic_opts.w_max = params.robot.w_max;
+
+  try {
+    conav::sim::prepareOutputDir(out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    return kExitBadInput;
+  }
+
+  // The master first: NodeHandle would block on it without a word.
+  const auto wait0 = Clock::now();
+  for (bool noted = false; !::ros::master::check();) {
+    if (!noted) std::fprintf(stderr, "conav-ros: waiting for the ROS master at %s\n", ::ros::master::getURI().c_str());
+    noted = true;
+    const double waited = std::chrono::duration<double>(Clock::now() - wait0).count();
+    if (g_stop.load() || (wait_timeout > 0.0 && waited > wait_timeout)) {
+      std::fprintf(stderr, "conav-ros: no ROS master at %s\n", ::ros::master::getURI().c_str());
+      return kExitNoData;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+
+  // With --rt-priority N, roscpp's own I/O threads (started with the first
+  // NodeHandle) and the spinner run SCHED_FIFO at N-1, the force loop at N; the
+  // planner and the log writer stay at normal priority.
+  if (rt_priority > 1) conav::ros::setRealtimePriority(rt_priority - 1);
+  int rc = 0;
+  {
+    // Each stream has its own callback queue and spinner thread: a late
+    // callback of one stream never delays the other (nor the obstacles).
+    ::ros::NodeHandle nh;
+    ::ros::CallbackQueue pose_queue, stylus_queue;
+    ::ros::NodeHandle pose_nh, stylus_nh;
+    pose_nh.setCallbackQueue(&pose_queue);
+    stylus_nh.setCallbackQueue(&stylus_queue);
+    conav::ros::ObstacleBoard board(scenario.obstacles);
+    conav::ros::RosPlant plant(pose_nh, plant_opts, board);
+    conav::ros::RosHapticOperator op(stylus_nh, haptic_opts);
+    std::unique_ptr<conav::ros::RosObstacleSubscriber> obstacles_sub;
+    if (!obstacles_topic.empty())
+      obstacles_sub = std::make_unique<conav::ros::RosObstacleSubscriber>(nh, obstacles_topic, board);
+    conav::core::NhRrtStarPlanner planner(params);
+    ::ros::AsyncSpinner pose_spinner(1, &pose_queue), stylus_spinner(1, &stylus_queue), spinner(1);
+    pose_spinner.start();
+    stylus_spinner.start();
+    spinner.start();
+    if (rt_priority > 1) conav::ros::setNormalPriority();
+
+    auto halt = [&] {  // zero command and zero force, a few times so that they get through
+      for (int i = 0; i < 5; ++i) {
+        plant.halt();
+        op.halt();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    };
+
+    try {
+      conav::sim::CsvLogWriter log(fs::path(out) / "log.csv");
+      conav::sim::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::sim::dumpScenario(scenario));
+      conav::ros::RealtimeRunner runner(params, plant, op, planner, scenario, board, {&plant, &op}, run_opts);
+      runner.addObserver(&log);
+      if (!quiet)
+        std::fprintf(stderr,
+                     "conav-ros: %.0f Hz force loop; pose '%s' -> Twist '%s' (%.0f Hz); stylus '%s' -> %s '%s'; "
+                     "watchdog %.0f ms; scenario %s\n",
+                     run_opts.rate_hz, plant_opts.pose_topic.c_str(), plant_opts.cmd_topic.c_str(),
+                     plant_opts.cmd_rate_hz, haptic_opts.stylus_topic.c_str(),
+                     force_msg == "omni" ? "OmniFeedback" : "WrenchStamped", haptic_opts.force_topic.c_str(),
+                     max_age * 1e3, scenario.source.c_str());
+      const conav::sim::EpisodeSummary s = runner.run(g_stop);
+      halt();
+      const conav::ros::LoopStats& st = runner.stats();
+      conav::sim::writeFileAtomic(fs::path(out) / "summary.json", conav::sim::summaryJson(s));
+
+      nlohmann::json j;
+      j["force_loop"]["rate_hz_nominal"] = run_opts.rate_hz;
+      j["force_loop"]["rate_hz"] = st.rate_hz;
+      j["force_loop"]["ticks"] = st.ticks;
+      j["force_loop"]["overruns"] = st.overruns;
+      j["force_loop"]["scheduler"] = st.scheduler;
+      j["force_loop"]["period_s"] = histogramJson(st.period);
+      j["force_loop"]["jitter_s"] = histogramJson(st.jitter);
+      j["force_loop"]["wake_latency_s"] = histogramJson(st.wake_latency);
+      j["force_loop"]["compute_s"] = histogramJson(st.compute);
+      j["latency"]["pose_receipt_to_command_s"] = histogramJson(plant.latency().receipt_to_command);
+      j["latency"]["pose_stamp_to_command_s"] = histogramJson(plant.latency().stamp_to_command);
+      j["latency"]["pose_stamp_to_receipt_s"] = histogramJson(plant.latency().stamp_to_receipt);
+      j["watchdog"]["limit_s"] = max_age;
+      j["watchdog"]["trips"] = st.watchdog_trips;
+      j["watchdog"]["events"] = nlohmann::json::array();
+      for (const auto& e : st.events)
+        j["watchdog"]["events"].push_back({{"t", e.t},
+                                           {"tripped", e.tripped},
+                                           {"stream", e.stream >= 0 ? (e.stream == 0 ? "pose" : "stylus") : ""},
+                                           {"fault", conav::ros::toString(e.fault)},
+                                           {"age_s", std::isfinite(e.age_s) ? nlohmann::json(e.age_s) : nlohmann::json()},
+                                           {"text", e.text}});
+      const conav::ros::StreamHealth& ph = plant.poll();
+      const conav::ros::StreamHealth& sh = op.poll();
+      j["streams"]["pose"] = {{"topic", plant_opts.pose_topic}, {"messages", ph.messages}, {"invalid", ph.invalid_messages}};
+      j["streams"]["stylus"] = {{"topic", haptic_opts.stylus_topic}, {"messages", sh.messages}, {"invalid", sh.invalid_messages}};
+      j["commands_sent"] = plant.commandsSent();
+      j["forces_sent"] = op.forcesSent();
+      j["plans_completed"] = st.plans;
+      j["log_dropped"] = st.log_dropped;
+      j["started"] = st.started;
+      j["start_steady_s"] = st.start_steady_s;  // CLOCK_MONOTONIC at t = 0, to line events up with other processes
+      conav::sim::writeFileAtomic(fs::path(out) / "ros_stats.json", j.dump(2) + "\n");
+
+      std::printf("%s: %s after %.2f s (%lld ticks, %d plans, %d failed), min obstacle distance %.3f m, final goal "
+                  "distance %.3f m, max |f| %.3f; wrote %s/{log.csv,summary.json,scenario.yaml,ros_stats.json}\n",
+                  s.scenario.c_str(), conav::sim::toString(s.outcome), s.duration_s, static_cast<long long>(s.steps),
+                  s.plans, s.plan_failures, s.min_obstacle_distance, s.final_goal_distance, s.max_force, out.c_str());
+      std::printf("force loop: %.1f Hz (nominal %.0f), period p50 %.3f ms p99 %.3f ms max %.3f ms, jitter p99 %.3f ms, "
+                  "%llu overruns, %s; pose -> command latency p50 %.3f ms p99 %.3f ms; watchdog trips %llu\n",
+                  st.rate_hz, run_opts.rate_hz, st.period.percentile(50) * 1e3, st.period.percentile(99) * 1e3,
+                  st.period.max() * 1e3, st.jitter.percentile(99) * 1e3, static_cast<unsigned long long>(st.overruns),
+                  st.scheduler.c_str(), plant.latency().receipt_to_command.percentile(50) * 1e3,
+                  plant.latency().receipt_to_command.percentile(99) * 1e3,
+                  static_cast<unsigned long long>(st.watchdog_trips));
+      std::fflush(stdout);
+      if (!st.started) rc = kExitNoData;
+    } catch (const conav::sim::OutputError& e) {
+      halt();
+      std::fprintf(stderr, "conav-ros: %s\n", e.what());
+      rc = kExitBadInput;
+    } catch (const std::exception& e) {
+      halt();
+      std::fprintf(stderr, "conav-ros: %s\n", e.what());
+      rc = 1;
+    }
+    spinner.stop();
+    stylus_spinner.stop();
+    pose_spinner.stop();
+  }
+  ::ros::shutdown();
+  return rc;
+}

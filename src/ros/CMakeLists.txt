@@ -1,0 +1,77 @@
+# conav::ros — the hardware backend over ROS 1 (roscpp, Debian 12 packages):
+# RosPlant (Twist out, motion-capture PoseStamped in), RosHapticOperator
+# (Geomagic Touch stylus PoseStamped in, OmniFeedback or WrenchStamped out), the
+# real-time runner (1 kHz force loop, planner thread, watchdog) and conav-ros.
+# Built only with -DCONAV_WITH_ROS=ON; nothing else in the tree needs ROS.
+
+find_package(roscpp REQUIRED)
+find_package(geometry_msgs REQUIRED)
+
+# ---- omni_msgs/OmniFeedback.h from msg/omni_msgs/OmniFeedback.msg (gencpp) ------
+# Debian ships gencpp (python3-gencpp) and the message definitions
+# (ros-geometry-msgs, ros-std-msgs); we call the generator directly, no catkin.
+find_program(CONAV_ROS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH
+  DOC "Python 3 with Debian's genmsg/gencpp (not a pyenv/venv one)")
+find_program(CONAV_ROS_PYTHON NAMES python3)
+find_file(CONAV_GENCPP_SCRIPT gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH)
+find_path(CONAV_GENCPP_TEMPLATE_DIR msg.h.template PATHS /usr/share/gencpp NO_DEFAULT_PATH)
+find_path(CONAV_GEOMETRY_MSGS_MSG_DIR Vector3.msg
+  PATHS ${geometry_msgs_DIR}/../msg /usr/share/geometry_msgs/msg NO_DEFAULT_PATH)
+find_path(CONAV_STD_MSGS_MSG_DIR Header.msg PATHS /usr/share/std_msgs/msg NO_DEFAULT_PATH)
+if(NOT CONAV_ROS_PYTHON OR NOT CONAV_GENCPP_SCRIPT OR NOT CONAV_GENCPP_TEMPLATE_DIR
+   OR NOT CONAV_GEOMETRY_MSGS_MSG_DIR OR NOT CONAV_STD_MSGS_MSG_DIR)
+  message(FATAL_ERROR "CONAV_WITH_ROS needs the ROS message generator and definitions: "
+    "apt-get install python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs "
+    "(python3='${CONAV_ROS_PYTHON}', gen_cpp.py='${CONAV_GENCPP_SCRIPT}', "
+    "template='${CONAV_GENCPP_TEMPLATE_DIR}', geometry_msgs/msg='${CONAV_GEOMETRY_MSGS_MSG_DIR}')")
+endif()
+execute_process(COMMAND ${CONAV_ROS_PYTHON} -c "import genmsg, gencpp"
+  RESULT_VARIABLE _conav_genmsg_rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT _conav_genmsg_rc EQUAL 0)
+  message(FATAL_ERROR "${CONAV_ROS_PYTHON} cannot import genmsg/gencpp: set CONAV_ROS_PYTHON to Debian's /usr/bin/python3")
+endif()
+
+set(CONAV_ROS_MSG_DIR ${PROJECT_SOURCE_DIR}/msg/omni_msgs)
+set(CONAV_ROS_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(_omni_feedback_h ${CONAV_ROS_GEN_DIR}/omni_msgs/OmniFeedback.h)
+add_custom_command(OUTPUT ${_omni_feedback_h}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CONAV_ROS_GEN_DIR}/omni_msgs
+  COMMAND ${CONAV_ROS_PYTHON} ${CONAV_GENCPP_SCRIPT} ${CONAV_ROS_MSG_DIR}/OmniFeedback.msg
+          -p omni_msgs -Iomni_msgs:${CONAV_ROS_MSG_DIR}
+          -Igeometry_msgs:${CONAV_GEOMETRY_MSGS_MSG_DIR} -Istd_msgs:${CONAV_STD_MSGS_MSG_DIR}
+          -o ${CONAV_ROS_GEN_DIR}/omni_msgs -e ${CONAV_GENCPP_TEMPLATE_DIR}
+  DEPENDS ${CONAV_ROS_MSG_DIR}/OmniFeedback.msg ${CONAV_GENCPP_SCRIPT}
+          ${CONAV_GENCPP_TEMPLATE_DIR}/msg.h.template
+  COMMENT "gencpp: omni_msgs/OmniFeedback.msg -> omni_msgs/OmniFeedback.h"
+  VERBATIM)
+add_custom_target(conav_ros_msgs_gen DEPENDS ${_omni_feedback_h})
+
+# roscpp and the generated messages as one interface target; SYSTEM, so that
+# ROS headers do not trip our warning flags.
+add_library(conav_roscpp INTERFACE)
+target_include_directories(conav_roscpp SYSTEM INTERFACE ${roscpp_INCLUDE_DIRS}
+  ${geometry_msgs_INCLUDE_DIRS} ${CONAV_ROS_GEN_DIR})
+target_link_libraries(conav_roscpp INTERFACE ${roscpp_LIBRARIES})
+
+add_library(conav_ros STATIC
+  pose_conversion.cpp
+  velocity_estimator.cpp
+  haptic_mapping.cpp
+  watchdog.cpp
+  timing.cpp
+  obstacle_board.cpp
+  realtime_runner.cpp
+  ros_plant.cpp
+  ros_haptic_operator.cpp
+  ros_obstacles.cpp
+)
+add_library(conav::ros ALIAS conav_ros)
+# Everything that links conav_ros is ordered after the header generation.
+add_dependencies(conav_ros conav_ros_msgs_gen)
+target_link_libraries(conav_ros PUBLIC conav_core conav_config conav_sim conav_roscpp Threads::Threads)
+conav_warnings(conav_ros)
+
+add_executable(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp)
+target_link_libraries(conav-ros PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
+conav_warnings(conav-ros)
+install(TARGETS conav-ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

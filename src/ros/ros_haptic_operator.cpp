@@ -1,0 +1,114 @@
+#include "conav/ros/ros_haptic_operator.hpp"
+
+#include <geometry_msgs/WrenchStamped.h>
+#include <omni_msgs/OmniFeedback.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace conav::ros {
+
+ForceMessage parseForceMessage(const std::string& name) {
+  if (name == "omni") return ForceMessage::OmniFeedback;
+  if (name == "wrench") return ForceMessage::WrenchStamped;
+  throw std::invalid_argument("force message '" + name + "' is not one of omni, wrench");
+}
+
+RosHapticOperator::RosHapticOperator(::ros::NodeHandle& nh, const RosHapticOptions& options)
+    : options_(options), mapping_(options.mapping), stream_name_("stylus '" + options.stylus_topic + "'") {
+  if (options_.force_message == ForceMessage::OmniFeedback)
+    force_pub_ = nh.advertise<omni_msgs::OmniFeedback>(options_.force_topic, 10);
+  else
+    force_pub_ = nh.advertise<geometry_msgs::WrenchStamped>(options_.force_topic, 10);
+  // Queue of 10: every message reaches onStylus (see RosPlant); the loop takes the newest.
+  stylus_sub_ = nh.subscribe(options_.stylus_topic, 10, &RosHapticOperator::onStylus, this,
+                             ::ros::TransportHints().tcpNoDelay());
+}
+
+void RosHapticOperator::onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  Sample& s = samples_.back();
+  s.receipt = Clock::now();
+  const auto& p = msg->pose.position;
+  s.position = Vec3(p.x, p.y, p.z);
+  s.valid = s.position.allFinite();
+  ++cb_messages_;
+  if (!s.valid) {
+    ++cb_invalid_;
+    std::snprintf(last_detail_, sizeof last_detail_, "non-finite value: position [%g, %g, %g]", p.x, p.y, p.z);
+  }
+  std::memcpy(s.detail, last_detail_, sizeof s.detail);
+  std::snprintf(s.frame, sizeof s.frame, "%s", msg->header.frame_id.c_str());
+  s.sequence = ++cb_sequence_;
+  s.messages = cb_messages_;
+  s.invalid = cb_invalid_;
+  samples_.publish();
+}
+
+const StreamHealth& RosHapticOperator::poll() {
+  if (samples_.update()) {
+    const Sample& s = samples_.front();
+    if (s.sequence != seen_sequence_) {
+      seen_sequence_ = s.sequence;
+      health_.received = true;
+      health_.last_receipt = s.receipt;
+      health_.messages = s.messages;
+      // Invalid when this message is, or when one arrived since the last poll (see RosPlant::poll).
+      health_.valid = s.valid && s.invalid == health_.invalid_messages;
+      health_.invalid_messages = s.invalid;
+      if (!health_.valid) std::memcpy(health_.detail, s.detail, sizeof health_.detail);
+      if (s.valid) {
+        position_ = s.position;
+        if (options_.capture_center && !center_captured_) {
+          mapping_.center = position_;
+          center_captured_ = true;
+          std::fprintf(stderr, "conav-ros: stylus centre captured at [%.4f, %.4f, %.4f] m\n", position_.x(),
+                       position_.y(), position_.z());
+        }
+        if (frame_.empty() && s.frame[0] != '\0') frame_ = s.frame;  // once: no allocation afterwards
+      }
+    }
+  }
+  return health_;
+}
+
+void RosHapticOperator::reset(const core::Pose2& /*start*/, const core::Pose2& /*goal*/) {}
+
+void RosHapticOperator::publishForce(const Vec3& F) {
+  if (options_.force_message == ForceMessage::OmniFeedback) {
+    omni_msgs::OmniFeedback msg;
+    msg.force.x = F.x();
+    msg.force.y = F.y();
+    msg.force.z = F.z();
+    msg.position.x = position_.x();
+    msg.position.y = position_.y();
+    msg.position.z = position_.z();
+    force_pub_.publish(msg);
+  } else {
+    geometry_msgs::WrenchStamped msg;
+    msg.header.stamp = ::ros::Time::now();
+    msg.header.frame_id = options_.wrench_frame.empty() ? frame_ : options_.wrench_frame;
+    msg.wrench.force.x = F.x();
+    msg.wrench.force.y = F.y();
+    msg.wrench.force.z = F.z();
+    force_pub_.publish(msg);
+  }
+  forces_sent_.fetch_add(1, std::memory_order_relaxed);
+}
+
+core::OperatorOutput RosHapticOperator::act(const core::OperatorInput& in) {
+  publishForce(mapping_.deviceForce(in.force));
+  core::OperatorOutput out;
+  if (health_.received && (!options_.capture_center || center_captured_)) {
+    const core::Twist c = mapping_.command(position_);
+    out.command = {std::clamp(c.v, -options_.v_max, options_.v_max), std::clamp(c.w, -options_.w_max, options_.w_max)};
+  }
+  out.user = out.command;
+  return out;
+}
+
+void RosHapticOperator::halt() { publishForce(Vec3::Zero()); }
+
+}  // namespace conav::ros

@@ -1,0 +1,40 @@
+#include "conav/ros/ros_obstacles.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace conav::ros {
+
+std::vector<core::Circle> circlesFromPolygon(const geometry_msgs::PolygonStamped& msg, std::size_t* dropped) {
+  std::vector<core::Circle> out;
+  out.reserve(msg.polygon.points.size());
+  std::size_t bad = 0;
+  for (const auto& p : msg.polygon.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !(p.z > 0.0f)) {
+      ++bad;
+      continue;
+    }
+    core::Circle c;
+    c.center = core::Vec2(static_cast<double>(p.x), static_cast<double>(p.y));
+    c.radius = static_cast<double>(p.z);
+    out.push_back(c);
+  }
+  if (dropped != nullptr) *dropped = bad;
+  return out;
+}
+
+RosObstacleSubscriber::RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, ObstacleBoard& board)
+    : board_(board), topic_(topic) {
+  sub_ = nh.subscribe(topic_, 1, &RosObstacleSubscriber::onObstacles, this);
+}
+
+void RosObstacleSubscriber::onObstacles(const geometry_msgs::PolygonStamped::ConstPtr& msg) {
+  std::size_t dropped = 0;
+  const std::vector<core::Circle> circles = circlesFromPolygon(*msg, &dropped);
+  if (dropped > 0)
+    std::fprintf(stderr, "conav-ros: obstacles '%s': dropped %zu point(s) with a non-finite value or radius <= 0\n",
+                 topic_.c_str(), dropped);
+  board_.setDynamic(circles);
+}
+
+}  // namespace conav::ros

@@ -1,0 +1,173 @@
+#!/usr/bin/env bash
+# The ROS loopback integration test: a real ROS 1 master on 127.0.0.1, the
+# simulated robot (unicycle behind a 120 Hz motion-capture stream with 5 ms
+# latency and noise) and the simulated stylus (the virtual pilot's hand on the
+# Geomagic Touch driver's topics), and conav-ros between them.
+#   1. nominal: conav-ros guides the robot through the showcase scenario to the
+#      goal without a collision; prints force-loop rate, jitter and pose ->
+#      command latency.
+#   2. faults (tests/ros/scenarios/watchdog_straight.yaml): pose stream stopped
+#      and resumed, a NaN pose, stylus stream stopped and resumed, a NaN stylus
+#      pose, then SIGINT: zero Twist within 2 control periods after the limit,
+#      resumption, clear log lines, clean stop.
+# Usage: tests/ros/run_ros_tests.sh BUILD_DIR [OUT_DIR]   (BUILD_DIR configured with -DCONAV_WITH_ROS=ON)
+# Environment: CONAV_ROS_RT_PRIORITY (SCHED_FIFO priority for the loops, default
+# 80; 0 for none), CONAV_ROS_SCENARIO (default configs/scenarios/showcase_gap.yaml),
+# CONAV_ROS_TRANSPORT_SLACK_S (loopback allowance of the end-to-end bounds, 0.003),
+# CONAV_ROS_CASES (which runs, default "nominal faults").
+set -euo pipefail
+
+BUILD=$(cd "${1:?usage: run_ros_tests.sh BUILD_DIR [OUT_DIR]}" && pwd)
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+OUT=${2:-$BUILD/ros-test-out}
+CONAV_ROS=$BUILD/src/ros/conav-ros
+ROBOT=$BUILD/tests/ros/conav_ros_sim_robot
+STYLUS=$BUILD/tests/ros/conav_ros_sim_stylus
+CONFIG=$SRC/configs/paper.yaml
+SCENARIO=${CONAV_ROS_SCENARIO:-$SRC/configs/scenarios/showcase_gap.yaml}
+FAULT_SCENARIO=$SRC/tests/ros/scenarios/watchdog_straight.yaml
+RT=${CONAV_ROS_RT_PRIORITY:-80}
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=python3
+for exe in "$CONAV_ROS" "$ROBOT" "$STYLUS"; do
+  [ -x "$exe" ] || { echo "run_ros_tests: $exe missing (cmake --build $BUILD --target conav_ros_tests)" >&2; exit 2; }
+done
+command -v rosmaster >/dev/null || { echo "run_ros_tests: rosmaster missing (scripts/install-deps.sh)" >&2; exit 2; }
+
+# Everything ROS writes stays in a temporary folder; the master and the nodes
+# speak over loopback only, on a free port (no clash with a lab master on 11311).
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/conav-ros-test.XXXXXX")
+export ROS_HOME=$TMP/ros_home ROS_LOG_DIR=$TMP/ros_log ROS_IP=127.0.0.1
+unset ROS_HOSTNAME ROS_NAMESPACE
+PORT=$("$PY" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://127.0.0.1:$PORT/
+
+PIDS=()  # our live children: only these are ever signalled
+forget() {
+  local keep=() p
+  for p in "${PIDS[@]}"; do [ "$p" = "$1" ] || keep+=("$p"); done
+  PIDS=("${keep[@]}")
+}
+stop_pid() {  # SIGTERM one of our children and reap it
+  local pid=$1
+  kill -TERM "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+  forget "$pid"
+}
+cleanup() {
+  local rc=$?
+  trap - EXIT INT TERM
+  local i
+  for ((i = ${#PIDS[@]} - 1; i >= 0; i--)); do stop_pid "${PIDS[i]}"; done  # newest first: the master last
+  rm -rf "$TMP"
+  exit "$rc"
+}
+trap cleanup EXIT INT TERM
+
+rosmaster --core -p "$PORT" >"$TMP/master.log" 2>&1 &
+PIDS+=($!)
+for _ in $(seq 100); do
+  "$PY" -c 'import sys, xmlrpc.client; xmlrpc.client.ServerProxy(sys.argv[1]).getPid("/probe")' "$ROS_MASTER_URI" \
+    2>/dev/null && break
+  sleep 0.1
+done
+"$PY" -c 'import sys, xmlrpc.client; xmlrpc.client.ServerProxy(sys.argv[1]).getPid("/probe")' "$ROS_MASTER_URI" \
+  >/dev/null || { echo "run_ros_tests: rosmaster did not come up"; cat "$TMP/master.log"; exit 1; }
+echo "run_ros_tests: rosmaster at $ROS_MASTER_URI (logs under $TMP)"
+
+sig() {  # SIGNAL PID, tolerating a process that has already ended
+  kill -"$1" "$2" 2>/dev/null || echo "run_ros_tests: process $2 ended before SIG$1"
+}
+wait_for_line() {  # FILE TEXT SECONDS
+  for _ in $(seq $(($3 * 20))); do
+    grep -q "$2" "$1" 2>/dev/null && return 0
+    sleep 0.05
+  done
+  return 1
+}
+
+# start_nodes DIR FORCE_MSG SCENARIO: the simulated robot and stylus; sets ROBOT_PID, STYLUS_PID
+start_nodes() {
+  local dir=$1 force_msg=$2 scenario=$3
+  "$ROBOT" --config "$CONFIG" --scenario "$scenario" --out "$dir/robot" --rt-priority "$RT" \
+    >"$dir/robot.log" 2>&1 &
+  ROBOT_PID=$!
+  PIDS+=("$ROBOT_PID")
+  "$STYLUS" --config "$CONFIG" --scenario "$scenario" --out "$dir/stylus" --rt-priority "$RT" --force-msg "$force_msg" \
+    >"$dir/stylus.log" 2>&1 &
+  STYLUS_PID=$!
+  PIDS+=("$STYLUS_PID")
+}
+stop_nodes() {
+  stop_pid "$ROBOT_PID"
+  stop_pid "$STYLUS_PID"
+}
+start_conav() {  # DIR FORCE_MSG SCENARIO [SEED]: conav-ros in the background; sets CONAV_PID
+  local dir=$1 force_msg=$2 scenario=$3 seed=${4:-1}
+  "$CONAV_ROS" --config "$CONFIG" --scenario "$scenario" --out "$dir/conav" --wait-timeout 20 --timeout 30 \
+    --rt-priority "$RT" --force-msg "$force_msg" --seed "$seed" >"$dir/conav.out" 2>"$dir/conav.err" &
+  CONAV_PID=$!
+  PIDS+=("$CONAV_PID")
+}
+wait_conav() {  # sets CONAV_RC
+  CONAV_RC=0
+  wait "$CONAV_PID" || CONAV_RC=$?
+  forget "$CONAV_PID"
+}
+
+CASES=${CONAV_ROS_CASES:-nominal faults}
+rm -rf "$OUT"
+mkdir -p "$OUT/nominal" "$OUT/faults"
+status=0
+
+if [[ " $CASES " == *" nominal "* ]]; then
+# 1. nominal (force feedback as omni_msgs/OmniFeedback). The real-time planner
+# is not deterministic (wall-clock budget), so neither is the episode: when the
+# pilot merely circles the goal until the timeout (no collision, a property of
+# the PD pilot's turn-rate limit, not of the transport), run once more.
+for seed in 1 2; do
+  D=$OUT/nominal
+  [ "$seed" = 1 ] || { mv "$D" "$OUT/nominal-seed1"; mkdir -p "$D"; }
+  start_nodes "$D" omni "$SCENARIO"
+  start_conav "$D" omni "$SCENARIO" "$seed"
+  wait_conav
+  stop_nodes
+  cat "$D/conav.out"
+  if "$PY" "$SRC/tests/ros/check_ros_run.py" nominal "$D" "$CONAV_RC"; then break; fi
+  if [ "$seed" = 1 ] && grep -q '"outcome": "timeout"' "$D/conav/summary.json" 2>/dev/null \
+     && grep -q '"collided": false' "$D/robot/robot_report.json" 2>/dev/null; then
+    echo "run_ros_tests: seed 1 timed out without a collision (the pilot circled the goal); once more with seed 2"
+    continue
+  fi
+  status=1
+  cat "$D/conav.err"
+  break
+done
+fi
+
+if [[ " $CASES " == *" faults "* ]]; then
+
+# 2. faults, timed from the episode's start (force feedback as geometry_msgs/WrenchStamped)
+D=$OUT/faults
+start_nodes "$D" wrench "$FAULT_SCENARIO"
+start_conav "$D" wrench "$FAULT_SCENARIO"
+if wait_for_line "$D/conav.err" "episode started" 20; then
+  sleep 1.0; sig USR1 "$ROBOT_PID"    # pose stream stops ...
+  sleep 0.4; sig USR1 "$ROBOT_PID"    # ... and returns
+  sleep 0.6; sig USR2 "$ROBOT_PID"    # one NaN pose
+  sleep 0.5; sig USR1 "$STYLUS_PID"   # stylus stream stops ...
+  sleep 0.3; sig USR1 "$STYLUS_PID"   # ... and returns
+  sleep 0.4; sig USR2 "$STYLUS_PID"   # one NaN stylus pose
+  sleep 0.4; sig INT "$CONAV_PID"     # the operator stops the run
+else
+  echo "run_ros_tests: conav-ros never started its episode"
+fi
+wait_conav
+stop_nodes
+cat "$D/conav.out"
+grep -E "WATCHDOG|watchdog|stop requested" "$D/conav.err" || true
+"$PY" "$SRC/tests/ros/check_ros_run.py" faults "$D" "$CONAV_RC" || { status=1; cat "$D/conav.err"; }
+fi
+
+[ "$status" -eq 0 ] && echo "run_ros_tests: all passed" || echo "run_ros_tests: FAILED (outputs in $OUT)"
+exit "$status"
