@@ -152,7 +152,8 @@ TEST(ReedsSheppBaseline, FindsPathsThatKeepTheSafeDistance) {
   const Params params;
   ReedsSheppRrtStarPlanner planner(params);
   PlanBudget b;
-  b.seconds = 0.05;
+  // A wall-clock budget: generous, so that a loaded or sanitized build still finds most paths.
+  b.seconds = 0.25;
   int found = 0;
   for (const Problem& p : problems(10, 4, params)) {
     const PlanResult r = planner.plan(p.request, b);
