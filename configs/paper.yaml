@@ -23,8 +23,14 @@ guidance:
   c_max: 0.30       # full f_o at 30 cm off the path, i.e. once the robot is clear of its own width twice
   c_act: 1.0        # paths more than 1 m away (one t_ahead of travel) are ignored, as eq. 7 intends
   detection_radius: 1.5   # d: covers q_g (1 m ahead) plus the largest obstacle radius of the protocol
-  angular_gain: 5.0       # f_w = 5 F.n (brief's default is 1): with 1, f_v = F.h opposes an oblique approach only by cos(delta)
-                          # and the pilot's PD turns back in; 30 random seeds: 10 collisions at 1, 2 at 3, 0 at 5
+  angular_gain: 12.0      # f_w = 12 F.n = F.n / l, l = 0.083 m (brief's default is 1): the point l ahead of the axle (inside R)
+                          # then moves by q_u + f in the plane (v h + l w n = q_u + F), the holonomic v_r = v_u - k|f_c| of
+                          # Prop. 3's proof (eq. 17), as long as w is not saturated; with a small gain f_v = F.h brakes an
+                          # oblique approach only by cos(delta) while the pilot's PD turns back in. Seeds 0-99, kinematic:
+                          # f_c alone collides 22 times at 5, 4 at 10, 0 at 20; proposed collides 4 times at 5, 0 at 12
+                          # (with max_curvature 8; seeds 0-999: 0 collisions, 4% time out with the pilot circling the goal:
+                          # its PD turns at most kp pi/2 = 3.1 rad/s, a 0.32 m circle, wider than stop_distance 0.25).
+                          # Above ~12 the MuJoCo plant (|w| <= w_max, a_max on v) chatters: showcase_gap collides at 15, 20
   path_irrelevance: 0.5   # Alg. 2 line 2: P whose end is > 0.5 m from q_g (half a look-ahead) is irrelevant
 
 planner:
@@ -41,7 +47,9 @@ planner:
   max_edge_length: 0.6    # steering rollouts up to 0.6 m
   rollout_step: 0.02      # 2 cm collision-check step, well under lambda_sf_obs - R = 0.11
   near_radius: 0.8        # eq. 5 neighbourhood for choose-parent and rewire
-  max_curvature: 5.0      # 0.2 m turning radius: tight but comfortable for a person to follow
+  max_curvature: 8.0      # 0.125 m turning radius: a robot heading straight at an obstacle still has a path around it
+                          # from 0.32 m of the edge (0.38 m at 5), one replan (0.1 m at 1 m/s) later; seed 69 starts
+                          # 0.41 m from an obstacle heading at it. The control law slows on such turns (v ~ 1/(1 + beta kappa^2))
 
 pilot:
   speed: 1.0          # paper: v_u = ||q_u|| = 1 (Props. 2 and 3)

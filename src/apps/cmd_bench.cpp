@@ -5,6 +5,7 @@ namespace conav::app {
 
 void addBenchCommands(CLI::App& bench, Registry& registry) {
   addBenchSimCommand(bench, registry);
+  addBenchPlannerCommand(bench, registry);
 }
 
 }  // namespace conav::app

@@ -41,5 +41,7 @@ void addRunCommand(CLI::App& app, Registry& registry);
 /// `conav bench <what>`: registered on the `bench` subcommand.
 void addBenchCommands(CLI::App& bench, Registry& registry);
 void addBenchSimCommand(CLI::App& bench, Registry& registry);
+/// `conav bench planner` (cmd_bench_planner.cpp).
+void addBenchPlannerCommand(CLI::App& bench, Registry& registry);
 
 }  // namespace conav::app

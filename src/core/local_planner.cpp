@@ -1,6 +1,9 @@
 #include "conav/core/local_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 #include "conav/core/obstacles.hpp"
 #include "conav/core/steering.hpp"
@@ -18,6 +21,37 @@ const char* toString(PlanStatus s) {
   return "unknown";
 }
 
+double startFloor(const Params& params) { return params.robot.radius + params.robot.v_max * params.sim.dt; }
+
+double nearStartRadius(const Params& params) { return 2.0 / params.planner.max_curvature; }
+
+void PlanningObstacles::build(const Vec2& start, Span<Circle> obstacles, double inflation, double near_radius) {
+  start_ = start;
+  near2_ = near_radius * near_radius;
+  center_.clear();
+  grown2_.clear();
+  near_grown2_.clear();
+  relaxed_ = 0;
+  for (const Circle& c : obstacles) {
+    const double full = c.radius + inflation;
+    // "Must not get closer": near q_r, a circle whose band holds q_r is grown
+    // only to q_r's own distance (squared from q_r itself, so q_r lies exactly
+    // on the grown edge and is free); farther out the full band applies.
+    const double here2 = (start - c.center).squaredNorm();
+    center_.push_back(c.center);
+    grown2_.push_back(full * full);
+    near_grown2_.push_back(std::min(full * full, here2));
+    if (here2 < full * full) ++relaxed_;
+  }
+}
+
+double PlanningObstacles::clearance(const Vec2& p) const {
+  const std::vector<double>& g2 = (p - start_).squaredNorm() < near2_ ? near_grown2_ : grown2_;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < center_.size(); ++i) best = std::min(best, (p - center_[i]).norm() - std::sqrt(g2[i]));
+  return best;
+}
+
 bool preparePlan(const Params& params, const PlanRequest& req, PlanResult& res) {
   res.path.clear();
   if (!req.pose.isFinite() || !req.velocity.isFinite()) {
@@ -31,7 +65,7 @@ bool preparePlan(const Params& params, const PlanRequest& req, PlanResult& res) 
     }
   }
   const PlannerParams& pp = params.planner;
-  if (insideAny(req.pose.position(), req.obstacles, pp.lambda_sf_obs)) {
+  if (insideAny(req.pose.position(), req.obstacles, startFloor(params))) {
     res.status = PlanStatus::StartInCollision;
     return false;
   }
@@ -55,9 +89,11 @@ PlanResult DirectRolloutPlanner::plan(const PlanRequest& req, const PlanBudget& 
     lim.max_curvature = pp.max_curvature;
     lim.reach_position = pp.goal_tolerance;
     lim.max_length = 4.0 * (res.goal.goal.position() - req.pose.position()).norm() + 1.0;
+    PlanningObstacles grown;
+    grown.build(req.pose.position(), req.obstacles, pp.lambda_sf_obs, nearStartRadius(params_));
     res.path.push_back(req.pose);
     const RolloutResult r = rollout(req.pose, res.goal.goal, params_.control_law, lim, [&](const Pose2& q) {
-      if (insideAny(q.position(), req.obstacles, pp.lambda_sf_obs) || !res.area.containsPosition(q.position()))
+      if (grown.blocked(q.position()) || !res.area.containsPosition(q.position()))
         return false;
       res.path.push_back(q);
       return true;

@@ -39,22 +39,88 @@ void fromPose(const Pose2& p, ob::State* s) {
   se2->setYaw(p.theta);
 }
 
-/// State validity for the planners: the robot centre stays λ_sf_obs from every obstacle edge.
+/// wrapAngle (geometry.cpp) without its std::remainder for |a| < 3π, where
+/// remainder(a, 2π) is a − 2π·n with n ∈ {−1, 0, 1} and the subtraction is
+/// exact (Sterbenz): the same double for every input. Anything else goes to
+/// wrapAngle itself.
+inline double wrapNear(double a) {
+  constexpr double two_pi = 2.0 * kPi;
+  if (a > kPi && a < 3.0 * kPi) return a - two_pi;
+  if (a < -kPi && a > -3.0 * kPi) return a + two_pi;
+  if (a > -kPi && a <= kPi) return a;
+  return wrapAngle(a);  // −π (→ π), |a| ≥ 3π, NaN, ±inf
+}
+
+/// poseDistance (eq. 5, control_law.cpp) term for term, with wrapNear: the
+/// neighbour scans' hot loop. The same expression, so the same doubles
+/// (identical trees on the bench problems); a single-ulp difference under
+/// another compiler's contraction would still be eq. 5, deterministically.
+inline double eq5Distance(const Pose2& from, const Pose2& to, const ControlLawGains& g) {
+  const double dx = to.x - from.x, dy = to.y - from.y;
+  const double los = std::atan2(dy, dx);
+  const double r = std::hypot(dx, dy);
+  const double phi = wrapNear(to.theta - los), delta = wrapNear(from.theta - los);
+  return std::sqrt(r * r + g.k_phi * g.k_phi * phi * phi) + g.k_delta * std::abs(delta - std::atan(-g.k_phi * phi));
+}
+
+/// Squared lower bound on eq. 5, Dist(from → to), from (dx, dy) = p_to − p_from, the target heading (hx, hy) and
+/// the heading gap; the derivation is in nh_rrt_star.hpp, above NhRrtStar::lb_t_.
+inline double eq5LowerBound2(double dx, double dy, double hx, double hy, double gap, double kphi2, double t_ratio,
+                             double c, bool quadrature) {
+  const double e2 = dx * dx + dy * dy;
+  const double u = hx * dx + hy * dy, w = hx * dy - hy * dx;
+  const double t_lb2 = u <= 0.0 ? 0.25 * kPi * kPi : e2 > 1e-300 ? w * w / e2 : 0.0;
+  double b2;
+  if (quadrature) {
+    const double ts = gap * t_ratio;
+    b2 = e2 + kphi2 * std::max(t_lb2, ts * ts);
+  } else {
+    const double a = c * gap;
+    b2 = std::max(e2 + kphi2 * t_lb2, a * a);
+  }
+  return b2 * (1.0 - 1e-9);
+}
+
+/// The constants of eq5LowerBound2 for a set of gains.
+struct Eq5Bound {
+  double kphi2 = 0.0, t_ratio = 0.0, c = 0.0;
+  bool quadrature = false;
+};
+
+Eq5Bound eq5Bound(const ControlLawGains& g) {
+  Eq5Bound b;
+  if (!(g.k_phi >= 0.0) || !(g.k_delta >= 0.0) || !std::isfinite(g.k_phi) || !std::isfinite(g.k_delta))
+    return b;  // odd gains: prune by the Euclidean distance only
+  b.quadrature = g.k_phi <= g.k_delta * (1.0 + g.k_phi);
+  b.t_ratio = 1.0 / (1.0 + g.k_phi);
+  b.kphi2 = g.k_phi * g.k_phi;
+  b.c = std::min(g.k_delta, g.k_phi / (1.0 + g.k_phi));
+  return b;
+}
+
+/// |wrap(a − b)| for headings in [−π, π], without a remainder.
+double headingGap(double a, double b) {
+  const double z = std::abs(a - b);
+  if (z > 2.0 * kPi) return std::abs(wrapAngle(a - b));  // not wrapped: never the case for tree poses
+  return z > kPi ? 2.0 * kPi - z : z;
+}
+
+/// State validity for the planners: inside the search box and outside every
+/// obstacle grown for planning (λ_sf_obs, or "must not get closer" for one the
+/// robot is already inside the band of; see PlanningObstacles).
 class InflatedCircleChecker final : public ob::StateValidityChecker {
  public:
-  InflatedCircleChecker(const ob::SpaceInformationPtr& si, std::vector<Circle> obstacles, double inflation)
-      : ob::StateValidityChecker(si), obstacles_(std::move(obstacles)), inflation_(inflation) {}
+  InflatedCircleChecker(const ob::SpaceInformationPtr& si, PlanningObstacles obstacles)
+      : ob::StateValidityChecker(si), obstacles_(std::move(obstacles)) {}
   bool isValid(const ob::State* s) const override {
     const Pose2 p = toPose(s);
-    return si_->satisfiesBounds(s) && !insideAny(p.position(), obstacles_, inflation_);
+    return si_->satisfiesBounds(s) && !obstacles_.blocked(p.position());
   }
-  double clearance(const ob::State* s) const override {
-    return nearestObstacle(toPose(s).position(), obstacles_).distance - inflation_;
-  }
+  double clearance(const ob::State* s) const override { return obstacles_.clearance(toPose(s).position()); }
+  const PlanningObstacles& obstacles() const { return obstacles_; }
 
  private:
-  std::vector<Circle> obstacles_;
-  double inflation_;
+  PlanningObstacles obstacles_;
 };
 
 /// Goal region: position within `pos_tol` of q_g and heading within `heading_tol`.
@@ -110,8 +176,126 @@ void NhRrtStar::clear() {
 }
 
 bool NhRrtStar::poseValid(const Pose2& pose) const {
+  if (obstacles_ != nullptr) {
+    // Our own checker, inlined: SE2StateSpace::satisfiesBounds (x, y within the
+    // bounds up to one epsilon, yaw in [−π, π]), then the grown obstacles.
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    if (pose.x - eps > bx_hi_ || pose.x + eps < bx_lo_ || pose.y - eps > by_hi_ || pose.y + eps < by_lo_) return false;
+    if (!(pose.theta <= kPi && pose.theta >= -kPi)) return false;
+    return !obstacles_->blocked(pose.position());
+  }
   fromPose(pose, scratch_);
-  return si_->isValid(scratch_);  // the checker tests bounds and inflated obstacles
+  return si_->isValid(scratch_);  // any other checker: through OMPL
+}
+
+void NhRrtStar::setLowerBoundGains(const ControlLawGains& gains) {
+  const Eq5Bound lb = eq5Bound(gains);
+  lb_quadrature_ = lb.quadrature;
+  lb_t_ = lb.t_ratio;
+  lb_kphi2_ = lb.kphi2;
+  lb_c_ = lb.c;
+}
+
+double NhRrtStar::distanceLowerBoundSquared(const Pose2& from, const Pose2& to, const ControlLawGains& gains) {
+  const Eq5Bound lb = eq5Bound(gains);
+  return eq5LowerBound2(to.x - from.x, to.y - from.y, std::cos(to.theta), std::sin(to.theta),
+                        headingGap(to.theta, from.theta), lb.kphi2, lb.t_ratio, lb.c, lb.quadrature);
+}
+
+// ---------------------------------------------------------------------------
+void NhRrtStar::NodeGrid::reset(double xmin, double ymin, double xmax, double ymax, double cell_size) {
+  x0 = xmin;
+  y0 = ymin;
+  cell = cell_size;
+  nx = std::max(1, static_cast<int>(std::ceil((xmax - xmin) / cell)));
+  ny = std::max(1, static_cast<int>(std::ceil((ymax - ymin) / cell)));
+  head.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), -1);
+  next.clear();
+}
+
+int NhRrtStar::NodeGrid::cellX(double x) const {
+  const double c = std::floor((x - x0) / cell);
+  return c < 0.0 ? 0 : c >= nx ? nx - 1 : static_cast<int>(c);
+}
+
+int NhRrtStar::NodeGrid::cellY(double y) const {
+  const double c = std::floor((y - y0) / cell);
+  return c < 0.0 ? 0 : c >= ny ? ny - 1 : static_cast<int>(c);
+}
+
+void NhRrtStar::NodeGrid::insert(int id, const Pose2& pose) {
+  const std::size_t c = static_cast<std::size_t>(cellY(pose.y)) * static_cast<std::size_t>(nx) +
+                        static_cast<std::size_t>(cellX(pose.x));
+  if (next.size() <= static_cast<std::size_t>(id)) next.resize(static_cast<std::size_t>(id) + 1, -1);
+  next[static_cast<std::size_t>(id)] = head[c];
+  head[c] = id;
+}
+
+int NhRrtStar::addNode(const Node& node) {
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back(node);
+  keys_.push_back({node.pose.x, node.pose.y, node.pose.theta, std::cos(node.pose.theta), std::sin(node.pose.theta)});
+  grid_.insert(id, node.pose);
+  return id;
+}
+
+int NhRrtStar::nearestTo(const Pose2& sample) const {
+  // Rings of cells around the sample's cell, nearest first; a ring whose
+  // Euclidean lower bound exceeds the best eq. 5 distance ends the search
+  // (Dist(n → x) ≥ |p_n − p_x|), and a node whose eq5LowerBound2 exceeds it is
+  // skipped. Ties go to the lowest index, as a linear scan would.
+  const NodeGrid& g = grid_;
+  const int cx = g.cellX(sample.x), cy = g.cellY(sample.y);
+  const int kmax = std::max({cx, g.nx - 1 - cx, cy, g.ny - 1 - cy});
+  const double hx = std::cos(sample.theta), hy = std::sin(sample.theta);
+  int nearest = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= kmax; ++k) {
+    if (k > 0) {
+      const double lb = std::min({sample.x - (g.x0 + (cx - k + 1) * g.cell), g.x0 + (cx + k) * g.cell - sample.x,
+                                  sample.y - (g.y0 + (cy - k + 1) * g.cell), g.y0 + (cy + k) * g.cell - sample.y});
+      if (lb > best) break;
+    }
+    const int ylo = std::max(0, cy - k), yhi = std::min(g.ny - 1, cy + k);
+    for (int j = ylo; j <= yhi; ++j) {
+      const bool edge_row = j == cy - k || j == cy + k;
+      const int step = edge_row || k == 0 ? 1 : 2 * k;  // inner rows: only the two ends of the ring
+      for (int i = cx - k; i <= cx + k; i += step) {
+        if (i < 0 || i >= g.nx) continue;
+        for (int id = g.head[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(i)];
+             id >= 0; id = g.next[static_cast<std::size_t>(id)]) {
+          const NodeKey& q = keys_[static_cast<std::size_t>(id)];
+          const double dx = sample.x - q.x, dy = sample.y - q.y;
+          const double e2 = dx * dx + dy * dy, best2 = best * best;
+          if (e2 >= best2 && !(e2 == best2 && id < nearest)) continue;
+          const double gap = headingGap(sample.theta, q.theta);
+          if (eq5LowerBound2(dx, dy, hx, hy, gap, lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > best2) continue;
+          const double d = eq5Distance(nodes_[static_cast<std::size_t>(id)].pose, sample, settings_.gains);
+          if (d < best || (d == best && id < nearest)) {
+            best = d;
+            nearest = id;
+          }
+        }
+      }
+    }
+  }
+  return nearest;
+}
+
+void NhRrtStar::withinRadius(const Vec2& p, double r, std::vector<int>& out) const {
+  const NodeGrid& g = grid_;
+  out.clear();
+  const int xlo = g.cellX(p.x() - r), xhi = g.cellX(p.x() + r);
+  const int ylo = g.cellY(p.y() - r), yhi = g.cellY(p.y() + r);
+  const double r2 = (r + 1e-9) * (r + 1e-9);  // the callers test |p_n − p| ≤ r themselves
+  for (int j = ylo; j <= yhi; ++j)
+    for (int i = xlo; i <= xhi; ++i)
+      for (int id = g.head[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(i)];
+           id >= 0; id = g.next[static_cast<std::size_t>(id)])
+        if (const NodeKey& q = keys_[static_cast<std::size_t>(id)];
+            (q.x - p.x()) * (q.x - p.x()) + (q.y - p.y()) * (q.y - p.y()) <= r2)
+          out.push_back(id);
+  std::sort(out.begin(), out.end());  // the scans below run in index order, as over the whole tree
 }
 
 bool NhRrtStar::edge(const Pose2& from, const Pose2& target, double max_length, bool must_reach,
@@ -163,8 +347,7 @@ void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
   g.cost = from.cost + ro.length;
   g.edge_target = target;
   g.edge_max = max_len;
-  const int gid = static_cast<int>(nodes_.size());
-  nodes_.push_back(g);
+  const int gid = addNode(g);
   nodes_[id].children.push_back(gid);
   goal_nodes_.push_back(gid);
   best_cost_bound_ = std::min(best_cost_bound_, g.cost);
@@ -193,14 +376,26 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   } free_scratch{this};
 
   nodes_.clear();
+  keys_.clear();
   goal_nodes_.clear();
   dense_.clear();
   iterations_ = 0;
   first_solution_s_ = -1.0;
   best_cost_bound_ = std::numeric_limits<double>::infinity();
+  const auto* bounds_space = si_->getStateSpace()->as<ob::SE2StateSpace>();
+  const ob::RealVectorBounds& b = bounds_space->getBounds();
+  bx_lo_ = b.low[0];
+  bx_hi_ = b.high[0];
+  by_lo_ = b.low[1];
+  by_hi_ = b.high[1];
+  const auto* ours = dynamic_cast<const InflatedCircleChecker*>(si_->getStateValidityChecker().get());
+  obstacles_ = ours != nullptr ? &ours->obstacles() : nullptr;
+  setLowerBoundGains(settings_.gains);
+  // Cells of about a quarter of the neighbour radius: a near-set query visits ~81 cells at most.
+  grid_.reset(b.low[0], b.low[1], b.high[0], b.high[1], std::max(0.05, 0.25 * settings_.near_radius));
   Node root;
   root.pose = toPose(start_state);
-  nodes_.push_back(root);
+  addNode(root);
   if (inGoal(root.pose)) {
     goal_nodes_.push_back(0);
     first_solution_s_ = seconds(t0);
@@ -208,8 +403,6 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     tryConnectGoal(0, t0);  // the direct control-law path, when it is free, is found at once
   }
 
-  const auto* bounds_space = si_->getStateSpace()->as<ob::SE2StateSpace>();
-  const ob::RealVectorBounds& b = bounds_space->getBounds();
   Random rng(settings_.seed);
   const ControlLawGains& g = settings_.gains;
   std::vector<std::pair<double, int>> candidates;
@@ -228,18 +421,8 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     }
     if (!poseValid(sample)) continue;
 
-    // Nearest by eq. 5 from node to sample; Dist ≥ Euclidean distance prunes most nodes.
-    int nearest = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < nodes_.size(); ++i) {
-      const double e2 = (nodes_[i].pose.position() - sample.position()).squaredNorm();
-      if (e2 >= best * best) continue;
-      const double d = poseDistance(nodes_[i].pose, sample, g);
-      if (d < best) {
-        best = d;
-        nearest = static_cast<int>(i);
-      }
-    }
+    // Nearest by eq. 5 from node to sample (grid rings, pruned by lower bounds on Dist).
+    const int nearest = nearestTo(sample);
     if (nearest < 0) continue;
 
     // Steer: a control-law rollout toward the sample, at most one edge long.
@@ -253,13 +436,19 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
 
     // Choose parent among "near to x_new": Dist(n → x_new) ≤ r, cheapest first by a lower bound.
     const double r = nearRadius();
+    withinRadius(fresh.pose.position(), r, near_);
+    const double hx = std::cos(fresh.pose.theta), hy = std::sin(fresh.pose.theta);
     candidates.clear();
-    for (std::size_t i = 0; i < nodes_.size(); ++i) {
-      if (static_cast<int>(i) == nearest) continue;
-      const double e = (nodes_[i].pose.position() - fresh.pose.position()).norm();
+    for (const int i : near_) {
+      if (i == nearest) continue;
+      const Node& n = nodes_[static_cast<std::size_t>(i)];
+      const double e = (n.pose.position() - fresh.pose.position()).norm();
       if (e > r || e < 1e-9) continue;
-      if (poseDistance(nodes_[i].pose, fresh.pose, g) > r) continue;
-      candidates.emplace_back(nodes_[i].cost + e, static_cast<int>(i));
+      if (eq5LowerBound2(fresh.pose.x - n.pose.x, fresh.pose.y - n.pose.y, hx, hy,
+                         headingGap(fresh.pose.theta, n.pose.theta), lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > r * r)
+        continue;
+      if (eq5Distance(n.pose, fresh.pose, g) > r) continue;
+      candidates.emplace_back(n.cost + e, i);
     }
     std::sort(candidates.begin(), candidates.end());
     const double connect_max = 2.0 * r + settings_.rollout.max_length;
@@ -274,17 +463,22 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
         fresh.edge_max = connect_max;
       }
     }
-    const int id = static_cast<int>(nodes_.size());
-    nodes_.push_back(fresh);
-    nodes_[fresh.parent].children.push_back(id);
+    const int id = addNode(fresh);
+    nodes_[static_cast<std::size_t>(fresh.parent)].children.push_back(id);
 
     // Rewire "near from x_new": Dist(x_new → n) ≤ r, its own rollouts (no reuse of the checks above).
-    for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
-      if (static_cast<int>(i) == fresh.parent || i == 0) continue;
+    // The same nodes within r, in index order (x_new itself is not among them).
+    for (const int ii : near_) {
+      const auto i = static_cast<std::size_t>(ii);
+      if (ii == fresh.parent || i == 0) continue;
       Node& n = nodes_[i];
       const double e = (n.pose.position() - fresh.pose.position()).norm();
       if (e > r || e < 1e-9 || fresh.cost + e >= n.cost) continue;
-      if (poseDistance(fresh.pose, n.pose, g) > r) continue;
+      const NodeKey& k = keys_[i];
+      if (eq5LowerBound2(n.pose.x - fresh.pose.x, n.pose.y - fresh.pose.y, k.hx, k.hy,
+                         headingGap(n.pose.theta, fresh.pose.theta), lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > r * r)
+        continue;
+      if (eq5Distance(fresh.pose, n.pose, g) > r) continue;
       if (!edge(fresh.pose, n.pose, connect_max, true, ro)) continue;
       const double c = fresh.cost + ro.length;
       if (c >= n.cost) continue;
@@ -389,14 +583,14 @@ OmplProblem makeProblem(const ob::StateSpacePtr& space, const Params& params, co
   space->as<ob::SE2StateSpace>()->setBounds(bounds);
   OmplProblem p;
   p.si = std::make_shared<ob::SpaceInformation>(space);
-  std::vector<Circle> obstacles(req.obstacles.begin(), req.obstacles.end());
-  p.si->setStateValidityChecker(
-      std::make_shared<InflatedCircleChecker>(p.si, std::move(obstacles), params.planner.lambda_sf_obs));
+  PlanningObstacles grown;
+  grown.build(req.pose.position(), req.obstacles, params.planner.lambda_sf_obs, nearStartRadius(params));
+  p.si->setStateValidityChecker(std::make_shared<InflatedCircleChecker>(p.si, std::move(grown)));
   p.si->setStateValidityCheckingResolution(std::min(0.5, params.planner.rollout_step / space->getMaximumExtent()));
   p.si->setup();
   p.pdef = std::make_shared<ob::ProblemDefinition>(p.si);
   ob::ScopedState<> start(space);
-  fromPose(req.pose, start.get());
+  fromPose({req.pose.x, req.pose.y, wrapAngle(req.pose.theta)}, start.get());  // SE2 bounds want yaw in [−π, π]
   p.pdef->addStartState(start);
   p.pdef->setGoal(std::make_shared<PoseGoalRegion>(p.si, prepared.goal.goal, params.planner.goal_tolerance,
                                                    params.planner.goal_heading_tolerance));
@@ -481,16 +675,13 @@ PlanResult ReedsSheppRrtStarPlanner::plan(const PlanRequest& req, const PlanBudg
   // The stock planner has no iteration budget: the deterministic schedule gets
   // the same wall-clock time the real-time one would.
   const double secs = budget.seconds < 1e299 ? budget.seconds : params_.planner.time_budget;
-  bool first_found = false;
-  const ob::PlannerTerminationCondition ptc(
-      [&] {
-        if (!first_found && prob.pdef->hasExactSolution()) {
-          first_found = true;
-          res.first_solution_s = seconds(t0);
-        }
-        return seconds(t0) > secs;
-      },
-      0.0005);
+  // Stock RRTstar adds its solution to the problem definition only when it
+  // returns; the intermediate-solution callback reports the first one as found.
+  prob.pdef->setIntermediateSolutionCallback(
+      [&res, t0](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) {
+        if (res.first_solution_s < 0.0) res.first_solution_s = seconds(t0);
+      });
+  const ob::PlannerTerminationCondition ptc([&] { return seconds(t0) > secs; });
   const ob::PlannerStatus status = planner->solve(ptc);
   if (status == ob::PlannerStatus::EXACT_SOLUTION) {
     auto path = prob.pdef->getSolutionPath()->as<og::PathGeometric>();

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "conav/core/local_planner.hpp"
@@ -38,4 +39,83 @@ TEST(PreparePlan, RejectsBadInput) {
   const std::vector<Circle> wall{{Vec2(3.0, 0.0), 2.0}};  // q_g stays inside up to max_t_ahead
   EXPECT_FALSE(preparePlan(params, {{0.5, 0, 0}, {1, 0, 0}, wall}, r));
   EXPECT_EQ(r.status, PlanStatus::GoalBlocked);
+}
+
+// A robot inside the λ_sf_obs band but above the hard floor R + v_max Δt is
+// planned for (issue 3: refusing it left f_c alone and the pilot grazed the
+// obstacle); below the floor it is still "start in collision".
+TEST(PreparePlan, InsideTheBandAboveTheFloorStillPlans) {
+  const Params params;
+  const double floor = startFloor(params);
+  EXPECT_DOUBLE_EQ(floor, params.robot.radius + params.robot.v_max * params.sim.dt);
+  ASSERT_LT(floor, params.planner.lambda_sf_obs);
+  const std::vector<Circle> obstacle{{Vec2(0.0, 1.0), 0.5}};
+  PlanResult r;
+  for (const double gap : {floor + 1e-3, 0.15, params.planner.lambda_sf_obs - 1e-3}) {
+    const Pose2 pose{0.0, 1.0 - 0.5 - gap, 0.0};  // below the circle, heading along its tangent
+    EXPECT_TRUE(preparePlan(params, {pose, {1.0, 0.0, 0.0}, obstacle}, r)) << "gap " << gap << ": " << toString(r.status);
+  }
+  for (const double gap : {floor - 1e-3, 0.0, -0.1}) {
+    const Pose2 pose{0.0, 1.0 - 0.5 - gap, 0.0};
+    EXPECT_FALSE(preparePlan(params, {pose, {1.0, 0.0, 0.0}, obstacle}, r)) << "gap " << gap;
+    EXPECT_EQ(r.status, PlanStatus::StartInCollision) << "gap " << gap;
+  }
+}
+
+// Outside every band, PlanningObstacles is exactly "inside a circle grown by λ_sf_obs".
+TEST(PlanningObstacles, OutsideTheBandsItIsTheInflatedCircles) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), rad(0.1, 0.5);
+  const double inflation = 0.2;
+  int blocked = 0;
+  for (int scene = 0; scene < 50; ++scene) {
+    std::vector<Circle> circles;
+    for (int i = 0; i < 5; ++i) circles.push_back({Vec2(u(rng), u(rng)), rad(rng)});
+    Vec2 start(u(rng), u(rng));
+    while (insideAny(start, circles, inflation)) start = Vec2(u(rng), u(rng));
+    PlanningObstacles grown;
+    grown.build(start, circles, inflation, 0.4);
+    EXPECT_EQ(grown.relaxed(), 0);
+    EXPECT_EQ(grown.size(), circles.size());
+    EXPECT_FALSE(grown.blocked(start));
+    for (int k = 0; k < 400; ++k) {
+      const Vec2 p(u(rng), u(rng));
+      ASSERT_EQ(grown.blocked(p), insideAny(p, circles, inflation)) << p.transpose();
+      blocked += grown.blocked(p) ? 1 : 0;
+      if (!grown.blocked(p)) {
+        EXPECT_GE(grown.clearance(p), -1e-12);
+      }
+    }
+  }
+  EXPECT_GT(blocked, 1000);  // the property was exercised on both sides
+}
+
+// Inside a band: near q_r the circle is grown to q_r's own distance ("must not
+// get closer"), beyond nearStartRadius the full band holds again; other
+// circles keep their full band everywhere.
+TEST(PlanningObstacles, InsideABandMustNotGetCloserNearTheStart) {
+  const Params params;
+  const double inflation = params.planner.lambda_sf_obs, near = nearStartRadius(params);
+  EXPECT_DOUBLE_EQ(near, 2.0 / params.planner.max_curvature);
+  const std::vector<Circle> circles{{Vec2(0.0, 0.0), 0.5}, {Vec2(0.0, -1.6), 0.3}};
+  const double gap = 0.12;  // q_r is 0.12 from the first circle's edge: inside its 0.2 band
+  const Vec2 start(0.0, 0.5 + gap);
+  PlanningObstacles grown;
+  grown.build(start, circles, inflation, near);
+  EXPECT_EQ(grown.relaxed(), 1);
+  EXPECT_FALSE(grown.blocked(start));  // on the grown edge: free
+  EXPECT_NEAR(grown.clearance(start), 0.0, 1e-12);
+  // Near q_r: as close as q_r is → free; any closer → blocked.
+  for (const double angle : {-0.3, -0.1, 0.0, 0.1, 0.3}) {
+    const Vec2 dir(std::sin(angle), std::cos(angle));
+    EXPECT_FALSE(grown.blocked(dir * (0.5 + gap + 1e-9))) << angle;
+    EXPECT_TRUE(grown.blocked(dir * (0.5 + gap - 1e-3))) << angle;
+  }
+  // Beyond the near radius the full band applies: a point at q_r's distance is blocked there.
+  const Vec2 far = Vec2(std::sin(1.2), std::cos(1.2)) * (0.5 + gap);
+  ASSERT_GT((far - start).norm(), near);
+  EXPECT_TRUE(grown.blocked(far));
+  EXPECT_FALSE(grown.blocked(Vec2(std::sin(1.2), std::cos(1.2)) * (0.5 + inflation + 1e-6)));
+  // The other circle keeps its full band, near q_r or not.
+  EXPECT_TRUE(grown.blocked(Vec2(0.0, -1.6 + 0.3 + inflation - 1e-3)));
 }

@@ -3,8 +3,11 @@
 #include <cmath>
 #include <vector>
 
+#include "conav/core/guidance.hpp"
+#include "conav/core/kinematic_plant.hpp"
 #include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/obstacles.hpp"
+#include "conav/core/pilot.hpp"
 #include "conav/core/random.hpp"
 
 using namespace conav::core;
@@ -131,8 +134,14 @@ TEST(NhRrtStar, BadInputGivesADefinedResult) {
   NhRrtStarPlanner planner(params);
   EXPECT_EQ(planner.plan({{NAN, 0, 0}, {1, 0, 0}, {}}, budget(1)).status, PlanStatus::InvalidInput);
   EXPECT_EQ(planner.plan({{0, 0, 0}, {NAN, 0, 0}, {}}, budget(1)).status, PlanStatus::InvalidInput);
+  // Closer than R + v_max Δt to an edge: no plan at all.
+  const std::vector<Circle> touching{{Vec2(0.25, 0.0), 0.2}};
+  EXPECT_EQ(planner.plan({{0, 0, 0}, {1, 0, 0}, touching}, budget(1)).status, PlanStatus::StartInCollision);
+  // Inside the band but above that floor, heading straight in: every rollout gets closer, so no path.
   const std::vector<Circle> close{{Vec2(0.3, 0.0), 0.2}};
-  EXPECT_EQ(planner.plan({{0, 0, 0}, {1, 0, 0}, close}, budget(1)).status, PlanStatus::StartInCollision);
+  const PlanResult in = planner.plan({{0, 0, 0}, {1, 0, 0}, close}, budget(1));
+  EXPECT_EQ(in.status, PlanStatus::NoPath);
+  EXPECT_TRUE(in.path.empty());
   // Zero obstacles: the direct rollout.
   const PlanResult free = planner.plan({{0, 0, 0}, {1, 0, 0}, {}}, budget(1));
   ASSERT_TRUE(free.found());
@@ -152,8 +161,7 @@ TEST(ReedsSheppBaseline, FindsPathsThatKeepTheSafeDistance) {
   const Params params;
   ReedsSheppRrtStarPlanner planner(params);
   PlanBudget b;
-  // A wall-clock budget: generous, so that a loaded or sanitized build still finds most paths.
-  b.seconds = 0.25;
+  b.seconds = 0.05;
   int found = 0;
   for (const Problem& p : problems(10, 4, params)) {
     const PlanResult r = planner.plan(p.request, b);
@@ -163,4 +171,197 @@ TEST(ReedsSheppBaseline, FindsPathsThatKeepTheSafeDistance) {
       for (const Circle& c : p.obstacles) EXPECT_GE(distanceToEdge(q.position(), c), params.planner.lambda_sf_obs - 0.02);
   }
   EXPECT_GT(found, 5);
+}
+
+// Issue 3: a robot the pilot has pushed inside the λ_sf_obs band used to get
+// "start in collision", leaving f_c alone. Now the plan starts there, never
+// comes nearer to that obstacle than the robot already is, and has left the
+// band once it is nearStartRadius from q_r (Remark 1 everywhere else).
+TEST(NhRrtStar, StartsInsideTheBandAndLeadsOut) {
+  const Params params;
+  NhRrtStarPlanner planner(params);
+  const Circle obstacle{Vec2(0.0, 1.0), 0.5};
+  const std::vector<Circle> obstacles{obstacle, {Vec2(1.6, -0.6), 0.3}};
+  int found = 0;
+  for (const double gap : {0.1, 0.15, 0.19}) {
+    for (const double heading : {0.0, -0.3, -0.8}) {  // along the tangent, or turned away from the obstacle
+      const Pose2 pose{0.0, 1.0 - obstacle.radius - gap, heading};
+      const PlanResult r = planner.plan({pose, unicycleRate(pose, {1.0, 0.0}), obstacles}, budget(9));
+      ASSERT_NE(r.status, PlanStatus::StartInCollision) << "gap " << gap;
+      if (!r.found()) continue;
+      ++found;
+      const double start = distanceToEdge(pose.position(), obstacle);
+      for (const Pose2& q : r.path.poses()) {
+        ASSERT_GE(distanceToEdge(q.position(), obstacle), start - 1e-9) << "gap " << gap << " heading " << heading;
+        if ((q.position() - pose.position()).norm() >= nearStartRadius(params))
+          for (const Circle& c : obstacles)
+            ASSERT_GE(distanceToEdge(q.position(), c), params.planner.lambda_sf_obs - 1e-9);
+      }
+      EXPECT_LE((r.path.back().position() - r.goal.goal.position()).norm(), params.planner.goal_tolerance + 1e-9);
+    }
+  }
+  EXPECT_EQ(found, 9);
+}
+
+// The neighbour scans prune with a trigonometry-free lower bound on eq. 5; a
+// bound above the true distance would silently change the tree. Random pose
+// pairs, the paper's gains and gains on the other side of kφ ≤ kδ(1 + kφ).
+TEST(NhRrtStar, Eq5LowerBoundNeverExceedsTheDistance) {
+  Random rng(21);
+  for (const auto& [k_phi, k_delta] : std::vector<std::pair<double, double>>{{6.0, 3.0}, {2.0, 1.0}, {10.0, 0.5}, {1.0, 0.1}}) {
+    ControlLawGains g;
+    g.k_phi = k_phi;
+    g.k_delta = k_delta;
+    double ratio = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const double scale = i % 3 == 0 ? 0.05 : 2.0;  // near pairs too, where the angular terms dominate
+      const Pose2 a{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+      const Pose2 b{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+      const double d = poseDistance(a, b, g);
+      const double lb2 = NhRrtStar::distanceLowerBoundSquared(a, b, g);
+      ASSERT_LE(lb2, d * d) << "k_phi " << k_phi << " k_delta " << k_delta << " pair " << i;
+      ratio += std::sqrt(lb2) / d;
+    }
+    if (k_phi == 6.0) EXPECT_GT(ratio / n, 0.4);  // and tight enough to prune (≈ 0.48 on these pairs)
+  }
+}
+
+namespace {
+
+// The closed loop of the episode runner (sim::EpisodeRunner) with core parts
+// only: kinematic plant, the eq. 9 pilot, Algorithm 2, NH-RRT* on the
+// deterministic schedule seeded as the runner seeds it.
+struct LoopResult {
+  bool reached = false, collided = false;
+  double min_lambda = INFINITY;
+};
+
+LoopResult closedLoop(const Params& params, const Pose2& start, const Pose2& goal, const std::vector<Circle>& obstacles,
+                      std::uint64_t seed) {
+  KinematicPlant plant(params.robot.radius, obstacles);
+  ReasonableHumanOperator op(params.pilot);
+  NhRrtStarPlanner planner(params);
+  GuidanceController guidance(params, GuidanceMode::Proposed);
+  plant.reset(start);
+  op.reset(start, goal);
+  const double dt = params.sim.dt;
+  const auto replan_every = std::max<long long>(1, std::llround(params.sim.replan_period / dt));
+  const auto max_steps = static_cast<long long>(std::ceil(params.sim.timeout / dt));
+  std::vector<Circle> active;
+  LoopResult out;
+  std::uint64_t plans = 0;
+  PlanResult plan;
+  for (long long step = 0;; ++step) {
+    const PlantState& s = plant.state();
+    out.min_lambda = std::min(out.min_lambda, nearestObstacle(s.pose.position(), obstacles).distance);
+    if (s.collided) {
+      out.collided = true;
+      break;
+    }
+    if ((s.pose.position() - goal.position()).norm() <= params.pilot.stop_distance) {
+      out.reached = true;
+      break;
+    }
+    if (op.finished() || step >= max_steps) break;
+    const Path* fresh = nullptr;
+    if (step % replan_every == 0) {
+      selectActive(s.pose.position(), obstacles, params.guidance.detection_radius, active);
+      PlanBudget b;
+      b.iterations = params.planner.iterations;
+      b.seed = mixSeed(seed ^ mixSeed(plans++));
+      plan = planner.plan({s.pose, s.velocity, active}, b);
+      if (plan.found()) fresh = &plan.path;
+    }
+    const GuidanceOutput& g = guidance.update({s.pose, s.velocity, obstacles, fresh});
+    plant.step(op.act({s.t, dt, s.pose, s.velocity, g.f}).command, dt);
+  }
+  return out;
+}
+
+struct Scene {
+  std::uint64_t seed;
+  Pose2 start, goal;
+  std::vector<Circle> obstacles;
+};
+
+// `conav run --config configs/paper.yaml --seed N` scenes (sim::randomScenario)
+// where the pilot collided before the fix (seeds 38, 69, 76, 91 of issue 3,
+// and 21 with the first planner-only fix).
+const std::vector<Scene>& failingScenes() {
+  static const std::vector<Scene> scenes{
+      {21, {-0.44663903846710795, -2.3959883110011009, 1.7548163927323193},
+       {1.5518123874013035, 1.7145448941783483, 0.60616439498982011},
+       {{Vec2(-1.447053167991609, 1.0332987476536406), 0.20286734646434601},
+        {Vec2(-1.7867699193929572, 0.1933435284577234), 0.43755982869433852},
+        {Vec2(1.5793285419295473, 0.35193226002708933), 0.47280391326149512},
+        {Vec2(0.53223191247652224, 0.60092695135680785), 0.3558834834739536},
+        {Vec2(-1.0567365097699439, -0.64666380999960094), 0.25281932213537001}}},
+      {38, {-1.375484859710052, -1.0832151237344723, -0.03501463753226898},
+       {1.8739357006125967, -1.3093504794732951, 1.2770954519590898},
+       {{Vec2(-1.1100417184365352, -0.25859518916427904), 0.20543108587168246},
+        {Vec2(-1.8906010131084794, 1.9002448049274756), 0.37548797805549217},
+        {Vec2(0.3325597293632736, -1.4908532549402462), 0.37174538230466092},
+        {Vec2(1.1734260037501203, -0.58047612881156407), 0.48493748933895309},
+        {Vec2(1.7461888740182308, 0.2827932708312102), 0.47425836020743123}}},
+      {69, {-1.6794632526444269, 1.8116570933895995, -0.81428146346249397},
+       {0.66219130173206286, -1.5256167310107145, 1.0510523251227779},
+       {{Vec2(1.6846030918043557, 1.4024259669058554), 0.3129668711557832},
+        {Vec2(0.5103912682890539, -0.52373097378609268), 0.29211002587232621},
+        {Vec2(1.8301386930212846, 0.30339452852483584), 0.2140458603164275},
+        {Vec2(-0.26455354150506372, -0.759542993429831), 0.45844428520947123},
+        {Vec2(-1.113728952677532, 1.15006011505755), 0.45923361647068051}}},
+      {76, {-1.6761740469383055, 0.87536273853802582, -0.64272396686508204},
+       {2.3271708675643374, 0.66605647963643921, -1.1524848253029307},
+       {{Vec2(0.39646323033618325, 0.22315267046353693), 0.4699585464738697},
+        {Vec2(1.2213154247843905, -1.9967183488960301), 0.31498904153238749},
+        {Vec2(-1.0299512535552038, -1.397513719181203), 0.34951371427281896},
+        {Vec2(1.1607722457134297, 1.4133039963044234), 0.37275828504674002},
+        {Vec2(0.44693358926325821, -1.7200691361804996), 0.46900770613827025}}},
+      {91, {1.5327430966128488, -2.2926440410830669, 2.7772013667062652},
+       {-0.89077218987676798, 1.7571071852744691, 2.0847388586314652},
+       {{Vec2(0.12081340793237239, -0.97092368175683585), 0.31796923147477335},
+        {Vec2(1.7488408253128678, 0.64889513400588728), 0.47107586104323568},
+        {Vec2(0.25301829826038258, -1.8405784511476466), 0.23796481429548913},
+        {Vec2(1.9029355690054062, -1.4804838611491031), 0.43658601441997058},
+        {Vec2(1.1407290468766833, -1.0159200733388669), 0.4069461346718839}}},
+  };
+  return scenes;
+}
+
+// configs/paper.yaml: the defaults except guidance.angular_gain and planner.max_curvature.
+Params paperParams(double angular_gain, double max_curvature) {
+  Params p;
+  p.guidance.angular_gain = angular_gain;
+  p.planner.max_curvature = max_curvature;
+  return p;
+}
+
+}  // namespace
+
+// Issue 3's regression: with the paper config (f_ω = 12 F·n, a 0.125 m
+// turning radius for the rollouts) the pilot reaches the goal in every scene
+// that collided, and the closest approach stays above the Proposition 3
+// bound λ_a − ln((v_u + k)/k).
+TEST(NhRrtStarClosedLoop, FormerlyCollidingScenesReachTheGoalAboveTheBound) {
+  const Params params = paperParams(12.0, 8.0);
+  const double bound = proposition3Bound(params.guidance.lambda_a, params.guidance.k, params.pilot.speed);
+  for (const Scene& sc : failingScenes()) {
+    const LoopResult r = closedLoop(params, sc.start, sc.goal, sc.obstacles, sc.seed);
+    EXPECT_TRUE(r.reached) << "seed " << sc.seed << (r.collided ? ": collided" : ": did not arrive");
+    EXPECT_FALSE(r.collided) << "seed " << sc.seed;
+    EXPECT_GE(r.min_lambda, bound) << "seed " << sc.seed;
+  }
+}
+
+// The same scenes with the previous values (f_ω = 5 F·n, 0.2 m turning
+// radius) undercut the bound (most of them collide): what the test above
+// guards against.
+TEST(NhRrtStarClosedLoop, ThePreviousConfigUndercutsTheBoundThere) {
+  const Params params = paperParams(5.0, 5.0);
+  const double bound = proposition3Bound(params.guidance.lambda_a, params.guidance.k, params.pilot.speed);
+  int below = 0;
+  for (const Scene& sc : failingScenes())
+    below += closedLoop(params, sc.start, sc.goal, sc.obstacles, sc.seed).min_lambda < bound ? 1 : 0;
+  EXPECT_GE(below, 2);
 }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "conav/core/goal_prediction.hpp"
 #include "conav/core/params.hpp"
@@ -31,7 +32,7 @@ enum class PlanStatus {
   Found,             ///< path in `path`
   NoPath,            ///< the goal cannot be reached within the budget (Prop. 3 fallback: f_c alone)
   GoalBlocked,       ///< q_g still inside an obstacle after extension to max_t_ahead
-  StartInCollision,  ///< q_r already within λ_sf_obs of an obstacle edge
+  StartInCollision,  ///< q_r closer than startFloor() (R + v_max Δt) to an obstacle edge
   InvalidInput,      ///< non-finite pose or velocity
 };
 
@@ -46,6 +47,52 @@ struct PlanResult {
   double first_solution_s = -1;  ///< wall time to the first solution (−1: none)
   double total_s = 0.0;          ///< wall time of the call
   bool found() const { return status == PlanStatus::Found; }
+};
+
+/// The hard floor on q_r's distance to an obstacle edge below which no
+/// planning starts: R + v_max Δt, the bound the paper puts under λ_sf_obs
+/// (Section III: λ_sf_obs > v_max Δt + R). Closer than this, one more tick can
+/// bring the robot into contact, and only f_c (Prop. 3) is left.
+double startFloor(const Params& params);
+
+/// How far from q_r the "must not get closer" rule of PlanningObstacles holds:
+/// 2/planner.max_curvature, the room the tightest U-turn of a rollout needs.
+double nearStartRadius(const Params& params);
+
+/// The obstacles as every planner sees them (Remark 1, Section III): each
+/// active circle grown by λ_sf_obs. A robot the pilot has pushed inside the
+/// band of a circle (λ_o < λ_sf_obs) is not refused, since "no path" would
+/// leave it to f_c alone (Prop. 3): within `near_radius` of q_r that circle is
+/// grown only to q_r's current distance, so a path may start inside the band
+/// but never comes nearer to that obstacle than the robot already is, and it
+/// must have left the band once it is `near_radius` away from q_r. A path that
+/// leads out lies between the robot and the obstacle, as in Prop. 1's proof.
+/// Checks compare squared distances: no square root per pose.
+class PlanningObstacles {
+ public:
+  PlanningObstacles() = default;
+  /// Grows `obstacles` for a plan that starts at `start`; reuses capacity.
+  void build(const Vec2& start, Span<Circle> obstacles, double inflation, double near_radius);
+  /// True when `point` lies inside a grown circle (on its edge is free).
+  bool blocked(const Vec2& point) const {
+    const std::vector<double>& g2 = (point - start_).squaredNorm() < near2_ ? near_grown2_ : grown2_;
+    for (std::size_t i = 0; i < center_.size(); ++i)
+      if ((point - center_[i]).squaredNorm() < g2[i]) return true;
+    return false;
+  }
+  /// Signed distance to the nearest grown edge (+inf without obstacles).
+  double clearance(const Vec2& point) const;
+  /// How many circles hold q_r inside their λ_sf_obs band (relaxed near q_r).
+  int relaxed() const { return relaxed_; }
+  std::size_t size() const { return center_.size(); }
+
+ private:
+  Vec2 start_ = Vec2::Zero();
+  double near2_ = 0.0;
+  std::vector<Vec2> center_;
+  std::vector<double> grown2_;       ///< squared radius grown by λ_sf_obs
+  std::vector<double> near_grown2_;  ///< squared radius near q_r (≤ grown2_)
+  int relaxed_ = 0;
 };
 
 class LocalPlanner {

@@ -57,6 +57,11 @@ class NhRrtStar : public ompl::base::Planner {
   /// The solution sampled densely along its rollouts (q_r first); empty if none.
   const std::vector<Pose2>& densePath() const { return dense_; }
 
+  /// The squared lower bound on eq. 5, Dist(from → to), that the neighbour
+  /// scans prune with (headings in [−π, π]; see the members below). For tests:
+  /// it must never exceed poseDistance(from, to)².
+  static double distanceLowerBoundSquared(const Pose2& from, const Pose2& to, const ControlLawGains& gains);
+
  private:
   struct Node {
     Pose2 pose;
@@ -67,7 +72,26 @@ class NhRrtStar : public ompl::base::Planner {
     std::vector<int> children;
   };
 
+  /// A uniform grid over the search box holding every node (root, tree and
+  /// goal nodes): the nearest and near-set scans visit only cells whose
+  /// Euclidean distance can beat the current bound, since eq. 5 ≥ Euclidean.
+  struct NodeGrid {
+    double x0 = 0.0, y0 = 0.0, cell = 1.0;
+    int nx = 1, ny = 1;
+    std::vector<int> head;  ///< first node per cell, −1 if empty
+    std::vector<int> next;  ///< next node in the same cell, −1 at the end
+    void reset(double xmin, double ymin, double xmax, double ymax, double cell_size);
+    int cellX(double x) const;
+    int cellY(double y) const;
+    void insert(int id, const Pose2& pose);
+  };
+
   bool poseValid(const Pose2& pose) const;
+  void setLowerBoundGains(const ControlLawGains& gains);
+  int addNode(const Node& node);
+  int nearestTo(const Pose2& sample) const;
+  /// Indices of nodes within Euclidean distance r of `p`, ascending.
+  void withinRadius(const Vec2& p, double r, std::vector<int>& out) const;
   /// Rollout from `from` aiming at `target`, every pose checked. Returns true and
   /// the length if collision-free and (when `must_reach`) arriving at `target`.
   bool edge(const Pose2& from, const Pose2& target, double max_length, bool must_reach, RolloutResult& out) const;
@@ -77,8 +101,33 @@ class NhRrtStar : public ompl::base::Planner {
   void buildDensePath(int goal_node);
   double nearRadius() const;
 
+  /// What the neighbour scans read, packed: position, heading and its unit vector.
+  struct NodeKey {
+    double x, y, theta, hx, hy;
+  };
+
   Settings settings_;
   std::vector<Node> nodes_;
+  std::vector<NodeKey> keys_;  ///< parallel to nodes_
+  NodeGrid grid_;
+  std::vector<int> near_;
+  const PlanningObstacles* obstacles_ = nullptr;  ///< the fast path when the checker is ours
+  double bx_lo_ = 0.0, bx_hi_ = 0.0, by_lo_ = 0.0, by_hi_ = 0.0;
+  // The neighbour scans prune with a lower bound on eq. 5, Dist(from → to),
+  // that needs no trigonometry, from d = p_to − p_from (e = |d|), the target's
+  // heading vector h and the heading gap Δ = |wrap(θ_to − θ_from)|:
+  //  - φ = wrap(θ_to − los) is the angle between h and d, so |φ| ≥ |sin φ| =
+  //    |h × d|/e when h·d > 0 and |φ| ≥ π/2 otherwise: a floor t_lb on t = |φ|;
+  //  - φ − δ ≡ θ_to − θ_from, so |δ − δ*| = |(δ − φ) + φ + atan(kφ φ)| ≥
+  //    Δ − (1 + kφ) t, and Dist ≥ f(t) = sqrt(e² + kφ² t²) + kδ·max(0, Δ − (1 + kφ) t);
+  //  - when kφ ≤ kδ(1 + kφ) (the paper's 6 and 3) f falls up to t* = Δ/(1 + kφ)
+  //    and rises after it, so Dist ≥ f(max(t_lb, t*)) = sqrt(e² + kφ² max(t_lb, t*)²);
+  //    otherwise Dist ≥ max(sqrt(e² + kφ² t_lb²), min(kδ, kφ/(1 + kφ)) Δ).
+  // A relative slack of 1e-9 keeps rounding from pruning a tie.
+  double lb_t_ = 0.0;           ///< 1/(1 + kφ)
+  double lb_kphi2_ = 0.0;       ///< kφ²
+  double lb_c_ = 0.0;           ///< min(kδ, kφ/(1 + kφ))
+  bool lb_quadrature_ = false;  ///< kφ ≤ kδ(1 + kφ): the tighter bound holds
   std::vector<int> goal_nodes_;
   std::vector<Pose2> dense_;
   ompl::base::State* scratch_ = nullptr;
