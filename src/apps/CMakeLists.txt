@@ -1,5 +1,11 @@
 # The `conav` program: one cmd_*.cpp per subcommand, registered in main.cpp.
 add_executable(conav main.cpp cmd_validate.cpp cmd_run.cpp cmd_bench.cpp cmd_bench_sim.cpp cmd_bench_planner.cpp)
 target_link_libraries(conav PRIVATE conav_core conav_config conav_sim CLI11::CLI11)
+# `conav render`, `conav bench render`, `conav run --video`: off-screen, never GLFW.
+target_sources(conav PRIVATE cmd_render.cpp cmd_bench_render.cpp)
+if(TARGET conav_render)
+  target_link_libraries(conav PRIVATE conav_render)
+  target_compile_definitions(conav PRIVATE CONAV_WITH_RENDER=1)
+endif()
 conav_warnings(conav)
 install(TARGETS conav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,6 +6,7 @@ namespace conav::app {
 void addBenchCommands(CLI::App& bench, Registry& registry) {
   addBenchSimCommand(bench, registry);
   addBenchPlannerCommand(bench, registry);
+  addBenchRenderCommand(bench, registry);
 }
 
 }  // namespace conav::app

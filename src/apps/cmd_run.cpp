@@ -3,12 +3,17 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/episode_setup.hpp"
+#include "conav/sim/log_reader.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/sim/scenario.hpp"
+#ifdef CONAV_WITH_RENDER
+#include "conav/render/episode_render.hpp"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -57,7 +62,14 @@ sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& a) {
 
 namespace {
 
-int runOne(const EpisodeArgs& args, const std::string& out) {
+struct RunArgs {
+  std::string out;
+  bool video = false;  ///< --video: DIR/episode.mp4 and DIR/summary.png
+  VideoArgs video_args;
+};
+
+int runOne(const EpisodeArgs& args, const RunArgs& run) {
+  const std::string& out = run.out;
   sim::EpisodeSpec spec;
   try {
     spec = loadEpisodeSpec(args);
@@ -66,20 +78,54 @@ int runOne(const EpisodeArgs& args, const std::string& out) {
     return kExitBadInput;
   }
   try {
+#ifdef CONAV_WITH_RENDER
+    // Bad video options fail before anything is written (exit 2).
+    const render::RenderOptions video_options = run.video ? toRenderOptions(run.video_args) : render::RenderOptions{};
+#endif
     sim::prepareOutputDir(out);
+#ifdef CONAV_WITH_RENDER
+    // Opened before the episode: an unwritable video fails fast. If the run
+    // stops early, the recorder removes its episode.mp4.partial.
+    std::unique_ptr<render::VideoRecorder> video;
+    if (run.video)
+      video = std::make_unique<render::VideoRecorder>(spec.scenario, spec.params, video_options,
+                                                      fs::path(out) / "episode.mp4", fs::path(out) / "summary.png");
+#endif
     sim::CsvLogWriter log(fs::path(out) / "log.csv");
+    sim::PathLogWriter paths(fs::path(out) / "paths.csv");  // what `conav render --log` needs besides log.csv
+    std::vector<sim::EpisodeObserver*> observers{&log, &paths};
+    std::string wrote = "log.csv,paths.csv,summary.json,scenario.yaml";
+#ifdef CONAV_WITH_RENDER
+    if (video) {
+      observers.push_back(video.get());
+      wrote += ",episode.mp4,summary.png";
+    }
+#endif
     sim::writeFileAtomic(fs::path(out) / "scenario.yaml", sim::dumpScenario(spec.scenario));
-    const sim::EpisodeSummary s = sim::runEpisode(spec, {&log});
+    const sim::EpisodeSummary s = sim::runEpisode(spec, observers);
     sim::writeFileAtomic(fs::path(out) / "summary.json", sim::summaryJson(s));
     std::printf("%s: %s after %.2f s (%lld steps, %d plans, %d failed), min obstacle distance %.3f m, "
-                "final goal distance %.3f m, max |f| %.3f; wrote %s/{log.csv,summary.json,scenario.yaml}\n",
+                "final goal distance %.3f m, max |f| %.3f; wrote %s/{%s}\n",
                 spec.scenario.source.c_str(), sim::toString(s.outcome), s.duration_s,
                 static_cast<long long>(s.steps), s.plans, s.plan_failures, s.min_obstacle_distance,
-                s.final_goal_distance, s.max_force, out.c_str());
+                s.final_goal_distance, s.max_force, out.c_str(), wrote.c_str());
+#ifdef CONAV_WITH_RENDER
+    if (video) {
+      const render::RenderStats& r = video->renderer().stats();
+      std::printf("video: %lld frames (%s), render %.2f s, encode %.2f s (own thread), wall %.2f s with the "
+                  "simulation\n",
+                  static_cast<long long>(r.frames), r.encoder.c_str(), r.render_s, r.encode_s, s.wall_s);
+    }
+#endif
     return 0;
   } catch (const sim::OutputError& e) {
     std::fprintf(stderr, "conav run: %s\n", e.what());
     return kExitBadInput;
+#ifdef CONAV_WITH_RENDER
+  } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "conav run: %s\n", e.what());
+    return kExitBadInput;
+#endif
   }
 }
 
@@ -87,11 +133,19 @@ int runOne(const EpisodeArgs& args, const std::string& out) {
 
 void addRunCommand(CLI::App& app, Registry& registry) {
   auto args = std::make_shared<EpisodeArgs>();
-  auto out = std::make_shared<std::string>();
-  auto* sub = app.add_subcommand("run", "Run one episode and write log.csv, summary.json and scenario.yaml");
+  auto run = std::make_shared<RunArgs>();
+  auto* sub = app.add_subcommand(
+      "run", "Run one episode and write log.csv, paths.csv, summary.json and scenario.yaml (and with --video "
+             "episode.mp4 and summary.png)");
   addEpisodeOptions(sub, *args);
-  sub->add_option("--out", *out, "output directory (created if missing)")->required();
-  registry.add(sub, [args, out]() { return runOne(*args, *out); });
+  sub->add_option("--out", run->out, "output directory (created if missing)")->required();
+#ifdef CONAV_WITH_RENDER
+  sub->add_flag("--video", run->video,
+                "also render DIR/episode.mp4 (H.264, off-screen) and DIR/summary.png; see --fps, --width, "
+                "--height, --camera, --overlays");
+  addVideoOptions(sub, run->video_args);
+#endif
+  registry.add(sub, [args, run]() { return runOne(*args, *run); });
 }
 
 }  // namespace conav::app

@@ -12,6 +12,10 @@
 
 #include "conav/sim/episode_setup.hpp"
 
+namespace conav::render {
+struct RenderOptions;
+}
+
 namespace conav::app {
 
 /// Exit code for bad input (config, scenario, option, output path). A finished
@@ -38,6 +42,18 @@ sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& args);
 
 void addValidateCommand(CLI::App& app, Registry& registry);
 void addRunCommand(CLI::App& app, Registry& registry);
+/// The video options of `conav run --video` and `conav render` (cmd_render.cpp).
+struct VideoArgs {
+  double fps = 30.0;
+  int width = 640, height = 480;
+  std::string camera = "top", overlays = "all";
+};
+void addVideoOptions(CLI::App* sub, VideoArgs& args);
+/// Throws render::RenderError naming the bad option; callers exit kExitBadInput.
+render::RenderOptions toRenderOptions(const VideoArgs& args);
+/// `conav render` (cmd_render.cpp) and `conav bench render` (cmd_bench_render.cpp).
+void addRenderCommand(CLI::App& app, Registry& registry);
+void addBenchRenderCommand(CLI::App& bench, Registry& registry);
 /// `conav bench <what>`: registered on the `bench` subcommand.
 void addBenchCommands(CLI::App& bench, Registry& registry);
 void addBenchSimCommand(CLI::App& bench, Registry& registry);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   conav::app::Registry registry;
   conav::app::addValidateCommand(app, registry);
   conav::app::addRunCommand(app, registry);
+  conav::app::addRenderCommand(app, registry);
   auto* bench = app.add_subcommand("bench", "Measure conav's own speed (medians and p99)");
   bench->require_subcommand(1);
   conav::app::addBenchCommands(*bench, registry);

@@ -4,6 +4,7 @@ add_library(conav_sim
   scenario.cpp
   episode.cpp
   logs.cpp
+  log_reader.cpp
   episode_setup.cpp
 )
 if(CONAV_WITH_MUJOCO)

@@ -1,0 +1,64 @@
+// The overlay state of an episode as it unfolds, built from what log.csv and
+// paths.csv hold. A live episode feeds it through the same text (see
+// sim::quantizeRecord), so a live render and `conav render --log DIR` show the
+// same frames. Also the frame clock: which log rows become video frames.
+#pragma once
+
+#include <cstdint>
+
+#include "conav/core/params.hpp"
+#include "conav/render/overlays.hpp"
+#include "conav/sim/log_reader.hpp"
+#include "conav/sim/scenario.hpp"
+
+namespace conav::render {
+
+/// How densely the history is kept. All in simulated time or metres, so the
+/// result does not depend on the frame rate.
+struct TraceOptions {
+  double trajectory_spacing = 0.02;  ///< m between stored trajectory points
+  double plot_period = 0.02;         ///< s between |f| samples of the plot
+  double mark_period = 0.25;         ///< s between f arrows of the summary still
+  double mark_min_force = 0.05;      ///< no arrow where |f| is below this
+};
+
+class EpisodeTrace {
+ public:
+  EpisodeTrace(const sim::Scenario& scenario, const core::Params& params, TraceOptions options = {});
+
+  /// Apply events in episode order: for step s, its plan (if any) first, then its path change, then its row.
+  void plan(const sim::PlanEvent& event);
+  void path(const sim::PathEvent& event);
+  void step(const sim::LogRow& row);
+
+  const OverlayState& state() const { return state_; }
+  OverlayState& mutableState() { return state_; }
+  std::int64_t rows() const { return rows_; }
+
+ private:
+  core::Params params_;
+  TraceOptions options_;
+  OverlayState state_;
+  std::int64_t rows_ = 0;
+  std::int64_t plot_every_ = 1, mark_every_ = 1;
+};
+
+/// Frame k of a video shows the first log row with t ≥ k / fps, for every k
+/// with k / fps ≤ the last row's t: independent of the physics step.
+class FrameClock {
+ public:
+  explicit FrameClock(double fps) : fps_(fps) {}
+  /// How many frames become due at a row with time `t` (0, 1, or more when
+  /// the frame rate is above the log's row rate); advances the clock.
+  int due(double t);
+  std::int64_t frames() const { return next_; }
+  double fps() const { return fps_; }
+  /// Frames a log whose last row is at `t_last` gives.
+  static std::int64_t frameCount(double t_last, double fps);
+
+ private:
+  double fps_;
+  std::int64_t next_ = 0;
+};
+
+}  // namespace conav::render

@@ -1,0 +1,188 @@
+// `conav bench render`: how fast the off-screen renderer and the H.264 encoder
+// are, and what a whole episode video costs.
+//   1. replay: a showcase episode is simulated once, then re-rendered from its
+//      files (no simulation) to a 30 fps video: frames per wall second of
+//      render + encode, per-frame render and encode times (median, p99);
+//   2. episode: a 20 s episode (the showcase with the pilot slowed down so
+//      that it is still under way when sim.timeout = 20 s ends it) run with
+//      --video, simulation included: wall time against simulated time.
+#include "commands.hpp"
+
+#ifdef CONAV_WITH_RENDER
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "conav/config/params_yaml.hpp"
+#include "conav/render/episode_render.hpp"
+#include "conav/sim/episode_setup.hpp"
+#include "conav/sim/log_reader.hpp"
+#include "conav/sim/logs.hpp"
+
+namespace fs = std::filesystem;
+
+namespace conav::app {
+
+namespace {
+
+struct BenchRenderArgs {
+  std::string config = "configs/paper.yaml";
+  std::string scenario = "configs/scenarios/showcase_slalom.yaml";
+  VideoArgs video;
+  int repetitions = 3;
+  double slow_pilot_speed = 0.3;
+  double episode_seconds = 20.0;
+  std::string work_dir;
+  bool json = false;
+};
+
+double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::vector<double> ms(const std::vector<double>& s) {
+  std::vector<double> out;
+  out.reserve(s.size());
+  for (double v : s) out.push_back(1e3 * v);
+  return out;
+}
+
+int benchRender(const BenchRenderArgs& a) {
+  sim::EpisodeSpec spec;
+  render::RenderOptions options;
+  try {
+    spec.params = config::loadParams(a.config);
+    spec.scenario = sim::loadScenario(a.scenario, spec.params);
+    options = toRenderOptions(a.video);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav bench render: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (a.repetitions < 1) {
+    std::fprintf(stderr, "conav bench render: --repetitions %d: must be at least 1\n", a.repetitions);
+    return kExitBadInput;
+  }
+  const fs::path work = a.work_dir.empty() ? fs::temp_directory_path() / "conav-bench-render" : fs::path(a.work_dir);
+  try {
+    sim::prepareOutputDir(work);
+    // 1. Replay: simulate once, render from the files R times.
+    {
+      sim::CsvLogWriter log(work / "log.csv");
+      sim::PathLogWriter paths(work / "paths.csv");
+      sim::writeFileAtomic(work / "scenario.yaml", sim::dumpScenario(spec.scenario));
+      const sim::EpisodeSummary s = sim::runEpisode(spec, {&log, &paths});
+      sim::writeFileAtomic(work / "summary.json", sim::summaryJson(s));
+    }
+    const render::EpisodeFiles files = render::readEpisodeFiles(work, std::nullopt);
+    std::vector<double> render_ms, encode_ms, fps;
+    render::RenderStats last;
+    for (int r = 0; r < a.repetitions; ++r) {
+      std::fprintf(stderr, "\rconav bench render: replay %d/%d", r + 1, a.repetitions);
+      last = render::renderEpisodeFiles(files, options, work / "replay.mp4", work / "replay.png");
+      for (double v : ms(last.frame_render_s)) render_ms.push_back(v);
+      for (double v : ms(last.frame_encode_s)) encode_ms.push_back(v);
+      fps.push_back(static_cast<double>(last.frames) / last.wall_s);
+    }
+    // 2. A ~20 s episode with the video, simulation included.
+    sim::EpisodeSpec slow = spec;
+    slow.params.pilot.speed = a.slow_pilot_speed;
+    slow.params.sim.timeout = a.episode_seconds;
+    if (const auto problems = core::validate(slow.params); !problems.empty())
+      throw std::runtime_error("--slow-pilot-speed " + std::to_string(a.slow_pilot_speed) + ": " +
+                               problems.front().message());
+    std::fprintf(stderr, "\rconav bench render: long episode with --video      ");
+    const double t0 = wallNow();
+    sim::EpisodeSummary es;
+    render::RenderStats ev;
+    {
+      sim::CsvLogWriter log(work / "slow_log.csv");
+      sim::PathLogWriter paths(work / "slow_paths.csv");
+      render::VideoRecorder video(slow.scenario, slow.params, options, work / "slow.mp4", work / "slow.png");
+      es = sim::runEpisode(slow, {&log, &paths, &video});
+      ev = video.renderer().stats();
+    }
+    const double episode_wall = wallNow() - t0;
+    std::fprintf(stderr, "\r%70s\r", "");
+
+    const render::VideoInfo info = render::probeVideo(work / "replay.mp4");
+    nlohmann::json out;
+    out["width"] = options.video.width;
+    out["height"] = options.video.height;
+    out["fps"] = options.video.fps;
+    out["camera"] = render::toString(options.camera);
+    out["encoder"] = last.encoder;
+    out["replay"] = {{"scenario", a.scenario},
+                     {"frames", last.frames},
+                     {"repetitions", a.repetitions},
+                     {"frames_per_second_median", sim::percentile(fps, 50)},
+                     {"frames_per_second_min", sim::percentile(fps, 0)},
+                     {"render_ms_median", sim::percentile(render_ms, 50)},
+                     {"render_ms_p99", sim::percentile(render_ms, 99)},
+                     {"encode_ms_median", sim::percentile(encode_ms, 50)},
+                     {"encode_ms_p99", sim::percentile(encode_ms, 99)},
+                     {"video", {{"codec", info.codec}, {"profile", info.profile}, {"pix_fmt", info.pix_fmt},
+                                {"frames", info.frames}, {"faststart", info.faststart}}}};
+    out["episode"] = {{"pilot_speed", a.slow_pilot_speed},
+                      {"simulated_s", es.duration_s},
+                      {"outcome", sim::toString(es.outcome)},
+                      {"frames", ev.frames},
+                      {"wall_s", episode_wall},
+                      {"simulation_and_planning_s", es.wall_s - ev.render_s},
+                      {"render_s", ev.render_s},
+                      {"encode_s", ev.encode_s}};
+    if (a.json) {
+      std::printf("%s\n", out.dump(2).c_str());
+    } else {
+      std::printf("render + encode, %dx%d at %g fps, %s camera, %s (%s %s %s, faststart %s):\n",
+                  options.video.width, options.video.height, options.video.fps, render::toString(options.camera),
+                  last.encoder.c_str(), info.codec.c_str(), info.profile.c_str(), info.pix_fmt.c_str(),
+                  info.faststart ? "yes" : "no");
+      std::printf("  replay of %s, %lld frames x %d: %.1f frames/s median (slowest run %.1f)\n", a.scenario.c_str(),
+                  static_cast<long long>(last.frames), a.repetitions, sim::percentile(fps, 50),
+                  sim::percentile(fps, 0));
+      std::printf("  per frame: render %.2f ms median, %.2f ms p99; encode (own thread) %.2f ms median, %.2f ms p99\n",
+                  sim::percentile(render_ms, 50), sim::percentile(render_ms, 99), sim::percentile(encode_ms, 50),
+                  sim::percentile(encode_ms, 99));
+      std::printf("  %.1f s episode (pilot at %.2f m/s, %s) with --video: %lld frames, %.2f s wall including the "
+                  "simulation\n",
+                  es.duration_s, a.slow_pilot_speed, sim::toString(es.outcome), static_cast<long long>(ev.frames),
+                  episode_wall);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nconav bench render: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+void addBenchRenderCommand(CLI::App& bench, Registry& registry) {
+  auto a = std::make_shared<BenchRenderArgs>();
+  auto* sub = bench.add_subcommand("render", "Off-screen render + H.264 encode speed, and a ~20 s episode video");
+  sub->add_option("--config", a->config, "parameter file")->capture_default_str();
+  sub->add_option("--scenario", a->scenario, "episode to replay")->capture_default_str();
+  addVideoOptions(sub, a->video);
+  sub->add_option("--repetitions", a->repetitions, "replays to time")->capture_default_str();
+  sub->add_option("--slow-pilot-speed", a->slow_pilot_speed,
+                  "pilot speed (m/s) of the long episode, slow enough that it is still under way at --episode-seconds")
+      ->capture_default_str();
+  sub->add_option("--episode-seconds", a->episode_seconds, "length of the long episode (sim.timeout)")
+      ->capture_default_str();
+  sub->add_option("--work-dir", a->work_dir, "scratch folder (default: $TMPDIR/conav-bench-render)");
+  sub->add_flag("--json", a->json, "print the figures as JSON");
+  registry.add(sub, [a]() { return benchRender(*a); });
+}
+
+}  // namespace conav::app
+
+#else  // built without MuJoCo (CONAV_WITH_MUJOCO=OFF): no renderer, no command
+
+namespace conav::app {
+void addBenchRenderCommand(CLI::App& /*bench*/, Registry& /*registry*/) {}
+}  // namespace conav::app
+
+#endif

@@ -1,0 +1,201 @@
+// sim::log_reader: log.csv and paths.csv read back exactly as written, and the
+// live side's quantization equals reading the file (the renderer's "same
+// frames live and from the log" rests on it). Lives with the render tests
+// because the renderer is its user.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "conav/config/params_yaml.hpp"
+#include "conav/sim/episode_setup.hpp"
+#include "conav/sim/log_reader.hpp"
+#include "conav/sim/logs.hpp"
+
+namespace fs = std::filesystem;
+using namespace conav;
+
+namespace {
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::path(testing::TempDir()) / ("conav_log_reader_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
+
+void expectSameRow(const sim::LogRow& a, const sim::LogRow& b) {
+  const double va[] = {a.t, a.pose.x, a.pose.y, a.pose.theta, a.user.v, a.user.w, a.command.v, a.command.w,
+                       a.fc.v, a.fc.w, a.fo.v, a.fo.w, a.f.v, a.f.w, a.lambda_o, a.lambda_p, a.goal.x, a.goal.y,
+                       a.goal.theta, a.path_length, a.clearance};
+  const double vb[] = {b.t, b.pose.x, b.pose.y, b.pose.theta, b.user.v, b.user.w, b.command.v, b.command.w,
+                       b.fc.v, b.fc.w, b.fo.v, b.fo.w, b.f.v, b.f.w, b.lambda_o, b.lambda_p, b.goal.x, b.goal.y,
+                       b.goal.theta, b.path_length, b.clearance};
+  for (std::size_t i = 0; i < sizeof va / sizeof va[0]; ++i) EXPECT_TRUE(sameBits(va[i], vb[i])) << "column " << i;
+  EXPECT_EQ(a.has_path, b.has_path);
+  EXPECT_EQ(a.step, b.step);
+}
+
+sim::StepRecord randomRecord(std::mt19937_64& rng, std::int64_t step) {
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  sim::StepRecord r;
+  r.step = step;
+  r.t = 0.001 * static_cast<double>(step);
+  r.pose = {u(rng), u(rng), u(rng)};
+  r.user = {u(rng), u(rng)};
+  r.command = {u(rng) / 7.0, u(rng) * 1e-7};
+  r.fc = {u(rng), u(rng)};
+  r.fo = {u(rng), 0.0};
+  r.f = {r.fc.v + r.fo.v, r.fc.w};
+  r.lambda_o = step % 7 == 0 ? std::numeric_limits<double>::infinity() : u(rng);
+  r.lambda_p = step % 5 == 0 ? std::numeric_limits<double>::infinity() : std::abs(u(rng));
+  r.clearance = u(rng);
+  r.goal = {u(rng), u(rng), u(rng)};
+  r.path_length = std::abs(u(rng));
+  r.has_path = step % 3 != 0;
+  return r;
+}
+
+}  // namespace
+
+TEST(LogReader, QuantizedRecordsEqualTheWrittenLogBitForBit) {
+  const fs::path dir = tempDir("quantize");
+  std::mt19937_64 rng(42);
+  std::vector<sim::StepRecord> records;
+  {
+    sim::CsvLogWriter log(dir / "log.csv");
+    core::GuidanceController g(core::Params{});
+    for (std::int64_t i = 0; i < 2000; ++i) {
+      records.push_back(randomRecord(rng, i));
+      log.onStep(records.back(), g);
+    }
+    log.onEnd({});
+  }
+  const std::vector<sim::LogRow> rows = sim::readLog(dir / "log.csv");
+  ASSERT_EQ(rows.size(), records.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    SCOPED_TRACE(i);
+    expectSameRow(rows[i], sim::quantizeRecord(records[i]));
+  }
+  EXPECT_TRUE(std::isinf(rows[0].lambda_o));
+}
+
+TEST(LogReader, PlanAndPathLinesRoundTrip) {
+  core::PlanResult plan;
+  plan.status = core::PlanStatus::Found;
+  plan.goal.predicted = {1.0 / 3.0, -2.0, 0.5};
+  plan.goal.goal = {1.5, -2.25, 0.5};
+  plan.goal.t_ahead = 1.3;
+  plan.goal.extensions = 3;
+  plan.path = core::Path({{0, 0, 0}, {0.1, 0.01, 0.1}, {0.2, 0.03, 0.2}});
+  const sim::PlanEvent e = sim::parsePlanLine(sim::formatPlanLine(12, 0.012, plan));
+  EXPECT_EQ(e.step, 12);
+  EXPECT_DOUBLE_EQ(e.t, 0.012);
+  EXPECT_EQ(e.status, core::PlanStatus::Found);
+  EXPECT_NEAR(e.predicted.x, 1.0 / 3.0, 1e-9);
+  EXPECT_DOUBLE_EQ(e.goal.y, -2.25);
+  EXPECT_EQ(e.extensions, 3);
+  EXPECT_EQ(e.points, 3);
+
+  plan.status = core::PlanStatus::GoalBlocked;
+  EXPECT_EQ(sim::parsePlanLine(sim::formatPlanLine(1, 0.0, plan)).status, core::PlanStatus::GoalBlocked);
+  EXPECT_EQ(sim::parsePlanLine(sim::formatPlanLine(1, 0.0, plan)).points, 0);  // not found: no path
+
+  const sim::PathEvent p = sim::parsePathLine(sim::formatPathLine(99, 0.099, plan.path));
+  EXPECT_EQ(p.step, 99);
+  ASSERT_EQ(p.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(p.poses[2].y, 0.03);
+  EXPECT_TRUE(sim::parsePathLine(sim::formatPathLine(5, 0.005, core::Path())).poses.empty());
+}
+
+TEST(LogReader, MalformedInputNamesFileLineAndColumn) {
+  const fs::path dir = tempDir("malformed");
+  EXPECT_THROW(sim::readLog(dir / "missing.csv"), sim::LogError);
+  try {
+    sim::readLog(dir / "missing.csv");
+  } catch (const sim::LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("no such log"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "wrong_header.csv") << "a,b,c\n1,2,3\n";
+  try {
+    sim::readLog(dir / "wrong_header.csv");
+    FAIL() << "no error for a foreign header";
+  } catch (const sim::LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a conav log.csv"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "bad_number.csv") << sim::logCsvHeader() << "\n"
+                                         << "0.000000,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,1\n"
+                                         << "0.001000,1,2,x3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,1\n";
+  try {
+    sim::readLog(dir / "bad_number.csv");
+    FAIL() << "no error for a bad number";
+  } catch (const sim::LogError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad_number.csv:3"), std::string::npos) << m;
+    EXPECT_NE(m.find("'theta'"), std::string::npos) << m;
+    EXPECT_NE(m.find("x3"), std::string::npos) << m;
+  }
+  EXPECT_THROW(sim::parsePathLine("path,1,0.001,2,0,0,0"), sim::LogError);  // says 2 poses, has 1
+  EXPECT_THROW(sim::parsePlanLine("plan,1,0.0,flying,0,0,0,0,0,0,1,0,0"), sim::LogError);
+  EXPECT_THROW(sim::readPathLog(dir / "missing_paths.csv"), sim::LogError);
+  std::ofstream(dir / "paths.csv") << "# conav paths v1\nbogus,1\n";
+  EXPECT_THROW(sim::readPathLog(dir / "paths.csv"), sim::LogError);
+}
+
+// An observer that keeps the guidance's path at every step, to check the
+// path log against.
+class PathSpy final : public sim::EpisodeObserver {
+ public:
+  void onStep(const sim::StepRecord& r, const core::GuidanceController& g) override {
+    if (r.step % 97 == 0) seen.emplace_back(r.step, g.path().poses());
+  }
+  std::vector<std::pair<std::int64_t, std::vector<core::Pose2>>> seen;
+};
+
+TEST(LogReader, PathLogReplaysTheGuidancePathAtEveryStep) {
+  const fs::path dir = tempDir("episode");
+  sim::EpisodeSpec spec;
+  spec.params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
+  spec.scenario = sim::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml", spec.params);
+  sim::PathLogWriter paths(dir / "paths.csv");
+  PathSpy spy;
+  const sim::EpisodeSummary s = sim::runEpisode(spec, {&paths, &spy});
+  ASSERT_TRUE(fs::exists(dir / "paths.csv"));
+  EXPECT_FALSE(fs::exists(dir / "paths.csv.partial"));
+  const sim::PathLog log = sim::readPathLog(dir / "paths.csv");
+  ASSERT_TRUE(log.has_params);
+  EXPECT_EQ(config::dumpParams(log.params), config::dumpParams(spec.params));
+  EXPECT_EQ(static_cast<int>(log.plans.size()), s.plans);
+  int failures = 0;
+  for (const auto& p : log.plans) failures += p.status != core::PlanStatus::Found;
+  EXPECT_EQ(failures, s.plan_failures);
+  ASSERT_FALSE(log.paths.empty());
+  // Replaying the path events gives the guidance's path (to the logged precision) at every spied step.
+  std::size_t next = 0;
+  std::vector<core::Pose2> current;
+  for (const auto& [step, poses] : spy.seen) {
+    while (next < log.paths.size() && log.paths[next].step <= step) current = log.paths[next++].poses;
+    ASSERT_EQ(current.size(), poses.size()) << "step " << step;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      EXPECT_NEAR(current[i].x, poses[i].x, 1e-8);
+      EXPECT_NEAR(current[i].y, poses[i].y, 1e-8);
+    }
+  }
+  for (std::size_t i = 1; i < log.paths.size(); ++i) EXPECT_GT(log.paths[i].step, log.paths[i - 1].step);
+}
+
+TEST(LogReader, UnfinishedPathLogLeavesOnlyThePartialFile) {
+  const fs::path dir = tempDir("unfinished");
+  {
+    sim::PathLogWriter paths(dir / "paths.csv");
+    paths.onStart({}, core::Params{});
+  }
+  EXPECT_FALSE(fs::exists(dir / "paths.csv"));
+  EXPECT_TRUE(fs::exists(dir / "paths.csv.partial"));
+}
