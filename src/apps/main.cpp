@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   conav::app::addValidateCommand(app, registry);
   conav::app::addRunCommand(app, registry);
   conav::app::addRenderCommand(app, registry);
+  conav::app::addBatchCommands(app, registry);
+  conav::app::addReportCommand(app, registry);
   auto* bench = app.add_subcommand("bench", "Measure conav's own speed (medians and p99)");
   bench->require_subcommand(1);
   conav::app::addBenchCommands(*bench, registry);

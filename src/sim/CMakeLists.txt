@@ -6,6 +6,7 @@ add_library(conav_sim
   logs.cpp
   log_reader.cpp
   episode_setup.cpp
+  batch.cpp
 )
 if(CONAV_WITH_MUJOCO)
   find_package(mujoco REQUIRED)  # Debian: libmujoco-dev (+ libqhull-dev to configure)

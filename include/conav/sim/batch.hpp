@@ -1,0 +1,217 @@
+// Batch experiments (`conav batch`, `conav merge`, `conav report`): N random
+// trials of the paper's protocol (Section VI-A) for one plant, operator,
+// planner and condition, run on a pool of threads, aggregated into a summary.
+//
+// A sweep is (config, plant, operator, planner, condition, seed S, trials N).
+// Trial i (0 ≤ i < N) draws randomScenario(S + i) and seeds the planner with
+// S + i, which is exactly what `conav run --config F --seed S+i` does: any row
+// replays with `conav run`. Shard I/K runs trials [⌊I·N/K⌋, ⌊(I+1)·N/K⌋).
+// Results are stored by trial index, so they do not depend on the number of
+// threads, and the union of the K shards is the sweep.
+//
+// Output directory (every file written atomically):
+//   trials.csv        one row per trial: trial, seed, scenario, the fields of
+//                     `conav run`'s summary.json; the last four columns
+//                     (wall_s, plan_time_*) are wall-clock measurements, the
+//                     only ones that differ between two runs of a sweep
+//   histograms.csv    per trial, |f| over all force-loop steps and the wall
+//                     time of every plan, as sparse LogHistogram bins "b:c;b:c"
+//   trajectories.csv  per trial, the pose every `trajectory_period` seconds
+//                     and at the last step (for montages)
+//   config.yaml       the parameter file's bytes, for replays
+//   summary.json      what was run, the aggregate, the acceptance checks
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "conav/core/params.hpp"
+#include "conav/sim/episode.hpp"
+
+namespace conav::sim {
+
+/// Unusable batch input: an option, a shard, an output directory, or batch
+/// outputs that cannot be read or merged. The CLI exits 2 on it.
+class BatchError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Shard I/K: the I-th (from 0) of K disjoint slices of a sweep.
+struct Shard {
+  int index = 0;
+  int count = 1;
+  std::string str() const;  ///< "I/K"
+};
+
+/// Parses "I/K" with K ≥ 1 and 0 ≤ I < K; throws BatchError naming the text and the rule.
+Shard parseShard(const std::string& text);
+
+/// Half-open range of trial indices [begin, end).
+struct TrialRange {
+  int begin = 0;
+  int end = 0;
+  int size() const { return end - begin; }
+};
+
+/// Trials of shard I/K of an N-trial sweep: [⌊I·N/K⌋, ⌊(I+1)·N/K⌋). The K ranges partition [0, N).
+TrialRange shardTrials(int trials, Shard shard);
+
+/// The seed of trial `trial` of a sweep with base seed `base`: base + trial. It
+/// draws the scenario and seeds the planner, as `conav run --seed` does.
+std::uint64_t trialSeed(std::uint64_t base, int trial);
+
+/// A mergeable histogram with log-spaced bins: bin 0 holds values below `lo`
+/// (reported as 0), bin b in 1..n holds [lo·10^{(b−1)/m}, lo·10^{b/m}) with m
+/// bins per decade, bin n+1 holds values ≥ lo·10^{decades}. Percentiles are
+/// nearest-rank over the bins and return the bin's geometric centre, within
+/// ±(10^{1/(2m)} − 1) of the value (±2.9 % for m = 40).
+class LogHistogram {
+ public:
+  LogHistogram(double lo, int decades, int per_decade);
+  static LogHistogram forces();     ///< |f| (command-space units): 1e-4 … 1e2, 40 bins per decade
+  static LogHistogram planTimes();  ///< seconds: 1e-6 … 1e1, 40 bins per decade
+
+  void add(double x);
+  /// Adds another histogram's counts; throws BatchError if the layouts differ.
+  void merge(const LogHistogram& other);
+  std::int64_t count() const;
+  std::int64_t countBelowLo() const { return bins_.front(); }
+  double percentile(double p) const;  ///< p in [0, 100]; 0 when empty
+
+  /// Sparse "b:c;b:c" of the non-empty bins ("" when empty), and back (BatchError on bad text).
+  std::string encode() const;
+  void decode(const std::string& text);
+
+  double lo() const { return lo_; }
+  int decades() const { return decades_; }
+  int perDecade() const { return per_decade_; }
+
+ private:
+  double lo_;
+  int decades_, per_decade_;
+  std::vector<std::int64_t> bins_;
+};
+
+/// One sample of a trial's trajectory.
+struct TrajectorySample {
+  double t = 0.0, x = 0.0, y = 0.0, theta = 0.0;
+};
+
+/// Everything a batch keeps of one trial.
+struct TrialResult {
+  int trial = 0;
+  /// The episode summary; `plan_times_s` is emptied (kept as the percentiles below and the histogram).
+  EpisodeSummary summary;
+  double plan_time_median_s = 0.0, plan_time_p99_s = 0.0, plan_time_max_s = 0.0;
+  LogHistogram force = LogHistogram::forces();         ///< |f| of every force-loop step
+  LogHistogram plan_time = LogHistogram::planTimes();  ///< wall time of every plan
+  std::vector<TrajectorySample> trajectory;
+};
+
+/// What a batch ran: the identity of its sweep plus where the output came from.
+struct BatchMeta {
+  std::string config_path;  ///< as given on the command line
+  std::string config_hash;  ///< configHash(params)
+  std::string plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
+  std::uint64_t seed = 0;
+  int trials = 100;  ///< N of the sweep (all shards)
+  Shard shard;
+  double trajectory_period = 0.05;
+  int jobs = 0;                          ///< threads used (informational)
+  std::vector<std::string> merged_from;  ///< shard directories, for merged outputs
+};
+
+/// FNV-1a 64 of config::dumpParams(params), as 16 hex digits: equal for equal parameter values.
+std::string configHash(const core::Params& params);
+
+/// A batch to run.
+struct BatchSpec {
+  core::Params params;
+  std::string config_text;  ///< copied to DIR/config.yaml
+  BatchMeta meta;           ///< config_path, config_hash (filled by runBatch if empty), names, seed, trials, shard
+  int jobs = 0;             ///< threads; 0: std::thread::hardware_concurrency()
+};
+
+/// A batch's results, run or read back.
+struct BatchResult {
+  BatchMeta meta;
+  core::Params params;
+  std::string config_text;
+  std::vector<TrialResult> trials;  ///< ordered by trial index
+  double elapsed_s = -1.0;          ///< wall clock of the whole batch; < 0 when unknown (merged)
+};
+
+struct BatchProgress {
+  int done = 0, total = 0, reached_goal = 0, collisions = 0;
+  double elapsed_s = 0.0;
+};
+/// Called after every finished trial, serialised (never two at once), from a worker thread.
+using ProgressFn = std::function<void(const BatchProgress&)>;
+
+/// Checks names, trials ≥ 1, the shard (K ≤ N) and the trajectory period; throws BatchError.
+void checkBatchSpec(const BatchSpec& spec);
+
+/// Runs one trial of a sweep (what a worker does; exposed for tests).
+TrialResult runTrial(const BatchSpec& spec, int trial);
+
+/// Runs the shard's trials on `spec.jobs` threads. A trial that throws stops
+/// the batch: the error names the trial and its seed.
+BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress = {});
+
+/// The aggregate of a batch (summary.json's figures).
+struct BatchAggregate {
+  int trials = 0, reached_goal = 0, collisions = 0, timeouts = 0, operator_stopped = 0;
+  double min_obstacle_distance = 0.0;  ///< min over trials of min λ_o (+inf without trials)
+  int min_obstacle_distance_trial = -1;
+  double min_obstacle_distance_reached = 0.0;  ///< the same over trials that reached the goal (+inf: none)
+  double min_clearance = 0.0;
+  double max_final_goal_distance = 0.0;
+  double mean_time_to_goal = -1.0;  ///< over trials that reached the goal; < 0 when none did
+  double max_time_to_goal = -1.0;
+  std::int64_t steps = 0, plans = 0, plan_failures = 0;
+  double plan_time_p50 = 0.0, plan_time_p90 = 0.0, plan_time_p99 = 0.0, plan_time_max = 0.0;
+  double force_p50 = 0.0, force_p90 = 0.0, force_p99 = 0.0, force_max = 0.0;
+  double force_active_fraction = 0.0;  ///< share of steps with |f| ≥ 1e-4
+  double trial_wall_s = 0.0;           ///< sum of the trials' wall times
+  double proposition3_bound = 0.0;     ///< λ_a − ln((v_u + k)/k)
+  double lemma1_bound = 0.0;           ///< Lemma 1 in command space: max(1, angular_gain)·2k(e^{λ_a} − 1)
+  double goal_tolerance = 0.0;         ///< pilot.stop_distance (paper: 0.25)
+  struct Check {
+    std::string name;
+    bool passed = false;
+    std::string detail;
+  };
+  std::vector<Check> checks;  ///< the issue's acceptance checks (paper Section VI-A)
+  bool passed = false;        ///< all checks
+  std::vector<int> failures;  ///< indices into BatchResult::trials that did not reach the goal
+};
+
+BatchAggregate aggregate(const BatchResult& batch);
+
+/// `conav run` command line that replays a trial.
+std::string replayCommand(const BatchMeta& meta, const TrialResult& trial);
+
+/// The CSV texts and summary.json (exposed for tests).
+std::string trialsCsv(const std::vector<TrialResult>& trials);
+std::string histogramsCsv(const std::vector<TrialResult>& trials);
+std::string trajectoriesCsv(const std::vector<TrialResult>& trials);
+std::string batchSummaryJson(const BatchResult& batch);
+
+/// Writes the five files into `dir` (created if missing). Throws OutputError.
+void writeBatch(const std::filesystem::path& dir, const BatchResult& batch);
+
+/// Reads a directory written by writeBatch. Throws BatchError naming the file and line.
+BatchResult readBatch(const std::filesystem::path& dir);
+
+/// Combines shard outputs of one sweep into the result a single run gives.
+/// Refuses parts of different sweeps (config hash, plant, operator, planner,
+/// condition, seed, trials, trajectory period), overlapping trials and gaps,
+/// with a BatchError naming the directories and trials. `names[i]` names parts[i].
+BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vector<std::string>& names);
+
+}  // namespace conav::sim

@@ -1,0 +1,224 @@
+// `conav batch` (N trials of the paper's protocol on all cores, or one shard
+// of them) and `conav merge` (shard outputs → the files one run gives).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "conav/config/params_yaml.hpp"
+#include "conav/sim/batch.hpp"
+#include "conav/sim/logs.hpp"
+
+namespace fs = std::filesystem;
+
+namespace conav::app {
+
+namespace {
+
+struct BatchArgs {
+  std::string config, out, plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
+  std::string shard = "0/1";
+  int trials = 100;
+  std::int64_t seed = 0;
+  int jobs = 0;
+  double trajectory_period = 0.05;
+  bool quiet = false;
+};
+
+std::string seconds(double s) {
+  char buf[32];
+  if (s < 100) std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 6000) std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
+
+/// Trials done, successes, collisions, time left. On a terminal it redraws one
+/// line (at most 10 times a second); otherwise it prints a line every 10 %.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {}
+
+  void operator()(const sim::BatchProgress& p) {
+    if (quiet_ || p.total == 0) return;
+    const double left = p.done > 0 ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
+    char stats[160];
+    std::snprintf(stats, sizeof stats, "%d/%d trials, %d reached the goal, %d collided, %s elapsed, ~%s left", p.done,
+                  p.total, p.reached_goal, p.collisions, seconds(p.elapsed_s).c_str(), seconds(left).c_str());
+    if (tty_) {
+      const auto now = std::chrono::steady_clock::now();
+      if (p.done < p.total && now - last_draw_ < std::chrono::milliseconds(100)) return;
+      last_draw_ = now;
+      constexpr int kWidth = 24;
+      const int filled = p.done * kWidth / p.total;
+      std::fprintf(stderr, "\r[%s%s] %s\x1b[K", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                   std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), stats);
+      if (p.done == p.total) std::fputc('\n', stderr);
+    } else {
+      const int decile = p.done * 10 / p.total;
+      if (decile <= last_decile_) return;
+      last_decile_ = decile;
+      std::fprintf(stderr, "conav batch: %s\n", stats);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_, tty_;
+  int last_decile_ = 0;
+  std::chrono::steady_clock::time_point last_draw_{};
+};
+
+void printOutcome(const char* who, const sim::BatchResult& b, const std::string& out) {
+  const sim::BatchAggregate a = sim::aggregate(b);
+  const sim::TrialRange r = sim::shardTrials(b.meta.trials, b.meta.shard);
+  std::printf("%s: %s, %s, %s, %s plant, %s operator: %d trials (seeds %llu..%llu%s)\n", who, b.meta.config_path.c_str(),
+              b.meta.condition.c_str(), b.meta.planner.c_str(), b.meta.plant.c_str(), b.meta.op.c_str(), a.trials,
+              static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.begin)),
+              static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.end - 1)),
+              b.meta.shard.count > 1 ? (", shard " + b.meta.shard.str()).c_str() : "");
+  std::printf("  reached the goal %d/%d, collided %d, timed out %d\n", a.reached_goal, a.trials, a.collisions,
+              a.timeouts);
+  std::printf("  min obstacle distance %.3f m (Proposition 3 bound %.3f m), max final goal distance %.3f m, mean time "
+              "to goal %.2f s\n",
+              a.min_obstacle_distance, a.proposition3_bound, a.max_final_goal_distance, a.mean_time_to_goal);
+  std::printf("  %lld plans, %lld failed; replanning time p50 %.2f ms, p99 %.2f ms; |f| p99 %.3f, max %.3f\n",
+              static_cast<long long>(a.plans), static_cast<long long>(a.plan_failures), a.plan_time_p50 * 1e3,
+              a.plan_time_p99 * 1e3, a.force_p99, a.force_max);
+  std::string checks;
+  for (const auto& c : a.checks)
+    if (!c.passed) checks += (checks.empty() ? "" : "; ") + c.detail;
+  std::printf("  acceptance: %s%s\n", a.passed ? "passed" : "FAILED: ", checks.c_str());
+  constexpr std::size_t kShown = 10;
+  for (std::size_t i = 0; i < a.failures.size() && i < kShown; ++i) {
+    const sim::TrialResult& t = b.trials[static_cast<std::size_t>(a.failures[i])];
+    std::printf("  %s seed %llu (min obstacle distance %.3f m): %s\n", sim::toString(t.summary.outcome),
+                static_cast<unsigned long long>(t.summary.seed), t.summary.min_obstacle_distance,
+                sim::replayCommand(b.meta, t).c_str());
+  }
+  if (a.failures.size() > kShown)
+    std::printf("  ... %zu more failures in %s/summary.json\n", a.failures.size() - kShown, out.c_str());
+  if (b.elapsed_s >= 0)
+    std::printf("  %s wall on %d threads (%.2f trials/s)\n", seconds(b.elapsed_s).c_str(), b.meta.jobs,
+                b.elapsed_s > 0 ? a.trials / b.elapsed_s : 0.0);
+  std::printf("  wrote %s/{trials.csv,histograms.csv,trajectories.csv,config.yaml,summary.json}\n", out.c_str());
+}
+
+int runBatchCmd(const BatchArgs& args) {
+  sim::BatchSpec spec;
+  try {
+    if (args.seed < 0) throw sim::BatchError("--seed " + std::to_string(args.seed) + ": must be >= 0");
+    spec.meta.config_path = args.config;
+    spec.meta.plant = args.plant;
+    spec.meta.op = args.op;
+    spec.meta.planner = args.planner;
+    spec.meta.condition = args.condition;
+    spec.meta.seed = static_cast<std::uint64_t>(args.seed);
+    spec.meta.trials = args.trials;
+    spec.meta.shard = sim::parseShard(args.shard);
+    spec.meta.trajectory_period = args.trajectory_period;
+    spec.jobs = args.jobs;
+    sim::checkBatchSpec(spec);
+    spec.params = config::loadParams(args.config);
+    std::ifstream in(args.config, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    spec.config_text = text.str();
+    sim::prepareOutputDir(args.out);  // fail before a long run, not after it
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav batch: %s\n", e.what());
+    return kExitBadInput;
+  }
+  ProgressBar bar(args.quiet);
+  const sim::BatchResult result = sim::runBatch(spec, [&bar](const sim::BatchProgress& p) { bar(p); });
+  try {
+    sim::writeBatch(args.out, result);
+  } catch (const sim::OutputError& e) {
+    std::fprintf(stderr, "conav batch: %s\n", e.what());
+    return kExitBadInput;
+  }
+  printOutcome("conav batch", result, args.out);
+  return 0;
+}
+
+int runMergeCmd(const std::vector<std::string>& dirs, const std::string& out) {
+  sim::BatchResult merged;
+  try {
+    std::error_code ec;
+    const fs::path out_abs = fs::weakly_canonical(out, ec);
+    std::vector<sim::BatchResult> parts;
+    for (const auto& d : dirs) {
+      if (!ec && fs::weakly_canonical(d, ec) == out_abs)
+        throw sim::BatchError("--out " + out + " is one of the inputs: merge into a new directory");
+      parts.push_back(sim::readBatch(d));
+    }
+    merged = sim::mergeBatches(parts, dirs);
+    sim::writeBatch(out, merged);
+  } catch (const sim::BatchError& e) {
+    std::fprintf(stderr, "conav merge: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const sim::OutputError& e) {
+    std::fprintf(stderr, "conav merge: %s\n", e.what());
+    return kExitBadInput;
+  }
+  printOutcome("conav merge", merged, out);
+  return 0;
+}
+
+}  // namespace
+
+void addBatchCommands(CLI::App& app, Registry& registry) {
+  auto a = std::make_shared<BatchArgs>();
+  auto* sub = app.add_subcommand(
+      "batch",
+      "Run N random trials of the paper's protocol (Section VI-A) on all cores and aggregate them.\n"
+      "Trial i uses seed S + i: `conav run --config F --seed S+i` (same plant, operator, planner, condition) "
+      "replays it.\nExample: conav batch --config configs/paper.yaml --trials 100 --out out/paper-kinematic");
+  sub->add_option("--config", a->config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
+  sub->add_option("--trials", a->trials, "N: trials in the whole sweep (all shards); paper: 100")
+      ->capture_default_str();
+  sub->add_option("--plant", a->plant, "kinematic (eq. 8, the paper's model) | mujoco (Jetbot physics)")
+      ->capture_default_str();
+  sub->add_option("--operator", a->op, "pilot (eq. 9 virtual pilot) | stylus (the pilot's hand on the MuJoCo stylus)")
+      ->capture_default_str();
+  sub->add_option("--condition", a->condition,
+                  "proposed (f_c + f_o, the paper) | collision-only (f_c alone) | none (the pilot alone)")
+      ->capture_default_str();
+  sub->add_option("--planner", a->planner, "nh-rrt | rs-rrt (wall-clock budget: not reproducible) | direct")
+      ->capture_default_str();
+  sub->add_option("--out", a->out, "output directory (created if missing; files in it are replaced)")->required();
+  sub->add_option("--seed", a->seed, "S: trial i draws randomScenario(S + i) and seeds its planner with S + i")
+      ->capture_default_str();
+  sub->add_option("--jobs,-j", a->jobs,
+                  "threads (0: all cores, " + std::to_string(std::thread::hardware_concurrency()) +
+                      " here); results do not depend on it")
+      ->capture_default_str();
+  sub->add_option("--shard", a->shard,
+                  "I/K: run only the I-th (from 0) of K disjoint slices, trials [I*N/K, (I+1)*N/K); combine the K "
+                  "outputs with `conav merge`")
+      ->capture_default_str();
+  sub->add_option("--trajectory-period", a->trajectory_period,
+                  "seconds between the poses kept in trajectories.csv (0: none)")
+      ->capture_default_str();
+  sub->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
+  registry.add(sub, [a]() { return runBatchCmd(*a); });
+
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto* merge = app.add_subcommand(
+      "merge",
+      "Combine the outputs of `conav batch --shard I/K` (all K of them) into the files one run gives.\n"
+      "Example: conav merge out/shard-* --out out/paper-kinematic");
+  merge->add_option("dirs", *dirs, "shard output directories")->required();
+  merge->add_option("--out", *out, "output directory (created if missing)")->required();
+  registry.add(merge, [dirs, out]() { return runMergeCmd(*dirs, *out); });
+}
+
+}  // namespace conav::app

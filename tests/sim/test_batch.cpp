@@ -1,0 +1,455 @@
+// Batch experiments: shards, the thread pool, merge, replays and the CLI's
+// bad-input handling. Sweeps here are a few trials of the paper's protocol
+// with a shorter timeout, so the suite stays fast.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "conav/config/params_yaml.hpp"
+#include "conav/sim/batch.hpp"
+#include "conav/sim/scenario.hpp"
+
+using namespace conav;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(CONAV_EXE) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Per process, so that `ctest -j` can run these tests side by side.
+fs::path tmp(const std::string& name) {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(testing::TempDir()) / ("conav_batch_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir / name;
+}
+
+/// configs/paper.yaml with a 10 s timeout (episodes of the protocol take ~5 s).
+const fs::path& testConfig() {
+  static const fs::path p = [] {
+    std::string text = slurp(CONAV_SOURCE_DIR "/configs/paper.yaml");
+    const std::string from = "timeout: 60.0", to = "timeout: 10.0";
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos);
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    const fs::path path = tmp("config.yaml");
+    std::ofstream(path) << text;
+    return path;
+  }();
+  return p;
+}
+
+constexpr int kTrials = 4;
+
+std::string batchArgs(const std::string& extra, const fs::path& out) {
+  return "batch --config " + testConfig().string() + " --trials " + std::to_string(kTrials) + " --seed 3 -q " + extra +
+         " --out " + out.string();
+}
+
+/// trials.csv without its wall-clock columns (the last four), the only ones that may differ between runs.
+std::string deterministicTrials(const fs::path& dir) {
+  std::istringstream in(slurp(dir / "trials.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+/// histograms.csv without the plan-time column (wall clock).
+std::string deterministicHistograms(const fs::path& dir) {
+  std::istringstream in(slurp(dir / "histograms.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+/// summary.json without what depends on the wall clock or on how the sweep was split.
+json deterministicSummary(const fs::path& dir) {
+  json j = json::parse(slurp(dir / "summary.json"));
+  j.erase("timing");
+  j.erase("replan_time_s");
+  j["run"].erase("jobs");
+  j["run"].erase("merged_from");
+  return j;
+}
+
+/// The sweeps the CLI tests compare: one run with 1 and with 2 threads, the three shards of it, and a
+/// shard of a different sweep (condition none).
+void runSweeps() {
+  for (const auto* d : {"j1", "j2", "s0", "s1", "s2", "none"}) fs::remove_all(tmp(d));
+  std::vector<Result> results;
+  results.push_back(run(batchArgs("--jobs 1", tmp("j1"))));
+  results.push_back(run(batchArgs("--jobs 2", tmp("j2"))));
+  for (int i = 0; i < 3; ++i)
+    results.push_back(run(batchArgs("--jobs 2 --shard " + std::to_string(i) + "/3", tmp("s" + std::to_string(i)))));
+  results.push_back(run(batchArgs("--jobs 2 --shard 1/3 --condition none", tmp("none"))));
+  for (const auto& r : results) ASSERT_EQ(r.code, 0) << r.output;
+}
+
+}  // namespace
+
+// ---- library ------------------------------------------------------------------
+
+TEST(BatchShard, ParsesIOverK) {
+  const sim::Shard s = sim::parseShard("2/5");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 5);
+  EXPECT_EQ(s.str(), "2/5");
+  for (const char* bad : {"3/2", "2/2", "-1/2", "1/0", "a/b", "2", "1/2/3", ""}) {
+    try {
+      sim::parseShard(bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const sim::BatchError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--shard ") + bad), std::string::npos) << e.what();
+    }
+  }
+  try {
+    sim::parseShard("3/2");
+  } catch (const sim::BatchError& e) {
+    EXPECT_NE(std::string(e.what()).find("0..1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BatchShard, ShardsPartitionTheTrials) {
+  for (int n = 1; n <= 40; ++n)
+    for (int k = 1; k <= n; ++k) {
+      int next = 0;
+      for (int i = 0; i < k; ++i) {
+        const sim::TrialRange r = sim::shardTrials(n, {i, k});
+        ASSERT_EQ(r.begin, next) << n << " " << i << "/" << k;
+        ASSERT_GE(r.size(), n / k);
+        ASSERT_LE(r.size(), n / k + 1);
+        next = r.end;
+      }
+      ASSERT_EQ(next, n);
+    }
+  EXPECT_EQ(sim::trialSeed(100, 7), 107u);
+}
+
+TEST(BatchHistogram, PercentilesWithinABinAndMergeable) {
+  std::mt19937_64 rng(11);
+  std::lognormal_distribution<double> dist(0.0, 1.0);
+  std::vector<double> values;
+  sim::LogHistogram a = sim::LogHistogram::forces(), b = sim::LogHistogram::forces(),
+                    all = sim::LogHistogram::forces();
+  for (int i = 0; i < 20000; ++i) {
+    const double v = i % 5 == 0 ? 0.0 : dist(rng);
+    values.push_back(v);
+    (i % 2 == 0 ? a : b).add(v);
+    all.add(v);
+  }
+  a.merge(b);
+  EXPECT_EQ(a.encode(), all.encode());
+  EXPECT_EQ(a.count(), 20000);
+  EXPECT_EQ(a.countBelowLo(), 4000);
+  for (const double p : {10.0, 50.0, 90.0, 99.0}) {
+    const double exact = sim::percentile(values, p);
+    if (exact == 0.0) EXPECT_EQ(a.percentile(p), 0.0);
+    else EXPECT_NEAR(a.percentile(p) / exact, 1.0, 0.06) << p;
+  }
+  sim::LogHistogram back = sim::LogHistogram::forces();
+  back.decode(a.encode());
+  EXPECT_EQ(back.encode(), a.encode());
+  EXPECT_THROW(back.decode("1:2;x"), sim::BatchError);
+  EXPECT_THROW(back.decode("100000:1"), sim::BatchError);
+  EXPECT_THROW(back.merge(sim::LogHistogram::planTimes()), sim::BatchError);
+  back.add(1e9);  // overflow bin
+  EXPECT_EQ(back.percentile(100), 100.0);
+}
+
+TEST(BatchLibrary, WriteReadRoundTripsExactly) {
+  sim::BatchSpec spec;
+  spec.params = config::loadParams(testConfig().string());
+  spec.config_text = slurp(testConfig());
+  spec.meta.config_path = testConfig().string();
+  spec.meta.trials = 2;
+  spec.meta.seed = 20;
+  spec.meta.planner = "direct";  // fast: one rollout per plan
+  spec.jobs = 2;
+  int calls = 0;
+  const sim::BatchResult b = sim::runBatch(spec, [&calls](const sim::BatchProgress& p) {
+    ++calls;
+    EXPECT_EQ(p.total, 2);
+    EXPECT_EQ(p.done, calls);
+  });
+  EXPECT_EQ(calls, 2);
+  ASSERT_EQ(b.trials.size(), 2u);
+  EXPECT_EQ(b.trials[1].trial, 1);
+  EXPECT_EQ(b.trials[1].summary.seed, 21u);
+  EXPECT_EQ(b.trials[1].summary.scenario, "random seed 21");
+  EXPECT_FALSE(b.trials[0].trajectory.empty());
+  EXPECT_GT(b.trials[0].force.count(), 0);
+  EXPECT_EQ(b.trials[0].force.count(), b.trials[0].summary.steps);
+
+  const fs::path dir = tmp("roundtrip");
+  fs::remove_all(dir);
+  sim::writeBatch(dir, b);
+  const sim::BatchResult r = sim::readBatch(dir);
+  EXPECT_EQ(sim::trialsCsv(r.trials), slurp(dir / "trials.csv"));
+  EXPECT_EQ(sim::histogramsCsv(r.trials), slurp(dir / "histograms.csv"));
+  EXPECT_EQ(sim::trajectoriesCsv(r.trials), slurp(dir / "trajectories.csv"));
+  EXPECT_EQ(sim::batchSummaryJson(r), slurp(dir / "summary.json"));
+  EXPECT_EQ(r.meta.config_hash, sim::configHash(spec.params));
+
+  // An edited config copy no longer matches the hash the results were made with.
+  std::ofstream(dir / "config.yaml", std::ios::app) << "\nguidance:\n  k: 4.0\n";
+  EXPECT_THROW(sim::readBatch(dir), sim::BatchError);
+}
+
+#ifdef CONAV_WITH_MUJOCO
+TEST(BatchLibrary, MujocoTrialsDoNotDependOnJobs) {
+  // One MuJoCo model and data per plant: trials on two threads give the single-thread results.
+  sim::BatchSpec spec;
+  spec.params = config::loadParams(testConfig().string());
+  spec.meta.plant = "mujoco";
+  spec.meta.planner = "direct";
+  spec.meta.trials = 3;
+  spec.meta.seed = 7;
+  spec.jobs = 1;
+  const sim::BatchResult one = sim::runBatch(spec);
+  spec.jobs = 3;
+  const sim::BatchResult three = sim::runBatch(spec);
+  auto strip = [](std::vector<sim::TrialResult> trials) {
+    for (auto& t : trials) {
+      t.summary.wall_s = t.plan_time_median_s = t.plan_time_p99_s = t.plan_time_max_s = 0.0;
+      t.plan_time = sim::LogHistogram::planTimes();
+    }
+    return sim::trialsCsv(trials) + sim::histogramsCsv(trials) + sim::trajectoriesCsv(trials);
+  };
+  EXPECT_EQ(strip(one.trials), strip(three.trials));
+  EXPECT_EQ(one.trials[0].summary.plant, "mujoco");
+}
+#endif
+
+TEST(BatchLibrary, SpecChecksNameTheOption) {
+  sim::BatchSpec spec;
+  spec.meta.trials = 0;
+  try {
+    sim::checkBatchSpec(spec);
+    ADD_FAILURE();
+  } catch (const sim::BatchError& e) {
+    EXPECT_NE(std::string(e.what()).find("--trials 0"), std::string::npos) << e.what();
+  }
+  spec.meta.trials = 2;
+  spec.meta.shard = {1, 3};
+  EXPECT_THROW(sim::checkBatchSpec(spec), sim::BatchError);  // more shards than trials
+  spec.meta.shard = {0, 1};
+  spec.meta.condition = "half";
+  EXPECT_THROW(sim::checkBatchSpec(spec), sim::BatchError);
+}
+
+// ---- the command line -------------------------------------------------------------
+
+static void checkResultsDoNotDependOnJobs() {
+  EXPECT_EQ(deterministicTrials(tmp("j1")), deterministicTrials(tmp("j2")));
+  EXPECT_EQ(deterministicHistograms(tmp("j1")), deterministicHistograms(tmp("j2")));
+  EXPECT_EQ(slurp(tmp("j1") / "trajectories.csv"), slurp(tmp("j2") / "trajectories.csv"));
+  EXPECT_EQ(deterministicSummary(tmp("j1")), deterministicSummary(tmp("j2")));
+  const json j = json::parse(slurp(tmp("j2") / "summary.json"));
+  EXPECT_EQ(j["trials"], kTrials);
+  EXPECT_EQ(j["run"]["jobs"], 2);
+  EXPECT_EQ(j["run"]["seed"], 3);
+  for (const char* key : {"reached_goal", "collisions", "min_obstacle_distance", "max_final_goal_distance",
+                          "mean_time_to_goal", "plan_failures", "replan_time_s", "force", "proposition3_bound",
+                          "acceptance"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["replan_time_s"].contains("p99"));
+  EXPECT_TRUE(j["force"].contains("p99"));
+  EXPECT_NEAR(j["proposition3_bound"].get<double>(), 0.4 - std::log(4.0 / 3.0), 1e-12);
+}
+
+static void checkMergedShardsEqualOneRun() {
+  const fs::path merged = tmp("merged");
+  fs::remove_all(merged);
+  // Any order of the shard directories.
+  const Result r = run("merge " + tmp("s2").string() + " " + tmp("s0").string() + " " + tmp("s1").string() +
+                       " --out " + merged.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(deterministicTrials(merged), deterministicTrials(tmp("j2")));
+  EXPECT_EQ(deterministicHistograms(merged), deterministicHistograms(tmp("j2")));
+  EXPECT_EQ(slurp(merged / "trajectories.csv"), slurp(tmp("j2") / "trajectories.csv"));
+  EXPECT_EQ(deterministicSummary(merged), deterministicSummary(tmp("j2")));
+  EXPECT_EQ(slurp(merged / "config.yaml"), slurp(tmp("j2") / "config.yaml"));
+  // The shards' rows are the single run's rows.
+  const json s1 = json::parse(slurp(tmp("s1") / "summary.json"));
+  EXPECT_EQ(s1["run"]["shard"], "1/3");
+  EXPECT_EQ(s1["trials"], 1);
+}
+
+static void checkMergeRefusesOverlapsGapsAndOtherSweeps() {
+  const std::string out = " --out " + tmp("bad_merge").string();
+  Result r = run("merge " + tmp("s0").string() + " " + tmp("s1").string() + " " + tmp("s2").string() + " " +
+                 tmp("s1").string() + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("overlapping"), std::string::npos) << r.output;
+
+  r = run("merge " + tmp("j2").string() + " " + tmp("s0").string() + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("overlapping"), std::string::npos) << r.output;
+
+  r = run("merge " + tmp("s0").string() + " " + tmp("s2").string() + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing trial 1 "), std::string::npos) << r.output;
+
+  r = run("merge " + tmp("s0").string() + " " + tmp("none").string() + " " + tmp("s2").string() + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("condition"), std::string::npos) << r.output;
+
+  r = run("merge " + tmp("s0").string() + " " + tmp("s1").string() + " " + tmp("s2").string() + " --out " +
+          tmp("s1").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("one of the inputs"), std::string::npos) << r.output;
+
+  r = run("merge " + testing::TempDir() + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp("bad_merge") / "summary.json"));
+}
+
+static void checkARowReplaysWithConavRun() {
+  std::istringstream rows(slurp(tmp("j2") / "trials.csv"));
+  std::string header, row;
+  std::getline(rows, header);
+  std::getline(rows, row);
+  std::getline(rows, row);  // trial 1
+  std::vector<std::string> f;
+  std::stringstream ss(row);
+  for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+  ASSERT_GE(f.size(), 14u);
+  EXPECT_EQ(f[0], "1");
+  EXPECT_EQ(f[1], "4");  // --seed 3: trial 1 has seed 4
+  const fs::path out = tmp("replay");
+  fs::remove_all(out);
+  const Result r = run("run --config " + (tmp("j2") / "config.yaml").string() + " --seed " + f[1] + " --out " +
+                       out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["scenario"], f[2]);
+  EXPECT_EQ(s["outcome"], f[3]);
+  EXPECT_EQ(s["min_obstacle_distance"].get<double>(), std::stod(f[6]));
+  EXPECT_EQ(s["min_clearance"].get<double>(), std::stod(f[7]));
+  EXPECT_EQ(s["final_goal_distance"].get<double>(), std::stod(f[8]));
+  EXPECT_EQ(s["duration_s"].get<double>(), std::stod(f[9]));
+  EXPECT_EQ(s["steps"].get<long long>(), std::stoll(f[10]));
+  EXPECT_EQ(s["plans"].get<int>(), std::stoi(f[11]));
+  EXPECT_EQ(s["plan_failures"].get<int>(), std::stoi(f[12]));
+  EXPECT_EQ(s["max_force"].get<double>(), std::stod(f[13]));
+}
+
+static void checkReportWritesMarkdownAndPlots() {
+  const fs::path out = tmp("report");
+  fs::remove_all(out);
+  const Result r = run("report " + tmp("j2").string() + " " + tmp("none").string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("| kinematic | pilot | proposed | 4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| kinematic | pilot | none | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Prop. 3"), std::string::npos);
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".png") {
+      ++pngs;
+      EXPECT_EQ(slurp(e.path()).substr(1, 3), "PNG") << e.path();
+      EXPECT_NE(md.find(e.path().filename().string()), std::string::npos) << e.path();
+    }
+  EXPECT_EQ(pngs, 5);  // 2 histograms, 2 montages, 1 side-by-side comparison
+
+  const Result several = run("report " + tmp("j2").string() + " " + tmp("none").string());
+  EXPECT_EQ(several.code, 2);
+  EXPECT_NE(several.output.find("--out"), std::string::npos) << several.output;
+}
+
+// One test, so that the sweeps run once however ctest schedules the tests.
+TEST(BatchCli, JobsShardsMergeReplayAndReport) {
+  runSweeps();
+  if (HasFatalFailure()) return;
+  {
+    SCOPED_TRACE("ResultsDoNotDependOnJobs");
+    checkResultsDoNotDependOnJobs();
+  }
+  {
+    SCOPED_TRACE("MergedShardsEqualOneRun");
+    checkMergedShardsEqualOneRun();
+  }
+  {
+    SCOPED_TRACE("MergeRefusesOverlapsGapsAndOtherSweeps");
+    checkMergeRefusesOverlapsGapsAndOtherSweeps();
+  }
+  {
+    SCOPED_TRACE("ARowReplaysWithConavRun");
+    checkARowReplaysWithConavRun();
+  }
+  {
+    SCOPED_TRACE("ReportWritesMarkdownAndPlots");
+    checkReportWritesMarkdownAndPlots();
+  }
+}
+
+TEST(BatchCli, BadInputExits2WithAClearMessage) {
+  const std::string base = "batch --config " + testConfig().string() + " -q ";
+  const fs::path out = tmp("bad");
+  Result r = run(base + "--trials 4 --shard 3/2 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--shard 3/2"), std::string::npos) << r.output;
+
+  r = run(base + "--trials 0 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--trials 0"), std::string::npos) << r.output;
+
+  r = run(base + "--trials 2 --shard 2/3 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--shard 2/3"), std::string::npos) << r.output;
+
+  r = run(base + "--trials 2 --out /proc/conav-no");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/proc/conav-no"), std::string::npos) << r.output;
+
+  r = run(base + "--trials 2 --condition half --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("half"), std::string::npos) << r.output;
+
+  r = run("batch --config /nonexistent.yaml --trials 2 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent.yaml"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+
+  r = run("report " + out.string() + "-missing");
+  EXPECT_EQ(r.code, 2) << r.output;
+}
