@@ -18,6 +18,9 @@ endif()
 if(CONAV_WITH_ROS)
   add_subdirectory(ros)
 endif()
+if(TARGET conav_viewer)
+  add_subdirectory(viewer)  # conav-view: input devices, session, the window under Xvfb
+endif()
 
 # find_package(conav) from an installed tree (needs the libraries built first).
 add_test(NAME install.consumer_builds_against_package

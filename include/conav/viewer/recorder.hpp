@@ -1,0 +1,36 @@
+// Recording a live session in `conav run`'s format: DIR/log.csv (one row per
+// force-loop tick), DIR/paths.csv (every plan and every change of P, for
+// `conav render --log DIR`), DIR/scenario.yaml and, at the end, DIR/summary.json.
+// Fed from the force-loop thread; files appear under their final names only
+// when complete (sim::CsvLogWriter, sim::PathLogWriter, sim::writeFileAtomic).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "conav/sim/episode.hpp"
+#include "conav/sim/log_reader.hpp"
+#include "conav/sim/logs.hpp"
+
+namespace conav::viewer {
+
+class Recorder {
+ public:
+  /// Creates DIR and writes scenario.yaml; throws sim::OutputError naming the path.
+  Recorder(std::filesystem::path dir, const sim::Scenario& scenario, const core::Params& params);
+  void onPlan(const core::PlanResult& plan, double t) { paths_->onPlan(plan, t); }
+  void onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) {
+    log_->onStep(record, guidance);
+    paths_->onStep(record, guidance);
+  }
+  /// Completes log.csv and paths.csv and writes summary.json.
+  void finish(const sim::EpisodeSummary& summary);
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::unique_ptr<sim::CsvLogWriter> log_;
+  std::unique_ptr<sim::PathLogWriter> paths_;
+};
+
+}  // namespace conav::viewer
