@@ -12,8 +12,13 @@ control_law:
 
 robot:
   radius: 0.09      # Jetbot footprint fits a 0.09 m circle (design brief); paper requires lambda_o > R
-  v_max: 1.0        # matches the pilot's unit speed (paper: ||q_u|| = 1), so t_ahead covers one pilot second
-  a_max: 1.0        # gives t_ahead = v_max / a_max = 1 s: q_g ~1 m ahead, inside d = 1.5
+  v_max: 1.0        # matches the pilot's unit speed (paper: ||q_u|| = 1); also the wheels' top speed (33 rad/s)
+  a_max: 2.5        # the Jetbot's braking: its motors (0.08 N.m stall, models/jetbot_robot.xml) give ~2.6 m/s^2 (a
+                    # test measures it); it tips over at ~3.9. t_ahead = v_max / a_max = 0.4 s: q_g is where the
+                    # robot could stop. Braking from 1 m/s takes v^2 / 2a = 0.2 m of f_c's 0.29 m band (lambda_a
+                    # minus Prop. 3's bound); at 1.0 it takes 0.5 m and the MuJoCo plant hits what the kinematic one
+                    # (no inertia) stops short of. Seeds 0-99: MuJoCo 89 reached / 9 collided at 1.0, 98 / 2 at 2.5;
+                    # kinematic 98 / 0 at 1.0 (2 timeouts: the pilot circles a goal beside it), 100 / 0 at 2.5
   w_max: 10.0       # physical plants only: a Jetbot turns about 10 rad/s at full opposite wheel speed
 
 guidance:
@@ -21,17 +26,16 @@ guidance:
   lambda_a: 0.4     # paper: lambda_a = 0.4 (eq. 6)
   c_min: 0.05       # dead band: a pilot within 5 cm of the path feels nothing (about half R)
   c_max: 0.30       # full f_o at 30 cm off the path, i.e. once the robot is clear of its own width twice
-  c_act: 1.0        # paths more than 1 m away (one t_ahead of travel) are ignored, as eq. 7 intends
-  detection_radius: 1.5   # d: covers q_g (1 m ahead) plus the largest obstacle radius of the protocol
+  c_act: 1.0        # paths more than 1 m away (a second of the pilot's travel) are ignored, as eq. 7 intends
+  detection_radius: 1.5   # d: covers q_g (0.4 m ahead, more once extended) plus the largest obstacle radius of the protocol
   angular_gain: 12.0      # f_w = 12 F.n = F.n / l, l = 0.083 m (brief's default is 1): the point l ahead of the axle (inside R)
                           # then moves by q_u + f in the plane (v h + l w n = q_u + F), the holonomic v_r = v_u - k|f_c| of
                           # Prop. 3's proof (eq. 17), as long as w is not saturated; with a small gain f_v = F.h brakes an
                           # oblique approach only by cos(delta) while the pilot's PD turns back in. Seeds 0-99, kinematic:
                           # f_c alone collides 22 times at 5, 4 at 10, 0 at 20; proposed collides 4 times at 5, 0 at 12
-                          # (with max_curvature 8; seeds 0-999: 0 collisions, 4% time out with the pilot circling the goal:
-                          # its PD turns at most kp pi/2 = 3.1 rad/s, a 0.32 m circle, wider than stop_distance 0.25).
-                          # Above ~12 the MuJoCo plant (|w| <= w_max, a_max on v) chatters: showcase_gap collides at 15, 20
-  path_irrelevance: 0.5   # Alg. 2 line 2: P whose end is > 0.5 m from q_g (half a look-ahead) is irrelevant
+                          # (with max_curvature 8 and a_max 1). Above ~12 the MuJoCo plant (|w| <= w_max, a_max on v)
+                          # chatters: showcase_gap collided at 15 and 20
+  path_irrelevance: 0.5   # Alg. 2 line 2: P whose end is > 0.5 m from q_g (five replans of travel at 1 m/s) is irrelevant
 
 planner:
   lambda_sf_obs: 0.20     # > v_max dt + R = 0.091 (Section III); 0.2 leaves C_min and the Prop. 3 margin

@@ -123,22 +123,23 @@
          ctrlrange +/-33 rad/s = 1.0 m/s top speed / 0.03 m radius.
          kv = 0.1 N.m.s/rad: effective wheel inertia ~ 7e-4 kg.m^2
          (tyre + reflected share of the 1.4 kg robot) -> ~7 ms time constant.
-         forcerange +/-0.06 N.m (below a TT gear motor's ~0.08 N.m stall
-         torque) bounds acceleration to ~2 * 0.06 / (0.03 * 1.41 kg)
-         = 2.8 m/s^2. Needed: the centre of mass is 2 cm behind the axle,
-         5 cm above the floor and nothing supports the nose, so braking
-         harder than ~g * 0.02 / 0.05 = 3.9 m/s^2 tips the robot forward
-         (measured: a full +33 -> -33 rad/s reversal flips it at 0.3 and
-         0.1 N.m, not at 0.08 or 0.06). Planner a_max should stay <= ~2.5.
+         forcerange +/-0.08 N.m (a TT gear motor's stall torque) bounds
+         acceleration to ~2.6 m/s^2 (measured by tests/sim/test_mujoco.cpp;
+         2 * 0.08 / (0.03 * 1.41 kg) = 3.8 without the wheels' inertia). The
+         centre of mass is 2 cm behind the axle, 5 cm above the floor and
+         nothing supports the nose, so braking harder than
+         ~g * 0.02 / 0.05 = 3.9 m/s^2 tips the robot forward (measured: a
+         full +33 -> -33 rad/s reversal flips it at 0.3 and 0.1 N.m, not at
+         0.08 or 0.06). robot.a_max (configs/paper.yaml: 2.5) stays below.
          Positive ctrl on both wheels drives the robot forward (+x): the
          hinge axis is +y, and rolling about +y moves the wheel centre
          along +x. Hence v = r (wl + wr) / 2, omega = r (wr - wl) / track. -->
     <velocity name="left_motor" joint="left_wheel" kv="0.1"
               ctrllimited="true" ctrlrange="-33 33"
-              forcelimited="true" forcerange="-0.06 0.06"/>
+              forcelimited="true" forcerange="-0.08 0.08"/>
     <velocity name="right_motor" joint="right_wheel" kv="0.1"
               ctrllimited="true" ctrlrange="-33 33"
-              forcelimited="true" forcerange="-0.06 0.06"/>
+              forcelimited="true" forcerange="-0.08 0.08"/>
   </actuator>
 
   <sensor>

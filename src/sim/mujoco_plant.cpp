@@ -38,6 +38,11 @@ void MujocoPlant::step(const core::Twist& command, double dt) {
   if (peak > j.max_wheel_speed) {
     wl *= j.max_wheel_speed / peak;
     wr *= j.max_wheel_speed / peak;
+    // The next step's a_max slew starts from the speed the wheels were asked
+    // for, not from the unscaled one: otherwise, once the turn eases, v would
+    // climb back toward a stale target while the command has dropped.
+    limited_.v = 0.5 * j.wheel_radius * (wl + wr);
+    limited_.w = j.wheel_radius * (wr - wl) / j.track;
   }
   d->ctrl[scene_->leftMotor()] = wl;
   d->ctrl[scene_->rightMotor()] = wr;

@@ -128,7 +128,7 @@ TEST(MujocoPlant, WheelKinematicsGiveTheCommandedTwist) {
 }
 
 TEST(MujocoPlant, RespectsVmaxAndAmax) {
-  const core::Params params = paperParams();  // v_max 1, a_max 1
+  const core::Params params = paperParams();  // v_max 1, a_max 2.5
   sim::MujocoPlant plant(emptyScenario(), params);
   plant.reset({0.0, 0.0, 0.0});
   double v_at_200ms = 0.0, v_peak = 0.0;
@@ -146,6 +146,35 @@ TEST(MujocoPlant, RespectsVmaxAndAmax) {
   for (int i = 0; i < 1500; ++i) plant.step({std::nan(""), std::nan("")}, params.sim.dt);
   EXPECT_TRUE(plant.state().pose.isFinite());
   EXPECT_LT(std::abs(plant.state().twist.v), 0.05);
+}
+
+// robot.a_max (2.5 m/s², paper.yaml) is a braking the Jetbot can give: full speed
+// to full reverse stops it within v²/2a plus the servo lag, and the motors'
+// 0.08 N·m never tip it onto its unsupported nose (it tips at ~3.9 m/s²).
+TEST(MujocoPlant, BrakesAtAmaxFromFullSpeedAndStaysUpright) {
+  const core::Params params = paperParams();
+  sim::MujocoPlant plant(emptyScenario(), params);
+  plant.reset({0.0, 0.0, 0.0});
+  for (int i = 0; i < 1000; ++i) plant.step({params.robot.v_max, 0.0}, params.sim.dt);
+  ASSERT_NEAR(plant.state().twist.v, params.robot.v_max, 0.03);
+  const double x0 = plant.state().pose.x;
+  const int q = plant.scene().robotQposAddress();
+  double min_up = 1.0, x_stop = x0;
+  bool stopped = false;
+  for (int i = 0; i < 1500; ++i) {
+    plant.step({-params.robot.v_max, 0.0}, params.sim.dt);
+    const mjtNum* quat = plant.scene().data()->qpos + q + 3;  // w, x, y, z
+    min_up = std::min(min_up, 1.0 - 2.0 * (quat[1] * quat[1] + quat[2] * quat[2]));  // body z · world z
+    if (!stopped && plant.state().twist.v <= 0.0) {
+      stopped = true;
+      x_stop = plant.state().pose.x;
+    }
+  }
+  ASSERT_TRUE(stopped);
+  const double v = params.robot.v_max, a = params.robot.a_max;
+  EXPECT_LE(x_stop - x0, v * v / (2.0 * a) + 0.02) << "braked slower than a_max";
+  EXPECT_GT(min_up, std::cos(10.0 * M_PI / 180.0)) << "pitched more than 10 degrees";
+  EXPECT_NEAR(plant.state().twist.v, -params.robot.v_max, 0.05);
 }
 
 TEST(MujocoPlant, AgreesWithTheKinematicModelWithoutObstacles) {
