@@ -43,6 +43,7 @@ struct BenchPlannerArgs {
   std::int64_t seed = 1;
   double budget_ms = 5.0;
   double baseline_budget_s = 1.0;
+  double t_ahead = 0.0;  ///< 0: the config's v_max / a_max
   bool json = false;
 };
 
@@ -192,6 +193,14 @@ int benchPlanner(const BenchPlannerArgs& a) {
                  a.baseline_budget_s);
     return kExitBadInput;
   }
+  if (a.t_ahead != 0.0) {
+    if (!(a.t_ahead > 0.0) || !std::isfinite(a.t_ahead)) {
+      std::fprintf(stderr, "%s: --t-ahead %g: must be a positive number of seconds (0: the config's)\n", me,
+                   a.t_ahead);
+      return kExitBadInput;
+    }
+    params.robot.a_max = params.robot.v_max / a.t_ahead;  // eq. 4: t_ahead = v_max / a_max
+  }
   const auto seed = static_cast<std::uint64_t>(a.seed);
   const std::vector<Problem> problems = makeProblems(seed, a.problems, params);
 
@@ -246,6 +255,7 @@ int benchPlanner(const BenchPlannerArgs& a) {
   out["budget_ms"] = a.budget_ms;
   out["baseline_budget_s"] = a.baseline_budget_s;
   out["planner_iterations"] = params.planner.iterations;
+  out["t_ahead_s"] = params.tAhead();
   out["hardware_threads"] = std::thread::hardware_concurrency();
   for (std::size_t k = 0; k < specs.size(); ++k) {
     nlohmann::json s = stats(results[k], problems);
@@ -263,8 +273,9 @@ int benchPlanner(const BenchPlannerArgs& a) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("%zu local problems (seed %lld; %d solved by the direct control-law rollout), config %s\n",
-              problems.size(), static_cast<long long>(a.seed), direct_free, a.config.c_str());
+  std::printf("%zu local problems (seed %lld; %d solved by the direct control-law rollout), config %s, "
+              "t_ahead %.2f s\n",
+              problems.size(), static_cast<long long>(a.seed), direct_free, a.config.c_str(), params.tAhead());
   std::printf("%-16s %-13s %-9s %8s %8s %19s %19s %19s %9s\n", "planner", "schedule", "budget", "success",
               "blocked", "first ms med / p99", "final ms med / p99", "cpu ms med / p99", "length m");
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -314,6 +325,10 @@ void addBenchPlannerCommand(CLI::App& bench, Registry& registry) {
   sub->add_option("--budget-ms", a->budget_ms, "NH-RRT* real-time budget, also the baseline's equal-time budget (ms)")
       ->capture_default_str();
   sub->add_option("--baseline-budget-s", a->baseline_budget_s, "the baseline's long budget (s)")->capture_default_str();
+  sub->add_option("--t-ahead", a->t_ahead,
+                  "look-ahead of the predicted goal q_g in seconds (eq. 4; 0: the config's v_max / a_max). "
+                  "Longer look-aheads put q_g behind more obstacles: harder problems")
+      ->capture_default_str();
   sub->add_flag("--json", a->json, "print JSON instead of a table");
   registry.add(sub, [a]() { return benchPlanner(*a); });
 }
