@@ -110,3 +110,17 @@ TEST(Cli, UnknownOptionValuesAreBadInput) {
   EXPECT_NE(r.output.find("bogus"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("mujoco"), std::string::npos) << "the message should list the accepted values: " << r.output;
 }
+
+TEST(Cli, BenchPlannerReportsBothPlannersAtTheChosenLookAhead) {
+  // A tiny problem set: the point is the command's contract, not its timings.
+  const Result r = run("bench planner --config " + kPaper +
+                       " --problems 3 --t-ahead 1 --budget-ms 2 --baseline-budget-s 0.01 --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"t_ahead_s\": 1.0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"problems\": 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("nh_rrt_star_where_baseline_found"), std::string::npos) << r.output;
+
+  const Result bad = run("bench planner --config " + kPaper + " --t-ahead -1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--t-ahead -1"), std::string::npos) << bad.output;
+}
