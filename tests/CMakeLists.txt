@@ -4,6 +4,7 @@ include(GoogleTest)
 function(conav_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

@@ -3,37 +3,25 @@
 // the value, no half-written video left posing as a finished one).
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <sys/wait.h>
 
 #include "conav/render/episode_trace.hpp"
 #include "conav/render/video.hpp"
 #include "conav/sim/log_reader.hpp"
+#include "support/conav_cli.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = conav::test::CliResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(CONAV_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
 
 fs::path tempDir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) / ("conav_render_cli_" + name);

@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,12 +12,12 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/batch.hpp"
 #include "conav/sim/scenario.hpp"
+#include "support/conav_cli.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
@@ -26,20 +25,9 @@ using nlohmann::json;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = conav::test::CliResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(CONAV_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -1,31 +1,20 @@
 // The conav command line: exit codes and messages, as a user sees them.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
+
+#include "support/conav_cli.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = conav::test::CliResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(CONAV_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
 
 fs::path writeTemp(const std::string& name, const std::string& text) {
   const fs::path p = fs::path(testing::TempDir()) / name;
