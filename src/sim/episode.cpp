@@ -9,6 +9,26 @@
 
 namespace conav::sim {
 
+StepRecord makeStepRecord(std::int64_t step, const core::PlantState& s, const core::OperatorOutput& u,
+                          const core::GuidanceOutput& g, double lambda_o) {
+  StepRecord rec;
+  rec.step = step;
+  rec.t = s.t;
+  rec.pose = s.pose;
+  rec.user = u.user;
+  rec.command = u.command;
+  rec.fc = g.fc;
+  rec.fo = g.fo;
+  rec.f = g.f;
+  rec.lambda_o = lambda_o;
+  rec.lambda_p = g.lambda_p;
+  rec.clearance = s.clearance;
+  rec.goal = g.goal.goal;
+  rec.path_length = g.path_remaining;
+  rec.has_path = g.has_path;
+  return rec;
+}
+
 const char* toString(Outcome o) {
   switch (o) {
     case Outcome::ReachedGoal: return "reached_goal";
@@ -108,20 +128,7 @@ EpisodeSummary EpisodeRunner::run() {
     const core::OperatorOutput u = operator_.act({s.t, dt, s.pose, s.velocity, g.f});
     sum.max_force = std::max(sum.max_force, g.f.norm());
 
-    rec.step = step;
-    rec.t = s.t;
-    rec.pose = s.pose;
-    rec.user = u.user;
-    rec.command = u.command;
-    rec.fc = g.fc;
-    rec.fo = g.fo;
-    rec.f = g.f;
-    rec.lambda_o = lambda_all;
-    rec.lambda_p = g.lambda_p;
-    rec.clearance = s.clearance;
-    rec.goal = g.goal.goal;
-    rec.path_length = g.path_remaining;
-    rec.has_path = g.has_path;
+    rec = makeStepRecord(step, s, u, g, lambda_all);
     for (auto* o : observers_) o->onStep(rec, guidance);
 
     plant_.step(u.command, dt);

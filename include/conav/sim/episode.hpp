@@ -32,6 +32,12 @@ struct StepRecord {
   bool has_path = false;
 };
 
+/// The row of one force-loop step from what the step computed (λ_o over all
+/// obstacles, not only the active ones). The episode runner and the live
+/// viewer both fill their rows with it, so both write the same log.
+StepRecord makeStepRecord(std::int64_t step, const core::PlantState& state, const core::OperatorOutput& op,
+                          const core::GuidanceOutput& guidance, double lambda_o);
+
 enum class Outcome { ReachedGoal, Collided, Timeout, OperatorStopped };
 const char* toString(Outcome outcome);
 
