@@ -334,6 +334,7 @@ void Session::endEpisode(sim::Outcome outcome) {
     std::lock_guard<std::mutex> lock(mutex_);
     last_summary_ = s;
   }
+  publish(false);  // the window's snapshot says "ended" by the time ended() does
   ended_flag_.store(true);
   char text[200];
   std::snprintf(text, sizeof text, "%s after %.2f s, min obstacle distance %.3f m", sim::toString(outcome),
