@@ -50,15 +50,7 @@ void RosHapticOperator::onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg
 const StreamHealth& RosHapticOperator::poll() {
   if (samples_.update()) {
     const Sample& s = samples_.front();
-    if (s.sequence != seen_sequence_) {
-      seen_sequence_ = s.sequence;
-      health_.received = true;
-      health_.last_receipt = s.receipt;
-      health_.messages = s.messages;
-      // Invalid when this message is, or when one arrived since the last poll (see RosPlant::poll).
-      health_.valid = s.valid && s.invalid == health_.invalid_messages;
-      health_.invalid_messages = s.invalid;
-      if (!health_.valid) std::memcpy(health_.detail, s.detail, sizeof health_.detail);
+    if (foldSample(s, seen_sequence_, health_)) {
       if (s.valid) {
         position_ = s.position;
         if (options_.capture_center && !center_captured_) {

@@ -52,16 +52,7 @@ void RosPlant::onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
 const StreamHealth& RosPlant::poll() {
   if (samples_.update()) {
     const Sample& s = samples_.front();
-    if (s.sequence != seen_sequence_) {
-      seen_sequence_ = s.sequence;
-      health_.received = true;
-      health_.last_receipt = s.receipt;
-      health_.messages = s.messages;
-      // Invalid when this message is, or when one arrived since the last poll
-      // even if a valid one has superseded it: no bad sample goes unnoticed.
-      health_.valid = s.valid && s.invalid == health_.invalid_messages;
-      health_.invalid_messages = s.invalid;
-      if (!health_.valid) std::memcpy(health_.detail, s.detail, sizeof health_.detail);
+    if (foldSample(s, seen_sequence_, health_)) {
       if (s.valid) {
         state_.pose = s.pose;
         state_.velocity = s.velocity.rate;

@@ -305,48 +305,35 @@ bool PathChangeTracker::changed(const core::Path& path, bool planned) {
   return true;
 }
 
-PathLogWriter::PathLogWriter(fs::path path) : path_(std::move(path)), partial_(path_.string() + ".partial") {
-  file_ = std::fopen(partial_.c_str(), "w");
-  if (file_ == nullptr) throw OutputError("cannot write '" + partial_.string() + "': " + std::strerror(errno));
-  std::fprintf(file_, "# conav paths v1\n");
+PathLogWriter::PathLogWriter(fs::path path) : out_(std::move(path)) {
+  std::fprintf(out_.get(), "# conav paths v1\n");
 }
 
-PathLogWriter::~PathLogWriter() {
-  if (file_ != nullptr) std::fclose(file_);  // unfinished: only the .partial file remains
-}
+PathLogWriter::~PathLogWriter() = default;  // unfinished: only the .partial file remains
 
 void PathLogWriter::onStart(const Scenario& /*scenario*/, const core::Params& params) {
   std::istringstream yaml(config::dumpParams(params));
   std::string l;
-  while (std::getline(yaml, l)) std::fprintf(file_, "# params %s\n", l.c_str());
+  while (std::getline(yaml, l)) std::fprintf(out_.get(), "# params %s\n", l.c_str());
   next_step_ = 0;
   planned_ = false;
 }
 
 void PathLogWriter::onPlan(const core::PlanResult& result, double t) {
   line_ = formatPlanLine(next_step_, t, result);
-  std::fprintf(file_, "%s\n", line_.c_str());
+  std::fprintf(out_.get(), "%s\n", line_.c_str());
   planned_ = true;
 }
 
 void PathLogWriter::onStep(const StepRecord& record, const core::GuidanceController& guidance) {
   if (tracker_.changed(guidance.path(), planned_)) {
     line_ = formatPathLine(record.step, record.t, guidance.path());
-    std::fprintf(file_, "%s\n", line_.c_str());
+    std::fprintf(out_.get(), "%s\n", line_.c_str());
   }
   planned_ = false;
   next_step_ = record.step + 1;
 }
 
-void PathLogWriter::onEnd(const EpisodeSummary& /*summary*/) {
-  if (file_ == nullptr) return;
-  const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
-  std::fclose(file_);
-  file_ = nullptr;
-  if (!ok) throw OutputError("write to '" + partial_.string() + "' failed (disk full?)");
-  std::error_code ec;
-  fs::rename(partial_, path_, ec);
-  if (ec) throw OutputError("cannot rename '" + partial_.string() + "': " + ec.message());
-}
+void PathLogWriter::onEnd(const EpisodeSummary& /*summary*/) { out_.commit(); }
 
 }  // namespace conav::sim

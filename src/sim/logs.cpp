@@ -24,48 +24,16 @@ void prepareOutputDir(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-void writeFileAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError("cannot write '" + tmp.string() + "': " + std::strerror(errno));
-    out << text;
-    out.flush();
-    if (!out) throw OutputError("write to '" + tmp.string() + "' failed (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw OutputError("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
-}
-
-const char* logCsvHeader() {
-  return "t,x,y,theta,v_user,w_user,v_cmd,w_cmd,fc_v,fc_w,fo_v,fo_w,f_v,f_w,lambda_o,lambda_p,"
-         "goal_x,goal_y,goal_theta,path_len,clearance,has_path";
-}
-
-CsvLogWriter::CsvLogWriter(fs::path path) : path_(std::move(path)), partial_(path_.string() + ".partial") {
+PartialFile::PartialFile(fs::path path) : path_(std::move(path)), partial_(path_.string() + ".partial") {
   file_ = std::fopen(partial_.c_str(), "w");
   if (file_ == nullptr) throw OutputError("cannot write '" + partial_.string() + "': " + std::strerror(errno));
-  std::fprintf(file_, "%s\n", logCsvHeader());
 }
 
-CsvLogWriter::~CsvLogWriter() {
-  if (file_ != nullptr) {  // the episode did not finish: leave only the .partial file
-    std::fclose(file_);
-  }
+PartialFile::~PartialFile() {
+  if (file_ != nullptr) std::fclose(file_);
 }
 
-void CsvLogWriter::onStep(const StepRecord& r, const core::GuidanceController& /*guidance*/) {
-  // %.9g: enough digits to replay, and the same text for the same doubles everywhere.
-  std::fprintf(file_,
-               "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-               "%.9g,%.9g,%d\n",
-               r.t, r.pose.x, r.pose.y, r.pose.theta, r.user.v, r.user.w, r.command.v, r.command.w, r.fc.v, r.fc.w,
-               r.fo.v, r.fo.w, r.f.v, r.f.w, r.lambda_o, r.lambda_p, r.goal.x, r.goal.y, r.goal.theta, r.path_length,
-               r.clearance, r.has_path ? 1 : 0);
-}
-
-void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) {
+void PartialFile::commit() {
   if (file_ == nullptr) return;
   const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
   std::fclose(file_);
@@ -73,8 +41,37 @@ void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) {
   if (!ok) throw OutputError("write to '" + partial_.string() + "' failed (disk full?)");
   std::error_code ec;
   fs::rename(partial_, path_, ec);
-  if (ec) throw OutputError("cannot rename '" + partial_.string() + "': " + ec.message());
+  if (ec) throw OutputError("cannot rename '" + partial_.string() + "' to '" + path_.string() + "': " + ec.message());
 }
+
+void writeFileAtomic(const fs::path& path, const std::string& text) {
+  PartialFile out(path);
+  std::fwrite(text.data(), 1, text.size(), out.get());
+  out.commit();
+}
+
+const char* logCsvHeader() {
+  return "t,x,y,theta,v_user,w_user,v_cmd,w_cmd,fc_v,fc_w,fo_v,fo_w,f_v,f_w,lambda_o,lambda_p,"
+         "goal_x,goal_y,goal_theta,path_len,clearance,has_path";
+}
+
+CsvLogWriter::CsvLogWriter(fs::path path) : out_(std::move(path)) {
+  std::fprintf(out_.get(), "%s\n", logCsvHeader());
+}
+
+CsvLogWriter::~CsvLogWriter() = default;  // unfinished: only the .partial file remains
+
+void CsvLogWriter::onStep(const StepRecord& r, const core::GuidanceController& /*guidance*/) {
+  // %.9g: enough digits to replay, and the same text for the same doubles everywhere.
+  std::fprintf(out_.get(),
+               "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+               "%.9g,%.9g,%d\n",
+               r.t, r.pose.x, r.pose.y, r.pose.theta, r.user.v, r.user.w, r.command.v, r.command.w, r.fc.v, r.fc.w,
+               r.fo.v, r.fo.w, r.f.v, r.f.w, r.lambda_o, r.lambda_p, r.goal.x, r.goal.y, r.goal.theta, r.path_length,
+               r.clearance, r.has_path ? 1 : 0);
+}
+
+void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) { out_.commit(); }
 
 std::string summaryJson(const EpisodeSummary& s) {
   auto finite = [](double v) -> nlohmann::json { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 
 namespace conav::ros {
 
@@ -20,6 +21,24 @@ struct StreamHealth {
   std::uint64_t invalid_messages = 0;
   char detail[160] = {};          ///< for an invalid newest message: what was wrong with it
 };
+
+/// Folds the bookkeeping of the newest sample a subscriber callback published
+/// (its `sequence`, `receipt`, `messages`, `valid`, `invalid` count and
+/// `detail`) into `health`. Returns false when that sample was folded already.
+/// A sample is invalid when it is, or when an invalid one arrived since the
+/// last fold even if a valid one has superseded it: no bad sample goes unnoticed.
+template <class Sample>
+bool foldSample(const Sample& s, std::uint64_t& seen_sequence, StreamHealth& health) {
+  if (s.sequence == seen_sequence) return false;
+  seen_sequence = s.sequence;
+  health.received = true;
+  health.last_receipt = s.receipt;
+  health.messages = s.messages;
+  health.valid = s.valid && s.invalid == health.invalid_messages;
+  health.invalid_messages = s.invalid;
+  if (!health.valid) std::memcpy(health.detail, s.detail, sizeof health.detail);
+  return true;
+}
 
 class LiveInput {
  public:

@@ -140,8 +140,7 @@ class PathLogWriter final : public EpisodeObserver {
   void onEnd(const EpisodeSummary& summary) override;
 
  private:
-  std::filesystem::path path_, partial_;
-  std::FILE* file_ = nullptr;
+  PartialFile out_;
   PathChangeTracker tracker_;
   bool planned_ = false;
   std::int64_t next_step_ = 0;

@@ -19,6 +19,24 @@ class OutputError : public std::runtime_error {
 /// Creates DIR (and parents) and checks it is writable; throws OutputError naming the path.
 void prepareOutputDir(const std::filesystem::path& dir);
 
+/// A file written as PATH.partial and renamed to PATH by commit(). Until then
+/// (an exception, a crash, an episode that did not finish) only the .partial
+/// file exists. Errors throw OutputError naming the file.
+class PartialFile {
+ public:
+  explicit PartialFile(std::filesystem::path path);
+  ~PartialFile();  ///< not committed: closes and leaves only the .partial file
+  PartialFile(const PartialFile&) = delete;
+  PartialFile& operator=(const PartialFile&) = delete;
+  std::FILE* get() const { return file_; }  ///< nullptr once committed
+  /// Flushes, closes and renames; a no-op once committed.
+  void commit();
+
+ private:
+  std::filesystem::path path_, partial_;
+  std::FILE* file_ = nullptr;
+};
+
 /// Writes `text` to `path` atomically (temporary file, then rename).
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 
@@ -36,8 +54,7 @@ class CsvLogWriter final : public EpisodeObserver {
   void onEnd(const EpisodeSummary& summary) override;
 
  private:
-  std::filesystem::path path_, partial_;
-  std::FILE* file_ = nullptr;
+  PartialFile out_;
 };
 
 /// summary.json text (nlohmann::json, 2-space indent).
