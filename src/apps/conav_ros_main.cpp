@@ -207,6 +207,7 @@ int main(int argc, char** argv) {
   plant_opts.robot_radius = params.robot.radius;
   plant_opts.v_max = params.robot.v_max;
   plant_opts.w_max = params.robot.w_max;
+  plant_opts.a_max = params.robot.a_max;
   haptic_opts.v_max = params.robot.v_max;
   haptic_opts.w_max = params.robot.w_max;
 

@@ -1,5 +1,6 @@
 #include "conav/core/guidance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,7 +8,7 @@ namespace conav::core {
 
 GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, std::size_t max_path_points,
                                        std::size_t max_obstacles)
-    : params_(params), mode_(mode) {
+    : params_(params), mode_(mode), braking_deceleration_(std::numeric_limits<double>::infinity()) {
   path_.reserve(max_path_points);
   active_.reserve(max_obstacles);
 }
@@ -27,7 +28,7 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
     // A non-finite pose gives no force at all rather than a NaN force.
     out_.fc = out_.fo = out_.f = {};
     out_.fc_world = out_.fo_world = out_.f_world = Vec2::Zero();
-    out_.lambda_o = out_.lambda_p = kInf;
+    out_.lambda_o = out_.lambda_c = out_.lambda_p = kInf;
     out_.nearest_obstacle = -1;
     return out_;
   }
@@ -62,10 +63,28 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
     proj = PathProjection{};
   }
 
-  // Line 6: λ_o, λ_p.
+  // Line 6: λ_o, λ_p; the obstacle f_c acts against (setBrakingDeceleration).
   const NearestObstacle nearest = nearestObstacle(p, active_);
   out_.lambda_o = nearest.distance;
-  out_.nearest_obstacle = nearest.index;
+  NearestObstacle against = nearest;
+  if (braking_deceleration_ < kInf) {
+    const Vec2 velocity(in.velocity.xdot, in.velocity.ydot);
+    const double two_a = 2.0 * braking_deceleration_;
+    for (std::size_t i = 0; i < active_.size(); ++i) {
+      const Vec2 d = p - active_[i].center;
+      const double centre_distance = d.norm();
+      const Vec2 away = centre_distance > 1e-12 ? Vec2(d / centre_distance) : Vec2(1.0, 0.0);
+      const double v_n = std::max(0.0, -velocity.dot(away));
+      const double stop_at = centre_distance - active_[i].radius - v_n * v_n / two_a;
+      if (i == 0 || stop_at < against.distance) {
+        against.index = static_cast<int>(i);
+        against.distance = stop_at;
+        against.away = away;
+      }
+    }
+  }
+  out_.lambda_c = against.distance;
+  out_.nearest_obstacle = against.index;
   out_.has_path = proj.valid;
   out_.lambda_p = proj.valid ? proj.distance : kInf;
   out_.path_remaining = remainingLength(path_, proj);
@@ -73,7 +92,7 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
   // Lines 7–8: f = k(f_o + f_c).
   const bool use_fc = mode_ != GuidanceMode::None;
   const bool use_fo = mode_ == GuidanceMode::Proposed;
-  out_.fc_world = use_fc && nearest.index >= 0 ? Vec2(g.k * collisionForce(nearest.away, nearest.distance, g.lambda_a))
+  out_.fc_world = use_fc && against.index >= 0 ? Vec2(g.k * collisionForce(against.away, against.distance, g.lambda_a))
                                                : Vec2::Zero();
   out_.fo_world = use_fo && proj.valid ? Vec2(g.k * obstacleForce(proj.toward, proj.distance, g)) : Vec2::Zero();
   out_.f_world = out_.fc_world + out_.fo_world;

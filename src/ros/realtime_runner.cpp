@@ -124,6 +124,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   health_.assign(inputs_.size(), nullptr);
 
   core::GuidanceController guidance(params_, options_.mode);
+  guidance.setBrakingDeceleration(plant_.brakingDeceleration());
   obstacles_.refresh();
   core::RealtimePlannerOptions popt;
   popt.budget_s = options_.planner_budget_s;

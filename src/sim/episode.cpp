@@ -64,6 +64,7 @@ EpisodeSummary EpisodeRunner::run() {
   const double goal_radius = params_.pilot.stop_distance;  // paper: the pilot stops 0.25 from the goal
 
   core::GuidanceController guidance(params_, options_.mode);
+  guidance.setBrakingDeceleration(plant_.brakingDeceleration());
   std::vector<core::Circle> active;
   active.reserve(scenario_.obstacles.size());
   const core::Span<core::Circle> all(scenario_.obstacles);

@@ -72,6 +72,7 @@ void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
   planner_ = sim::makePlanner(spec);
   mujoco_ = dynamic_cast<sim::MujocoPlant*>(plant_.get());
   guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
+  guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
   active_.reserve(scenario_.obstacles.size());
   live_.setName(toString(input_));
   op_ = input_ == InputKind::Pilot ? static_cast<core::Operator*>(&pilot_) : &live_;
@@ -260,6 +261,7 @@ void Session::applyRequests(Requests& r) {
   if (r.mode && *r.mode != mode_) {
     mode_ = *r.mode;
     guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
+    guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
     last_path_size_ = static_cast<std::size_t>(-1);
     if (recorder_) mixed_mode_ = true;
   }

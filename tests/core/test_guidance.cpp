@@ -85,6 +85,51 @@ TEST(Guidance, CollisionForcePushesAwayFromNearestObstacle) {
   EXPECT_NEAR(out.f.w, 0.0, 1e-12);
 }
 
+TEST(Guidance, WithoutABrakingLimitFcIsThePapersNearestObstacleForce) {
+  // The default (+inf, eq. 8's plant) ignores q̇_r: the nearest obstacle, f_c(λ_o).
+  GuidanceController c(Params{}, GuidanceMode::CollisionOnly);
+  EXPECT_FALSE(std::isfinite(c.brakingDeceleration()));
+  const std::vector<Circle> obstacles{{Vec2(0.0, 0.5), 0.3}, {Vec2(0.55, 0.0), 0.3}};  // λ 0.2 beside, 0.25 ahead
+  const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, obstacles, nullptr});
+  EXPECT_EQ(out.nearest_obstacle, 0);
+  EXPECT_NEAR(out.lambda_c, 0.2, 1e-12);
+  EXPECT_NEAR(out.fc_world.y(), -3.0 * (std::exp(0.2) - 1.0), 1e-12);  // pushed away from the one beside
+  EXPECT_NEAR(out.fc_world.x(), 0.0, 1e-12);
+}
+
+TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
+  // Driving at 1 m/s at the obstacle 0.25 ahead with a = 2.5: it would stop
+  // 0.25 − 1/(2·2.5) = 0.05 from it, closer than the 0.2 of the one beside
+  // (approached at 0). f_c acts against the one ahead with λ_c = 0.05.
+  GuidanceController c(Params{}, GuidanceMode::CollisionOnly);
+  c.setBrakingDeceleration(2.5);
+  const std::vector<Circle> obstacles{{Vec2(0.0, 0.5), 0.3}, {Vec2(0.55, 0.0), 0.3}};
+  const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, obstacles, nullptr});
+  EXPECT_NEAR(out.lambda_o, 0.2, 1e-12);  // λ_o itself is still the nearest edge
+  EXPECT_EQ(out.nearest_obstacle, 1);
+  EXPECT_NEAR(out.lambda_c, 0.05, 1e-12);
+  EXPECT_NEAR(out.fc.v, -3.0 * (std::exp(0.4 - 0.05) - 1.0), 1e-12);
+  EXPECT_NEAR(out.fc.w, 0.0, 1e-12);
+
+  // At a standstill, or driving away, nothing is subtracted: Proposition 3's equilibrium is the paper's.
+  for (const PoseRate& rate : {PoseRate{0, 0, 0}, PoseRate{-1, 0, 0}}) {
+    const GuidanceOutput& still = c.update({{0, 0, 0}, rate, obstacles, nullptr});
+    EXPECT_EQ(still.nearest_obstacle, 0);
+    EXPECT_NEAR(still.lambda_c, 0.2, 1e-12);
+    EXPECT_NEAR(still.fc_world.y(), -3.0 * (std::exp(0.2) - 1.0), 1e-12);
+  }
+
+  // Only the approach component counts: 1 m/s at 60 degrees off the line of centres approaches at 0.5 m/s.
+  const std::vector<Circle> ahead{{Vec2(0.55, 0.0), 0.3}};
+  const GuidanceOutput& oblique = c.update({{0, 0, 0}, {0.5, std::sqrt(0.75), 0}, ahead, nullptr});
+  EXPECT_NEAR(oblique.lambda_c, 0.25 - 0.25 / 5.0, 1e-12);
+
+  // Past the point of no return (λ_c < 0) f_c saturates at f_c(0), as for λ_o < 0.
+  const GuidanceOutput& late = c.update({{0.2, 0, 0}, {1, 0, 0}, ahead, nullptr});
+  EXPECT_LT(late.lambda_c, 0.0);
+  EXPECT_NEAR(late.fc.v, -3.0 * (std::exp(0.4) - 1.0), 1e-12);
+}
+
 TEST(Guidance, ModesSwitchComponents) {
   const Path p = straightPath(0, 1, 0.2, 20);
   const std::vector<Circle> obstacles{{Vec2(0.5, -0.4), 0.2}};

@@ -31,8 +31,9 @@ struct GuidanceOutput {
   Vec2 fo_world = Vec2::Zero();    ///< k·f_o in the world frame
   Vec2 f_world = Vec2::Zero();     ///< f in the world frame
   double lambda_o = 0.0;           ///< distance to the nearest active obstacle edge (+inf if none)
+  double lambda_c = 0.0;           ///< the distance f_c acts on: λ_o, less the stopping distance (see setBrakingDeceleration)
   double lambda_p = 0.0;           ///< distance to P (+inf if there is no path)
-  int nearest_obstacle = -1;       ///< index into the active set, −1 if none
+  int nearest_obstacle = -1;       ///< the obstacle f_c acts against (index into the active set), −1 if none
   std::size_t active_obstacles = 0;
   GoalPrediction goal;             ///< q_g (eq. 4, extended as in Algorithm 1)
   bool has_path = false;
@@ -51,6 +52,17 @@ class GuidanceController {
   /// Algorithm 2, lines 1–8.
   const GuidanceOutput& update(const GuidanceInput& input);
 
+  /// How hard the plant can brake, a (m/s^2; Plant::brakingDeceleration). f_c
+  /// then measures from where the robot would stop: for each active obstacle
+  /// approached at v_n (q̇_r towards its centre), λ_c = λ_o − v_n² / 2a, and f_c
+  /// = f_c(λ_c) acts against the obstacle with the smallest λ_c. At a standstill
+  /// λ_c = λ_o, so Proposition 3's equilibrium is unchanged; with inertia, the
+  /// robot brakes before it reaches the bound instead of after. +inf (the
+  /// default; eq. 8's plant stops at once) is the paper's f_c exactly: the
+  /// nearest obstacle, λ_c = λ_o.
+  void setBrakingDeceleration(double a) { braking_deceleration_ = a; }
+  double brakingDeceleration() const { return braking_deceleration_; }
+
   void reset();
   const Path& path() const { return path_; }
   const std::vector<Circle>& activeObstacles() const { return active_; }
@@ -60,6 +72,7 @@ class GuidanceController {
  private:
   Params params_;
   GuidanceMode mode_;
+  double braking_deceleration_;
   Path path_;
   std::vector<Circle> active_;
   GuidanceOutput out_;

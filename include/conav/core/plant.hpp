@@ -4,6 +4,8 @@
 // seam knows which one it drives.
 #pragma once
 
+#include <limits>
+
 #include "conav/core/geometry.hpp"
 
 namespace conav::core {
@@ -26,6 +28,10 @@ class Plant {
   virtual void step(const Twist& command, double dt) = 0;
   virtual const PlantState& state() const = 0;
   virtual const char* name() const = 0;
+  /// How hard the plant can brake (m/s^2): the guidance's stopping distance
+  /// (GuidanceController::setBrakingDeceleration). +inf, the default, for a
+  /// plant that stops at once, as eq. 8's kinematic model does.
+  virtual double brakingDeceleration() const { return std::numeric_limits<double>::infinity(); }
 };
 
 }  // namespace conav::core

@@ -38,6 +38,7 @@ struct RosPlantOptions {
   double robot_radius = 0.09;      ///< R: footprint for contact and clearance
   double v_max = 1.0;              ///< |v| clamp of every command sent
   double w_max = 10.0;             ///< |ω| clamp
+  double a_max = 1.0;              ///< the robot's braking limit (m/s^2), for the guidance's stopping distance
 };
 
 /// Latency of the command path inside conav-ros, per pose message.
@@ -58,6 +59,7 @@ class RosPlant final : public core::Plant, public LiveInput {
   void step(const core::Twist& command, double dt) override;
   const core::PlantState& state() const override { return state_; }
   const char* name() const override { return "ros"; }
+  double brakingDeceleration() const override { return options_.a_max; }
 
   // LiveInput
   const char* streamName() const override { return stream_name_.c_str(); }
