@@ -351,6 +351,7 @@ void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
   nodes_[id].children.push_back(gid);
   goal_nodes_.push_back(gid);
   best_cost_bound_ = std::min(best_cost_bound_, g.cost);
+  best_goal_cost_ = std::min(best_goal_cost_, g.cost);
   if (first_solution_s_ < 0.0) first_solution_s_ = seconds(t0);
 }
 
@@ -382,6 +383,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   iterations_ = 0;
   first_solution_s_ = -1.0;
   best_cost_bound_ = std::numeric_limits<double>::infinity();
+  best_goal_cost_ = std::numeric_limits<double>::infinity();
   const auto* bounds_space = si_->getStateSpace()->as<ob::SE2StateSpace>();
   const ob::RealVectorBounds& b = bounds_space->getBounds();
   bx_lo_ = b.low[0];
@@ -398,6 +400,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   addNode(root);
   if (inGoal(root.pose)) {
     goal_nodes_.push_back(0);
+    best_goal_cost_ = 0.0;
     first_solution_s_ = seconds(t0);
   } else {
     tryConnectGoal(0, t0);  // the direct control-law path, when it is free, is found at once
@@ -408,7 +411,10 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   std::vector<std::pair<double, int>> candidates;
   RolloutResult ro;
 
-  while (iterations_ < settings_.max_iterations && !ptc) {
+  // Early stop (Settings::optimality_gap): against the straight line to q_g.
+  const double straight = (root.pose.position() - settings_.goal.position()).norm();
+  const double good_enough = settings_.optimality_gap > 0.0 ? (1.0 + settings_.optimality_gap) * straight : -1.0;
+  while (iterations_ < settings_.max_iterations && !ptc && !(best_goal_cost_ <= good_enough)) {
     ++iterations_;
     // Sample: the goal with probability goal_bias, else uniform in the search box and heading window.
     Pose2 sample;
@@ -503,6 +509,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
 
     if (inGoal(nodes_[id].pose)) {
       goal_nodes_.push_back(id);
+      best_goal_cost_ = std::min(best_goal_cost_, nodes_[id].cost);
       if (first_solution_s_ < 0.0) first_solution_s_ = seconds(t0);
     } else {
       tryConnectGoal(id, t0);
@@ -640,6 +647,7 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.theta_min = res.area.theta_min;
   s.theta_max = res.area.theta_max;
   s.max_iterations = budget.iterations;
+  s.optimality_gap = pp.optimality_gap;
   s.seed = budget.seed;
   planner.setSettings(s);
   planner.setProblemDefinition(prob.pdef);

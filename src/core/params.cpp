@@ -35,6 +35,7 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(planner, max_t_ahead, "s", "largest extended look-ahead"),
       CONAV_INT(planner, iterations, "-", "RRT* iterations per plan (deterministic)"),
       CONAV_REAL(planner, time_budget, "s", "wall-clock budget per plan (real time)"),
+      CONAV_REAL(planner, optimality_gap, "-", "stop once a path is this close to the straight-line bound"),
       CONAV_REAL(planner, goal_bias, "-", "probability of sampling the goal"),
       CONAV_REAL(planner, goal_tolerance, "m", "goal region radius"),
       CONAV_REAL(planner, goal_heading_tolerance, "rad", "goal region heading half-width"),
@@ -138,7 +139,7 @@ std::vector<ParamError> validate(const Params& p) {
                           "stylus.v_at_limit", "stylus.w_at_limit", "stylus.force_scale", "stylus.hand_stiffness",
                           "sim.dt", "sim.timeout", "sim.replan_period"})
     c.positive(key);
-  for (const char* key : {"control_law.beta", "planner.epsilon", "pilot.kp", "pilot.kd", "stylus.hand_damping",
+  for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "pilot.kp", "pilot.kd", "stylus.hand_damping",
                           "stylus.reaction_delay"})
     c.nonNegative(key);
   if (p.stylus.reaction_delay > 1.0) c.fail("stylus.reaction_delay", "must be <= 1 s (a human reacts in 0.1-0.3 s)");

@@ -104,6 +104,32 @@ TEST(NhRrtStar, SameSeedSamePathBitForBit) {
   }
 }
 
+TEST(NhRrtStar, OptimalityGapStopsOnceThePathIsNearlyStraight) {
+  // Obstacle-free, moving at 1 m/s: the first rollout is the straight line to q_g.
+  Params params;
+  NhRrtStarPlanner full(params);
+  const PlanRequest free_run{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {}};
+  const PlanResult all = full.plan(free_run, budget(5));
+  ASSERT_TRUE(all.found());
+  EXPECT_EQ(all.iterations, budget(5).iterations);  // gap 0 (the default): the whole budget
+
+  params.planner.optimality_gap = 0.02;
+  NhRrtStarPlanner early(params);
+  const PlanResult r = early.plan(free_run, budget(5));
+  ASSERT_TRUE(r.found());
+  EXPECT_LT(r.iterations, 10);
+  const double straight = (r.goal.goal.position() - free_run.pose.position()).norm();
+  ASSERT_GT(straight, 0.1);
+  EXPECT_LE(r.path.length(), 1.02 * straight + 1e-9);
+  EXPECT_LE(r.path.length(), all.path.length() * 1.02 + 1e-9);
+
+  // A detour around an obstacle on the line is far longer than 2 %: the whole budget again.
+  const std::vector<Circle> obstacles{{Vec2(0.0, 0.05), 0.45}};
+  const PlanResult around = early.plan({{-1.3, 0.0, 0.0}, {1.0, 0.0, 0.0}, obstacles}, budget(1));
+  ASSERT_TRUE(around.found());
+  EXPECT_EQ(around.iterations, budget(1).iterations);
+}
+
 TEST(NhRrtStar, FindsAWayAroundAnObstacleOnTheLine) {
   // Goal predicted inside the inflated obstacle → extended behind it; the path must go around.
   const Params params;

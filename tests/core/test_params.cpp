@@ -100,6 +100,8 @@ TEST(Params, RangesOfPlannerSettings) {
   EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.psi = 4.0; }), "planner.psi", "(0, pi]"));
   EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.goal_bias = 1.5; }), "planner.goal_bias", "[0, 1]"));
   EXPECT_TRUE(names(errorsAfter([](Params& p) { p.planner.epsilon = -0.1; }), "planner.epsilon", ">= 0"));
+  EXPECT_TRUE(
+      names(errorsAfter([](Params& p) { p.planner.optimality_gap = -0.1; }), "planner.optimality_gap", ">= 0"));
 }
 
 TEST(Params, DetectionRadiusCoversActivation) {

@@ -38,6 +38,12 @@ class NhRrtStar : public ompl::base::Planner {
     double near_radius = 0.8;       ///< cap of the shrinking eq. 5 neighbour radius
     double theta_min = -kPi, theta_max = kPi;  ///< heading window of the sampler
     int max_iterations = 1000;
+    /// Stop before the budget once the best path costs at most (1 + gap) times
+    /// the straight line |q_g - q_r|. No path to q_g is shorter than that line,
+    /// so more iterations could only shorten this one by that fraction, or by
+    /// ending up to goal_position_tolerance short of q_g. 0 (or less) runs the
+    /// whole budget.
+    double optimality_gap = 0.0;
     std::uint64_t seed = 1;
   };
 
@@ -135,6 +141,7 @@ class NhRrtStar : public ompl::base::Planner {
   double first_solution_s_ = -1.0;
   double best_cost_ = 0.0;
   double best_cost_bound_ = 0.0;  ///< cheapest goal connection so far (pruning only)
+  double best_goal_cost_ = 0.0;   ///< cheapest goal node when it joined the tree (the early stop)
 };
 
 /// Algorithm 1 with the NH-RRT*: goal prediction and extension, search area,
