@@ -24,25 +24,48 @@ void MujocoPlant::step(const core::Twist& command, double dt) {
   const JetbotGeometry& j = scene_->jetbot();
   const auto& r = params_.robot;
 
-  // Limits: |v| ≤ v_max, |dv/dt| ≤ a_max, |ω| ≤ w_max. A non-finite command stops the robot.
+  // Limits: |v| ≤ v_max, |ω| ≤ w_max, and each wheel's rim speed changes by
+  // at most a_max per second (so straight braking is at a_max). A non-finite
+  // command stops the robot.
   const double v_in = std::isfinite(command.v) ? command.v : 0.0;
   const double w_in = std::isfinite(command.w) ? command.w : 0.0;
-  const double v_target = std::clamp(v_in, -r.v_max, r.v_max);
-  limited_.v += std::clamp(v_target - limited_.v, -r.a_max * dt, r.a_max * dt);
-  limited_.w = std::clamp(w_in, -r.w_max, r.w_max);
-
-  // Unicycle → wheel speeds; scale both down together (same curvature) if a wheel saturates.
-  double wl = (limited_.v - 0.5 * j.track * limited_.w) / j.wheel_radius;
-  double wr = (limited_.v + 0.5 * j.track * limited_.w) / j.wheel_radius;
-  const double peak = std::max(std::abs(wl), std::abs(wr));
-  if (peak > j.max_wheel_speed) {
-    wl *= j.max_wheel_speed / peak;
-    wr *= j.max_wheel_speed / peak;
-    // The next step's a_max slew starts from the speed the wheels were asked
-    // for, not from the unscaled one: otherwise, once the turn eases, v would
-    // climb back toward a stale target while the command has dropped.
-    limited_.v = 0.5 * j.wheel_radius * (wl + wr);
-    limited_.w = j.wheel_radius * (wr - wl) / j.track;
+  double v_target = std::clamp(v_in, -r.v_max, r.v_max);
+  double w_target = std::clamp(w_in, -r.w_max, r.w_max);
+  // Past the wheels' top speed, scale both down together (same curvature).
+  const double half = 0.5 * j.track, top = j.max_wheel_speed * j.wheel_radius;
+  const double peak = std::abs(v_target) + half * std::abs(w_target);
+  if (peak > top) {
+    v_target *= top / peak;
+    w_target *= top / peak;
+  }
+  // The wheels' shared rate budget goes to braking first, then to turning;
+  // otherwise to turning first, then to speeding up. Braking and turning at
+  // once would share it (the outer wheel keeps its speed while the inner one
+  // brakes: half the deceleration), and f_c's braking is what keeps the robot
+  // off an obstacle it approaches (Proposition 3).
+  const double budget = r.a_max * dt;
+  const double dv_want = v_target - limited_.v;
+  const double dd_want = (w_target - limited_.w) * half;  // rim speed change from turning
+  double dv = 0.0, dd = 0.0;
+  if (dv_want * limited_.v < 0.0) {
+    dv = std::clamp(dv_want, -budget, budget);
+    const double rest = budget - std::abs(dv);
+    dd = std::clamp(dd_want, -rest, rest);
+  } else {
+    dd = std::clamp(dd_want, -budget, budget);
+    const double rest = budget - std::abs(dd);
+    dv = std::clamp(dv_want, -rest, rest);
+  }
+  limited_.v += dv;
+  limited_.w += dd / half;
+  double wl = (limited_.v - half * limited_.w) / j.wheel_radius;
+  double wr = (limited_.v + half * limited_.w) / j.wheel_radius;
+  // On the way to a target inside the wheels' limits, a step can still pass
+  // outside them; the servos get the same curvature, scaled in.
+  const double wheel_peak = std::max(std::abs(wl), std::abs(wr));
+  if (wheel_peak > j.max_wheel_speed) {
+    wl *= j.max_wheel_speed / wheel_peak;
+    wr *= j.max_wheel_speed / wheel_peak;
   }
   d->ctrl[scene_->leftMotor()] = wl;
   d->ctrl[scene_->rightMotor()] = wr;

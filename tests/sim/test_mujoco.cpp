@@ -177,6 +177,42 @@ TEST(MujocoPlant, BrakesAtAmaxFromFullSpeedAndStaysUpright) {
   EXPECT_NEAR(plant.state().twist.v, -params.robot.v_max, 0.05);
 }
 
+TEST(MujocoPlant, BrakesFirstWhenAskedToBrakeAndTurnAtOnce) {
+  // f_c near an obstacle asks for both. Were the wheels' rate budget shared,
+  // the outer wheel would speed up while the inner one braked: little
+  // deceleration at first. Braking goes first, so the stop is as short as a
+  // straight one (0.072 m from 0.6 m/s at 2.5 m/s^2; 0.075 measured, 0.089
+  // when the budget was shared), and then the robot turns.
+  const core::Params params = paperParams();
+  const double v0 = 0.6, w = 4.0;  // the wheels stay inside their top speed throughout
+  for (const double sign : {1.0, -1.0}) {
+    SCOPED_TRACE(sign > 0 ? "turning left" : "turning right");
+    sim::MujocoPlant plant(emptyScenario(), params);
+    plant.reset({0.0, 0.0, 0.0});
+    for (int i = 0; i < 1000; ++i) plant.step({v0, 0.0}, params.sim.dt);
+    ASSERT_NEAR(plant.state().twist.v, v0, 0.02);
+    const core::Vec2 p0 = plant.state().pose.position();
+    double travelled = -1.0;
+    for (int i = 0; i < 1500 && travelled < 0.0; ++i) {
+      plant.step({0.0, sign * w}, params.sim.dt);
+      if (plant.state().twist.v <= 0.02) travelled = (plant.state().pose.position() - p0).norm();
+    }
+    ASSERT_GE(travelled, 0.0) << "never stopped";
+    EXPECT_LE(travelled, v0 * v0 / (2.0 * params.robot.a_max) + 0.008) << "braked slower than a_max while turning";
+    for (int i = 0; i < 500; ++i) plant.step({0.0, sign * w}, params.sim.dt);
+    EXPECT_NEAR(plant.state().twist.w, sign * w, 0.1 * w);
+    EXPECT_NEAR(plant.state().twist.v, 0.0, 0.02);
+  }
+}
+
+TEST(MujocoPlant, ReportsItsBrakingLimitToTheGuidance) {
+  const core::Params params = paperParams();
+  sim::MujocoPlant plant(emptyScenario(), params);
+  EXPECT_DOUBLE_EQ(plant.brakingDeceleration(), params.robot.a_max);
+  core::KinematicPlant kin(params.robot.radius, {});
+  EXPECT_FALSE(std::isfinite(kin.brakingDeceleration()));  // eq. 8 stops at once
+}
+
 TEST(MujocoPlant, AgreesWithTheKinematicModelWithoutObstacles) {
   // A drivable profile within the limits: speed ramps at 0.5 m/s² to 0.6 m/s, the turn rate swings.
   const core::Params params = paperParams();

@@ -1,14 +1,13 @@
 // Issue acceptance: both showcase scenarios need real guidance (the straight
 // line from start to goal crosses an obstacle) and, on both plants with the
-// pilot, reach the goal without collision, for planner seeds 1-5. On the
-// kinematic plant (eq. 8, the model Proposition 3 is proved for) the robot
-// never comes closer than the bound λ_a − ln((v_u + k)/k). The MuJoCo Jetbot
-// brakes at a_max and so can overshoot the kinematic equilibrium: there the
-// bound is reported, and the test asserts contact-free geometric clearance.
+// pilot, reach the goal without collision, for planner seeds 1-5, and never
+// come closer than Proposition 3's bound λ_a − ln((v_u + k)/k). The kinematic
+// plant (eq. 8) is the model the proposition is proved for; the MuJoCo Jetbot
+// brakes at a_max, and the guidance's f_c measures from where it would stop
+// (GuidanceController::setBrakingDeceleration), so it holds there as well.
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstdio>
 #include <string>
 
 #include "conav/config/params_yaml.hpp"
@@ -47,7 +46,6 @@ TEST_P(Showcase, ReachesTheGoalWithoutCollisionForPlannerSeeds1To5) {
 
   const auto& p = spec.params;
   const double bound = core::proposition3Bound(p.guidance.lambda_a, p.guidance.k, p.pilot.speed);
-  const bool kinematic = std::string(GetParam().plant) == "kinematic";
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     spec.seed = seed;
     const sim::EpisodeSummary s = sim::runEpisode(spec);
@@ -56,11 +54,8 @@ TEST_P(Showcase, ReachesTheGoalWithoutCollisionForPlannerSeeds1To5) {
     EXPECT_FALSE(s.collided);
     EXPECT_GT(s.min_clearance, 0.0);
     EXPECT_LE(s.final_goal_distance, p.pilot.stop_distance + 1e-9);
-    if (kinematic) EXPECT_GE(s.min_obstacle_distance, bound);
+    EXPECT_GE(s.min_obstacle_distance, bound);
     RecordProperty("min_obstacle_distance_seed" + std::to_string(seed), std::to_string(s.min_obstacle_distance));
-    if (!kinematic && s.min_obstacle_distance < bound)
-      std::printf("note: %s mujoco seed %llu: min obstacle distance %.4f m < Prop. 3 bound %.4f m\n",
-                  GetParam().scenario, static_cast<unsigned long long>(seed), s.min_obstacle_distance, bound);
   }
 }
 

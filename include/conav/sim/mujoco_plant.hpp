@@ -1,6 +1,6 @@
 // The physics plant: the Jetbot in MuJoCo. A unicycle command [v, ω] is
-// limited to v_max, a_max and w_max, turned into wheel speeds through the
-// Jetbot's kinematics (v = r(ω_l + ω_r)/2, ω = r(ω_r − ω_l)/b) and sent to the
+// limited to v_max, w_max and a_max (per wheel, braking first), turned into
+// wheel speeds through the Jetbot's kinematics (v = r(ω_l + ω_r)/2, ω = r(ω_r − ω_l)/b) and sent to the
 // wheels' velocity servos; contact and friction do the rest. Collision = any
 // contact between a robot geom and an obstacle geom; clearance = the smallest
 // floor-plane distance between the robot's collision geoms and the obstacles.
@@ -22,8 +22,12 @@ class MujocoPlant final : public core::Plant {
   const core::PlantState& state() const override { return state_; }
   const char* name() const override { return "mujoco"; }
 
+  /// robot.a_max: the wheels' rate limit, which brakes at a_max in a straight line.
+  double brakingDeceleration() const override { return params_.robot.a_max; }
+
   MujocoScene& scene() { return *scene_; }
-  /// The command after the v_max, a_max, w_max limits (what the wheels were asked for).
+  /// The command after the v_max, a_max, w_max limits (what the wheels were asked for, before
+  /// a step that would pass the wheels' top speed is scaled in).
   const core::Twist& limitedCommand() const { return limited_; }
 
  private:
