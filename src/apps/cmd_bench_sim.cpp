@@ -76,9 +76,10 @@ int benchSim(const BenchSimArgs& a) {
   }
   if (a.json) std::printf("%s\n", out.dump(2).c_str());
   else
-    std::printf("RTF = simulated seconds per wall second, one core, planner every sim.replan_period = %g s with "
-                "planner.iterations = %d; 'w/o planner' excludes the planner's time (physics + force loop only)\n",
-                base.params.sim.replan_period, base.params.planner.iterations);
+    std::printf("RTF = simulated seconds per wall second, one core, planner every sim.replan_period = %g s (except "
+                "when Algorithm 2 would discard its path) with planner.iterations = %d, planner.optimality_gap = %g; "
+                "'w/o planner' excludes the planner's time (physics + force loop only)\n",
+                base.params.sim.replan_period, base.params.planner.iterations, base.params.planner.optimality_gap);
   return 0;
 }
 

@@ -19,6 +19,22 @@ void GuidanceController::reset() {
   out_ = GuidanceOutput{};
 }
 
+bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active) const {
+  if (path_.empty() || !pose.isFinite() || !velocity.isFinite()) return true;
+  const Vec2 p = pose.position();
+  const PathProjection proj = projectOntoPath(path_, p);
+  if (!proj.valid) return true;
+  const double current = remainingLength(path_, proj);
+  if (current <= 1e-9) return true;  // exhausted: update swaps in any new path
+  const GoalPrediction q_g = extendGoal(pose, velocity, params_.tAhead(), active, params_.planner.lambda_sf_obs,
+                                        params_.planner.goal_extension_step, params_.planner.max_t_ahead);
+  if ((path_.back().position() - q_g.goal.position()).norm() > params_.guidance.path_irrelevance) return true;
+  // A new path runs from q_r to within goal_tolerance of q_g, so it is at least
+  // this long; update takes it only if it is no longer than P's remainder.
+  const double shortest = (q_g.goal.position() - p).norm() - params_.planner.goal_tolerance;
+  return !(current < shortest - 1e-9);
+}
+
 const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const GuidanceParams& g = params_.guidance;

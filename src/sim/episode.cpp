@@ -47,6 +47,29 @@ double percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
+DeterministicPlanSchedule::DeterministicPlanSchedule(const core::Params& params, std::uint64_t seed,
+                                                     bool skip_discarded)
+    : every_(std::max<std::int64_t>(1, std::llround(params.sim.replan_period / params.sim.dt))),
+      detection_radius_(params.guidance.detection_radius),
+      iterations_(params.planner.iterations),
+      seed_(seed),
+      skip_discarded_(skip_discarded) {}
+
+const core::PlanResult* DeterministicPlanSchedule::plan(std::int64_t step, const core::PlantState& s,
+                                                        core::Span<core::Circle> all,
+                                                        const core::GuidanceController& guidance,
+                                                        core::LocalPlanner& planner) {
+  if (step % every_ != 0) return nullptr;
+  const auto tick = static_cast<std::uint64_t>(step / every_);
+  core::selectActive(s.pose.position(), all, detection_radius_, active_);
+  if (skip_discarded_ && !guidance.mayTakeNewPath(s.pose, s.velocity, active_)) return nullptr;
+  core::PlanBudget budget;
+  budget.iterations = iterations_;
+  budget.seed = mixSeed(seed_ ^ mixSeed(tick));
+  result_ = planner.plan({s.pose, s.velocity, active_}, budget);
+  return &result_;
+}
+
 EpisodeRunner::EpisodeRunner(const core::Params& params, core::Plant& plant, core::Operator& op,
                              core::LocalPlanner& planner, Scenario scenario, EpisodeOptions options)
     : params_(params),
@@ -59,14 +82,12 @@ EpisodeRunner::EpisodeRunner(const core::Params& params, core::Plant& plant, cor
 EpisodeSummary EpisodeRunner::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   const double dt = params_.sim.dt;
-  const auto replan_every = std::max<std::int64_t>(1, std::llround(params_.sim.replan_period / dt));
   const auto max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
   const double goal_radius = params_.pilot.stop_distance;  // paper: the pilot stops 0.25 from the goal
 
   core::GuidanceController guidance(params_, options_.mode);
   guidance.setBrakingDeceleration(plant_.brakingDeceleration());
-  std::vector<core::Circle> active;
-  active.reserve(scenario_.obstacles.size());
+  DeterministicPlanSchedule schedule(params_, options_.seed, options_.skip_discarded_plans);
   const core::Span<core::Circle> all(scenario_.obstacles);
 
   plant_.reset(scenario_.start);
@@ -83,7 +104,6 @@ EpisodeSummary EpisodeRunner::run() {
   sum.min_obstacle_distance = std::numeric_limits<double>::infinity();
   sum.min_clearance = std::numeric_limits<double>::infinity();
 
-  core::PlanResult plan;
   StepRecord rec;
   std::int64_t step = 0;
   for (;; ++step) {
@@ -112,17 +132,14 @@ EpisodeSummary EpisodeRunner::run() {
 
     // Algorithm 1 on the deterministic schedule; guidance never waits longer than one plan.
     const core::Path* new_path = nullptr;
-    if (options_.mode == core::GuidanceMode::Proposed && step % replan_every == 0) {
-      core::selectActive(s.pose.position(), all, params_.guidance.detection_radius, active);
-      core::PlanBudget budget;
-      budget.iterations = params_.planner.iterations;
-      budget.seed = mixSeed(options_.seed ^ mixSeed(static_cast<std::uint64_t>(sum.plans)));
-      plan = planner_.plan({s.pose, s.velocity, active}, budget);
+    const core::PlanResult* plan =
+        options_.mode == core::GuidanceMode::Proposed ? schedule.plan(step, s, all, guidance, planner_) : nullptr;
+    if (plan != nullptr) {
       ++sum.plans;
-      sum.plan_times_s.push_back(plan.total_s);
-      if (!plan.found()) ++sum.plan_failures;
-      else new_path = &plan.path;
-      for (auto* o : observers_) o->onPlan(plan, s.t);
+      sum.plan_times_s.push_back(plan->total_s);
+      if (!plan->found()) ++sum.plan_failures;
+      else new_path = &plan->path;
+      for (auto* o : observers_) o->onPlan(*plan, s.t);
     }
 
     const core::GuidanceOutput& g = guidance.update({s.pose, s.velocity, all, new_path});

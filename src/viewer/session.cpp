@@ -73,7 +73,6 @@ void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
   mujoco_ = dynamic_cast<sim::MujocoPlant*>(plant_.get());
   guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
   guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
-  active_.reserve(scenario_.obstacles.size());
   live_.setName(toString(input_));
   op_ = input_ == InputKind::Pilot ? static_cast<core::Operator*>(&pilot_) : &live_;
   ended_ = false;
@@ -231,6 +230,7 @@ void Session::resetEpisode() {
   pilot_.reset(scenario_.start, scenario_.goal);
   live_.reset(scenario_.start, scenario_.goal);
   guidance_->reset();
+  schedule_ = std::make_unique<sim::DeterministicPlanSchedule>(config_.params, seed_);
   makeRealtimePlanner();
   summary_ = sim::EpisodeSummary{};
   summary_.min_obstacle_distance = std::numeric_limits<double>::infinity();
@@ -368,15 +368,7 @@ void Session::tick() {
   const core::PlanResult* plan = nullptr;
   if (mode_ == core::GuidanceMode::Proposed) {
     if (config_.schedule == Schedule::Deterministic) {
-      const auto every = std::max<std::int64_t>(1, std::llround(p.sim.replan_period / dt));
-      if (step_ % every == 0) {
-        core::selectActive(s.pose.position(), all, p.guidance.detection_radius, active_);
-        core::PlanBudget budget;
-        budget.iterations = p.planner.iterations;
-        budget.seed = sim::mixSeed(seed_ ^ sim::mixSeed(static_cast<std::uint64_t>(summary_.plans)));
-        plan_ = planner_->plan({s.pose, s.velocity, active_}, budget);
-        plan = &plan_;
-      }
+      plan = schedule_->plan(step_, s, all, *guidance_, *planner_);
     } else {
       rt_->publishState(s.pose, s.velocity);
       plan = rt_->takeNewest();

@@ -8,11 +8,18 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/obstacles.hpp"
+#include "conav/sim/episode.hpp"
 #include "conav/sim/episode_setup.hpp"
+#include "conav/sim/logs.hpp"
 
 using namespace conav;
 
@@ -66,3 +73,74 @@ INSTANTIATE_TEST_SUITE_P(BothScenariosBothPlants, Showcase,
                          [](const auto& info) {
                            return std::string(info.param.scenario) + "_" + info.param.plant;
                          });
+
+namespace {
+
+struct Logged {
+  std::string log;
+  sim::EpisodeSummary summary;
+};
+
+Logged runLogged(const sim::EpisodeSpec& spec, bool skip, const std::filesystem::path& dir) {
+  auto plant = sim::makePlant(spec);
+  auto op = sim::makeOperator(spec);
+  auto planner = sim::makePlanner(spec);
+  sim::EpisodeOptions opt;
+  opt.seed = spec.seed;
+  opt.skip_discarded_plans = skip;
+  sim::EpisodeRunner runner(spec.params, *plant, *op, *planner, spec.scenario, opt);
+  sim::prepareOutputDir(dir);
+  Logged out;
+  {
+    sim::CsvLogWriter log(dir / "log.csv");
+    runner.addObserver(&log);
+    out.summary = runner.run();
+  }
+  std::ifstream in(dir / "log.csv", std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  out.log = ss.str();
+  return out;
+}
+
+}  // namespace
+
+// The deterministic schedule skips plans whose path Algorithm 2 would discard
+// (GuidanceController::mayTakeNewPath). The claim: the episode is the same,
+// force update for force update; only the planner runs less.
+TEST(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
+  const core::Params params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
+  std::vector<sim::EpisodeSpec> specs;
+  for (const char* name : {"showcase_gap", "showcase_slalom"})
+    for (const char* plant : {"kinematic", "mujoco"}) {
+      sim::EpisodeSpec spec;
+      spec.params = params;
+      spec.scenario =
+          sim::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml", params);
+      spec.plant = plant;
+      specs.push_back(spec);
+    }
+  for (std::uint64_t seed : {3, 17, 91}) {  // random paper-protocol scenes
+    sim::EpisodeSpec spec;
+    spec.params = params;
+    spec.scenario = sim::randomScenario(seed, params);
+    spec.seed = seed;
+    specs.push_back(spec);
+  }
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "conav_schedule";
+  int planned_all = 0, planned_needed = 0;
+  for (const sim::EpisodeSpec& spec : specs) {
+    SCOPED_TRACE(spec.scenario.source + " on " + spec.plant);
+    const Logged all = runLogged(spec, false, dir / "all"), needed = runLogged(spec, true, dir / "needed");
+    ASSERT_GT(all.log.size(), 1000u);
+    EXPECT_EQ(all.log, needed.log);
+    EXPECT_EQ(all.summary.steps, needed.summary.steps);
+    EXPECT_LE(needed.summary.plans, all.summary.plans);
+    planned_all += all.summary.plans;
+    planned_needed += needed.summary.plans;
+  }
+  EXPECT_LT(planned_needed, planned_all);
+  RecordProperty("plans_every_tick", planned_all);
+  RecordProperty("plans_needed", planned_needed);
+  std::printf("plans: %d on every tick, %d needed\n", planned_all, planned_needed);
+}

@@ -52,6 +52,14 @@ class GuidanceController {
   /// Algorithm 2, lines 1–8.
   const GuidanceOutput& update(const GuidanceInput& input);
 
+  /// Whether a path planned now, from `pose` to q_g, could replace P at the next
+  /// update (Algorithm 2, lines 1-4). False when P is relevant, not exhausted
+  /// and shorter ahead of the robot than any path from q_r into the goal region
+  /// can be (|q_g − q_r| − planner.goal_tolerance): the next update would keep
+  /// P whatever the planner returned, so the deterministic schedule skips that
+  /// plan. `active` as the next update selects it (selectActive, d).
+  bool mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active) const;
+
   /// How hard the plant can brake, a (m/s^2; Plant::brakingDeceleration). f_c
   /// then measures from where the robot would stop: for each active obstacle
   /// approached at v_n (q̇_r towards its centre), λ_c = λ_o − v_n² / 2a, and f_c

@@ -68,10 +68,40 @@ class EpisodeObserver {
   virtual void onEnd(const EpisodeSummary& /*summary*/) {}
 };
 
+/// Algorithm 1 on the deterministic schedule (conav run, and the viewer's
+/// deterministic mode): a plan every sim.replan_period, plan i seeded by
+/// (episode seed, tick i) and given planner.iterations. With
+/// `skip_discarded`, a tick whose path Algorithm 2 would discard anyway
+/// (GuidanceController::mayTakeNewPath) does not call the planner; since the
+/// seed follows the tick, not the number of plans, every later plan is the
+/// one it would have been, and the episode is the same step for step.
+class DeterministicPlanSchedule {
+ public:
+  DeterministicPlanSchedule(const core::Params& params, std::uint64_t seed, bool skip_discarded = true);
+
+  /// At force-loop step `step`, before `guidance` updates: the plan of this
+  /// tick, or nullptr (no tick, or a skipped one). The result lives until the
+  /// next call that plans.
+  const core::PlanResult* plan(std::int64_t step, const core::PlantState& state, core::Span<core::Circle> all,
+                               const core::GuidanceController& guidance, core::LocalPlanner& planner);
+
+ private:
+  std::int64_t every_;
+  double detection_radius_;
+  int iterations_;
+  std::uint64_t seed_;
+  bool skip_discarded_;
+  std::vector<core::Circle> active_;
+  core::PlanResult result_;
+};
+
 struct EpisodeOptions {
   std::uint64_t seed = 1;  ///< seeds every plan of the deterministic schedule
   core::GuidanceMode mode = core::GuidanceMode::Proposed;
   std::string condition = "proposed";
+  /// DeterministicPlanSchedule's `skip_discarded`: the episode is the same
+  /// either way; only `plans`, `plan_failures` and paths.csv's plan rows shrink.
+  bool skip_discarded_plans = true;
 };
 
 class EpisodeRunner {

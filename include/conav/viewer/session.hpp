@@ -201,7 +201,7 @@ class Session {
   LiveOperator live_;
   core::Operator* op_ = nullptr;
   std::unique_ptr<Recorder> recorder_;
-  core::PlanResult plan_;          // deterministic schedule's plan
+  std::unique_ptr<sim::DeterministicPlanSchedule> schedule_;  // conav run's schedule, per episode
   core::GuidanceOutput out_;       // the last tick's Algorithm 2 output
   Requests pending_;               // taken from requests_ at the last publish
   int pending_steps_ = 0;
@@ -211,7 +211,6 @@ class Session {
   core::PlanStatus last_plan_status_ = core::PlanStatus::NoPath;
   std::uint64_t episode_ = 0;
   double lag_max_ = 0.0;
-  std::vector<core::Circle> active_;
   sim::EpisodeSummary summary_;
   sim::StepRecord rec_;
   std::int64_t step_ = 0;
