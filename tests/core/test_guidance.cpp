@@ -130,6 +130,34 @@ TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
   EXPECT_NEAR(late.fc.v, -3.0 * (std::exp(0.4) - 1.0), 1e-12);
 }
 
+TEST(Guidance, MayTakeNewPathOnlyWhenAlgorithm2CouldSwap) {
+  // Defaults: t_ahead = v_max / a_max = 1 s, so at 1 m/s along +x q_g = (1, 0);
+  // any new path from the origin is at least 1 − goal_tolerance = 0.95 long.
+  GuidanceController c(Params{});
+  const PoseRate ahead{1, 0, 0};
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, ahead, {}));  // no P yet
+
+  const Path relevant_short = straightPath(0, 0.8, 0, 20);  // 0.8 left, ends 0.2 from q_g: relevant
+  c.update({{0, 0, 0}, ahead, {}, &relevant_short});
+  EXPECT_FALSE(c.mayTakeNewPath({0, 0, 0}, ahead, {}));
+  // What the next update does with a new path, as short as a path can be: it keeps P.
+  const Path best_possible = straightPath(0, 0.95, 0, 20);
+  EXPECT_FALSE(c.update({{0, 0, 0}, ahead, {}, &best_possible}).path_swapped);
+
+  // Slower: q_g moves in to 0.6 m, a new path could be shorter than P's 0.8.
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, {0.6, 0, 0}, {}));
+  // Past P's end: exhausted.
+  EXPECT_TRUE(c.mayTakeNewPath({0.9, 0, 0}, ahead, {}));
+  // Heading elsewhere: q_g = (0, 1) is 1.28 m from P's end, P is irrelevant.
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, kPi / 2}, {0, 1, 0}, {}));
+
+  GuidanceController d(Params{});
+  const Path reaches = straightPath(0, 1.0, 0, 20);  // 1.0 left: a 0.95 path would be shorter
+  d.update({{0, 0, 0}, ahead, {}, &reaches});
+  EXPECT_TRUE(d.mayTakeNewPath({0, 0, 0}, ahead, {}));
+  EXPECT_TRUE(d.update({{0, 0, 0}, ahead, {}, &best_possible}).path_swapped);
+}
+
 TEST(Guidance, ModesSwitchComponents) {
   const Path p = straightPath(0, 1, 0.2, 20);
   const std::vector<Circle> obstacles{{Vec2(0.5, -0.4), 0.2}};
