@@ -10,6 +10,9 @@
 
 using namespace conav::core;
 
+// state.range(0): 0 = eq. 8's plant (the paper's nearest-obstacle f_c), 1 =
+// a plant that brakes at robot.a_max (MuJoCo, the real Jetbot: f_c from λ_c,
+// a pass over the active obstacles).
 static void BM_GuidanceUpdate(benchmark::State& state) {
   Params params;
   std::vector<Circle> obstacles;
@@ -24,6 +27,7 @@ static void BM_GuidanceUpdate(benchmark::State& state) {
   }
   const Path path(poses);
   GuidanceController controller(params);
+  if (state.range(0) == 1) controller.setBrakingDeceleration(params.robot.a_max);
   GuidanceInput in;
   in.pose = {0.5, 0.25, 0.2};
   in.velocity = {0.98, 0.2, 0.1};
@@ -39,7 +43,7 @@ static void BM_GuidanceUpdate(benchmark::State& state) {
   }
   state.counters["active"] = static_cast<double>(controller.activeObstacles().size());
 }
-BENCHMARK(BM_GuidanceUpdate);
+BENCHMARK(BM_GuidanceUpdate)->ArgName("braking")->Arg(0)->Arg(1);
 
 // The same tick when a new path arrives and is copied in (Algorithm 2, lines 1–4).
 static void BM_GuidanceUpdateWithNewPath(benchmark::State& state) {

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--schedule", o.schedule,
                  "planner schedule: realtime (own thread, planner.time_budget of wall time per plan) or "
                  "deterministic (conav run's: planner.iterations every sim.replan_period inside the force loop, "
-                 "so a pilot recording equals conav run's log)")
+                 "unless Algorithm 2 would discard the path, so a pilot recording equals conav run's log)")
       ->check(CLI::IsMember({"realtime", "deterministic"}))
       ->capture_default_str();
   app.add_option("--speed", o.speed, "sim seconds per wall second (+/- change it), in (0, 16]")->capture_default_str();

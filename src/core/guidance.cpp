@@ -3,8 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace conav::core {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
 
 GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, std::size_t max_path_points,
                                        std::size_t max_obstacles)
@@ -13,14 +19,22 @@ GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, 
   active_.reserve(max_obstacles);
 }
 
+void GuidanceController::setBrakingDeceleration(double a) {
+  if (!(a > 0.0))
+    throw std::invalid_argument("braking deceleration " + std::to_string(a) +
+                                " m/s^2: must be > 0 (+inf for a plant that stops at once)");
+  braking_deceleration_ = a;
+}
+
 void GuidanceController::reset() {
   path_.clear();
   active_.clear();
   out_ = GuidanceOutput{};
 }
 
-bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active) const {
-  if (path_.empty() || !pose.isFinite() || !velocity.isFinite()) return true;
+bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active,
+                                        double end_tolerance) const {
+  if (path_.empty() || !pose.isFinite() || !velocity.isFinite() || !(end_tolerance < kInfinity)) return true;
   const Vec2 p = pose.position();
   const PathProjection proj = projectOntoPath(path_, p);
   if (!proj.valid) return true;
@@ -29,9 +43,9 @@ bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& veloc
   const GoalPrediction q_g = extendGoal(pose, velocity, params_.tAhead(), active, params_.planner.lambda_sf_obs,
                                         params_.planner.goal_extension_step, params_.planner.max_t_ahead);
   if ((path_.back().position() - q_g.goal.position()).norm() > params_.guidance.path_irrelevance) return true;
-  // A new path runs from q_r to within goal_tolerance of q_g, so it is at least
+  // A new path runs from q_r to within end_tolerance of q_g, so it is at least
   // this long; update takes it only if it is no longer than P's remainder.
-  const double shortest = (q_g.goal.position() - p).norm() - params_.planner.goal_tolerance;
+  const double shortest = (q_g.goal.position() - p).norm() - end_tolerance;
   return !(current < shortest - 1e-9);
 }
 
@@ -45,7 +59,7 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
     out_.fc = out_.fo = out_.f = {};
     out_.fc_world = out_.fo_world = out_.f_world = Vec2::Zero();
     out_.lambda_o = out_.lambda_c = out_.lambda_p = kInf;
-    out_.nearest_obstacle = -1;
+    out_.fc_obstacle = -1;
     return out_;
   }
   const Vec2 p = in.pose.position();
@@ -100,7 +114,7 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
     }
   }
   out_.lambda_c = against.distance;
-  out_.nearest_obstacle = against.index;
+  out_.fc_obstacle = against.index;
   out_.has_path = proj.valid;
   out_.lambda_p = proj.valid ? proj.distance : kInf;
   out_.path_remaining = remainingLength(path_, proj);

@@ -158,6 +158,14 @@ std::vector<ParamError> validate(const Params& p) {
   if (g.detection_radius < g.lambda_a)
     c.fail("guidance.detection_radius",
            "must be >= guidance.lambda_a = " + num(g.lambda_a) + " or f_c never sees the obstacle it acts on");
+  else if (p.robot.a_max > 0.0 && p.robot.v_max > 0.0) {
+    // On a plant that brakes at a_max, f_c acts from lambda_a plus the stopping distance (setBrakingDeceleration).
+    const double reach = g.lambda_a + p.robot.v_max * p.robot.v_max / (2.0 * p.robot.a_max);
+    if (g.detection_radius < reach)
+      c.fail("guidance.detection_radius",
+             "must be >= guidance.lambda_a + robot.v_max^2 / (2 robot.a_max) = " + num(reach) +
+                 " or f_c on a plant with inertia misses an obstacle it must brake for");
+  }
 
   // Section III: λ_sf_obs > v_max Δt + R, or one step can carry the robot into an obstacle.
   const double sf_min = p.robot.v_max * p.sim.dt + p.robot.radius;

@@ -308,6 +308,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
         rec.fo = g.fo;
         rec.f = g.f;
         rec.lambda_p = g.lambda_p;
+        rec.lambda_c = g.lambda_c;
         rec.goal = g.goal.goal;
         rec.path_length = g.path_remaining;
         rec.has_path = g.has_path;
@@ -315,6 +316,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
         // 4. watchdog tripped: zero force to the hand, zero velocity to the robot
         user = operator_.act({t, dt, s.pose, s.velocity, zero_force}).user;
         rec.fc = rec.fo = rec.f = zero_force;
+        rec.lambda_c = std::numeric_limits<double>::infinity();  // no f_c acts
       }
       plant_.step(command, dt);
 

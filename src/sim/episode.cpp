@@ -23,6 +23,7 @@ StepRecord makeStepRecord(std::int64_t step, const core::PlantState& s, const co
   rec.lambda_o = lambda_o;
   rec.lambda_p = g.lambda_p;
   rec.clearance = s.clearance;
+  rec.lambda_c = g.lambda_c;
   rec.goal = g.goal.goal;
   rec.path_length = g.path_remaining;
   rec.has_path = g.has_path;
@@ -62,7 +63,8 @@ const core::PlanResult* DeterministicPlanSchedule::plan(std::int64_t step, const
   if (step % every_ != 0) return nullptr;
   const auto tick = static_cast<std::uint64_t>(step / every_);
   core::selectActive(s.pose.position(), all, detection_radius_, active_);
-  if (skip_discarded_ && !guidance.mayTakeNewPath(s.pose, s.velocity, active_)) return nullptr;
+  if (skip_discarded_ && !guidance.mayTakeNewPath(s.pose, s.velocity, active_, planner.pathEndTolerance()))
+    return nullptr;
   core::PlanBudget budget;
   budget.iterations = iterations_;
   budget.seed = mixSeed(seed_ ^ mixSeed(tick));

@@ -109,6 +109,7 @@ LogRow quantizeRecord(const StepRecord& r) {
   o.goal = {q9(r.goal.x), q9(r.goal.y), q9(r.goal.theta)};
   o.path_length = q9(r.path_length);
   o.clearance = q9(r.clearance);
+  o.lambda_c = q9(r.lambda_c);
   o.has_path = r.has_path;
   return o;
 }
@@ -117,7 +118,7 @@ LogRow parseLogLine(const std::string& line, std::int64_t step, const std::strin
   static const char* const kNames[] = {"t",        "x",        "y",      "theta",  "v_user", "w_user",
                                        "v_cmd",    "w_cmd",    "fc_v",   "fc_w",   "fo_v",   "fo_w",
                                        "f_v",      "f_w",      "lambda_o", "lambda_p", "goal_x", "goal_y",
-                                       "goal_theta", "path_len", "clearance", "has_path"};
+                                       "goal_theta", "path_len", "clearance", "lambda_c", "has_path"};
   constexpr std::size_t kColumns = sizeof kNames / sizeof kNames[0];
   const std::vector<std::string> f = splitCommas(line);
   if (f.size() != kColumns)
@@ -140,6 +141,7 @@ LogRow parseLogLine(const std::string& line, std::int64_t step, const std::strin
   r.goal = {v[16], v[17], v[18]};
   r.path_length = v[19];
   r.clearance = v[20];
+  r.lambda_c = v[21];
   r.has_path = has != 0;
   return r;
 }

@@ -60,8 +60,10 @@ void MujocoPlant::step(const core::Twist& command, double dt) {
   limited_.w += dd / half;
   double wl = (limited_.v - half * limited_.w) / j.wheel_radius;
   double wr = (limited_.v + half * limited_.w) / j.wheel_radius;
-  // On the way to a target inside the wheels' limits, a step can still pass
-  // outside them; the servos get the same curvature, scaled in.
+  // With the target and the last command inside the wheels' limits, each
+  // budgeted step stays inside too (both components move toward the target,
+  // the one that moves less keeps its side of the limit); a guard against
+  // rounding, with the same curvature.
   const double wheel_peak = std::max(std::abs(wl), std::abs(wr));
   if (wheel_peak > j.max_wheel_speed) {
     wl *= j.max_wheel_speed / wheel_peak;

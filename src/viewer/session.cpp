@@ -238,7 +238,7 @@ void Session::resetEpisode() {
   summary_.plan_times_s.reserve(8192);
   rec_ = sim::StepRecord{};
   out_ = core::GuidanceOutput{};
-  out_.lambda_o = out_.lambda_p = std::numeric_limits<double>::infinity();  // nothing measured yet
+  out_.lambda_o = out_.lambda_c = out_.lambda_p = std::numeric_limits<double>::infinity();  // nothing measured yet
   step_ = 0;
   ended_ = false;
   ended_flag_.store(false);

@@ -3,7 +3,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <new>
+#include <stdexcept>
 #include <vector>
 
 #include "conav/core/guidance.hpp"
@@ -91,7 +93,7 @@ TEST(Guidance, WithoutABrakingLimitFcIsThePapersNearestObstacleForce) {
   EXPECT_FALSE(std::isfinite(c.brakingDeceleration()));
   const std::vector<Circle> obstacles{{Vec2(0.0, 0.5), 0.3}, {Vec2(0.55, 0.0), 0.3}};  // λ 0.2 beside, 0.25 ahead
   const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, obstacles, nullptr});
-  EXPECT_EQ(out.nearest_obstacle, 0);
+  EXPECT_EQ(out.fc_obstacle, 0);
   EXPECT_NEAR(out.lambda_c, 0.2, 1e-12);
   EXPECT_NEAR(out.fc_world.y(), -3.0 * (std::exp(0.2) - 1.0), 1e-12);  // pushed away from the one beside
   EXPECT_NEAR(out.fc_world.x(), 0.0, 1e-12);
@@ -106,7 +108,7 @@ TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
   const std::vector<Circle> obstacles{{Vec2(0.0, 0.5), 0.3}, {Vec2(0.55, 0.0), 0.3}};
   const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, obstacles, nullptr});
   EXPECT_NEAR(out.lambda_o, 0.2, 1e-12);  // λ_o itself is still the nearest edge
-  EXPECT_EQ(out.nearest_obstacle, 1);
+  EXPECT_EQ(out.fc_obstacle, 1);
   EXPECT_NEAR(out.lambda_c, 0.05, 1e-12);
   EXPECT_NEAR(out.fc.v, -3.0 * (std::exp(0.4 - 0.05) - 1.0), 1e-12);
   EXPECT_NEAR(out.fc.w, 0.0, 1e-12);
@@ -114,7 +116,7 @@ TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
   // At a standstill, or driving away, nothing is subtracted: Proposition 3's equilibrium is the paper's.
   for (const PoseRate& rate : {PoseRate{0, 0, 0}, PoseRate{-1, 0, 0}}) {
     const GuidanceOutput& still = c.update({{0, 0, 0}, rate, obstacles, nullptr});
-    EXPECT_EQ(still.nearest_obstacle, 0);
+    EXPECT_EQ(still.fc_obstacle, 0);
     EXPECT_NEAR(still.lambda_c, 0.2, 1e-12);
     EXPECT_NEAR(still.fc_world.y(), -3.0 * (std::exp(0.2) - 1.0), 1e-12);
   }
@@ -124,6 +126,10 @@ TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
   const GuidanceOutput& oblique = c.update({{0, 0, 0}, {0.5, std::sqrt(0.75), 0}, ahead, nullptr});
   EXPECT_NEAR(oblique.lambda_c, 0.25 - 0.25 / 5.0, 1e-12);
 
+  // Not a deceleration: refused, the setting kept.
+  for (const double bad : {0.0, -1.0, std::nan("")}) EXPECT_THROW(c.setBrakingDeceleration(bad), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(c.brakingDeceleration(), 2.5);
+
   // Past the point of no return (λ_c < 0) f_c saturates at f_c(0), as for λ_o < 0.
   const GuidanceOutput& late = c.update({{0.2, 0, 0}, {1, 0, 0}, ahead, nullptr});
   EXPECT_LT(late.lambda_c, 0.0);
@@ -132,29 +138,33 @@ TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
 
 TEST(Guidance, MayTakeNewPathOnlyWhenAlgorithm2CouldSwap) {
   // Defaults: t_ahead = v_max / a_max = 1 s, so at 1 m/s along +x q_g = (1, 0);
-  // any new path from the origin is at least 1 − goal_tolerance = 0.95 long.
+  // a new path from the origin that ends within tol = 0.05 of q_g is at least 0.95 long.
+  const double tol = Params{}.planner.goal_tolerance;
   GuidanceController c(Params{});
   const PoseRate ahead{1, 0, 0};
-  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, ahead, {}));  // no P yet
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, ahead, {}, tol));  // no P yet
 
   const Path relevant_short = straightPath(0, 0.8, 0, 20);  // 0.8 left, ends 0.2 from q_g: relevant
   c.update({{0, 0, 0}, ahead, {}, &relevant_short});
-  EXPECT_FALSE(c.mayTakeNewPath({0, 0, 0}, ahead, {}));
-  // What the next update does with a new path, as short as a path can be: it keeps P.
+  EXPECT_FALSE(c.mayTakeNewPath({0, 0, 0}, ahead, {}, tol));
+  // What the next update does with a new path, as short as such a path can be: it keeps P.
   const Path best_possible = straightPath(0, 0.95, 0, 20);
   EXPECT_FALSE(c.update({{0, 0, 0}, ahead, {}, &best_possible}).path_swapped);
+  // A planner that may end a path 0.25 short of q_g (0.75 < 0.8), or one that does not say: plan.
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, ahead, {}, 0.25));
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, ahead, {}, std::numeric_limits<double>::infinity()));
 
   // Slower: q_g moves in to 0.6 m, a new path could be shorter than P's 0.8.
-  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, {0.6, 0, 0}, {}));
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, {0.6, 0, 0}, {}, tol));
   // Past P's end: exhausted.
-  EXPECT_TRUE(c.mayTakeNewPath({0.9, 0, 0}, ahead, {}));
+  EXPECT_TRUE(c.mayTakeNewPath({0.9, 0, 0}, ahead, {}, tol));
   // Heading elsewhere: q_g = (0, 1) is 1.28 m from P's end, P is irrelevant.
-  EXPECT_TRUE(c.mayTakeNewPath({0, 0, kPi / 2}, {0, 1, 0}, {}));
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, kPi / 2}, {0, 1, 0}, {}, tol));
 
   GuidanceController d(Params{});
   const Path reaches = straightPath(0, 1.0, 0, 20);  // 1.0 left: a 0.95 path would be shorter
   d.update({{0, 0, 0}, ahead, {}, &reaches});
-  EXPECT_TRUE(d.mayTakeNewPath({0, 0, 0}, ahead, {}));
+  EXPECT_TRUE(d.mayTakeNewPath({0, 0, 0}, ahead, {}, tol));
   EXPECT_TRUE(d.update({{0, 0, 0}, ahead, {}, &best_possible}).path_swapped);
 }
 

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "conav/core/guidance.hpp"
@@ -128,6 +130,43 @@ TEST(NhRrtStar, OptimalityGapStopsOnceThePathIsNearlyStraight) {
   const PlanResult around = early.plan({{-1.3, 0.0, 0.0}, {1.0, 0.0, 0.0}, obstacles}, budget(1));
   ASSERT_TRUE(around.found());
   EXPECT_EQ(around.iterations, budget(1).iterations);
+}
+
+// The deterministic schedule relies on pathEndTolerance() (GuidanceController::
+// mayTakeNewPath): a found path starts at q_r and ends that close to q_g.
+TEST(LocalPlanners, FoundPathsEndWithinTheirStatedTolerance) {
+  Params params;  // configs/paper.yaml's planner-relevant values, the whole budget
+  params.robot.a_max = 2.5;
+  params.planner.max_curvature = 8.0;
+  NhRrtStarPlanner nh(params);
+  ReedsSheppRrtStarPlanner rs(params);
+  DirectRolloutPlanner direct(params);
+  PlanBudget b = budget(9);
+  b.iterations = 600;
+  double worst_nh = 0.0;
+  int found_nh = 0;
+  const auto ps = problems(200, 21, params);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    for (LocalPlanner* planner : {static_cast<LocalPlanner*>(&nh), static_cast<LocalPlanner*>(&rs),
+                                  static_cast<LocalPlanner*>(&direct)}) {
+      if (planner == &rs && i % 10 != 0) continue;  // 10 ms of wall clock each
+      const PlanResult r = planner->plan(ps[i].request, b);
+      if (!r.found()) continue;
+      SCOPED_TRACE(std::string(planner->name()) + ", problem " + std::to_string(i));
+      EXPECT_EQ(r.path[0].x, ps[i].request.pose.x);
+      EXPECT_EQ(r.path[0].y, ps[i].request.pose.y);
+      const double end = (r.path.back().position() - r.goal.goal.position()).norm();
+      EXPECT_LE(end, planner->pathEndTolerance() + 1e-12);
+      if (planner == &nh) {
+        worst_nh = std::max(worst_nh, end);
+        ++found_nh;
+      }
+    }
+  }
+  EXPECT_GT(found_nh, 150);
+  RecordProperty("nh_rrt_star_worst_end_m", std::to_string(worst_nh));
+  std::printf("NH-RRT*: worst path end %.4f m from q_g over %d paths (goal_tolerance %.3f)\n", worst_nh, found_nh,
+              params.planner.goal_tolerance);
 }
 
 TEST(NhRrtStar, FindsAWayAroundAnObstacleOnTheLine) {

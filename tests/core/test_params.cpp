@@ -109,6 +109,17 @@ TEST(Params, DetectionRadiusCoversActivation) {
                     "lambda_a"));
 }
 
+TEST(Params, DetectionRadiusCoversTheStoppingDistance) {
+  // Defaults: lambda_a 0.4, v_max 1, a_max 1: f_c may act from 0.4 + 1/2 = 0.9 m on a plant that brakes at a_max.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.detection_radius = 0.8; }), "guidance.detection_radius",
+                    "v_max^2 / (2 robot.a_max) = 0.9"));
+  EXPECT_TRUE(errorsAfter([](Params& p) { p.guidance.detection_radius = 0.9; }).empty());
+  EXPECT_TRUE(errorsAfter([](Params& p) {
+                p.guidance.detection_radius = 0.8;
+                p.robot.a_max = 2.5;  // configs/paper.yaml: 0.4 + 0.2 = 0.6
+              }).empty());
+}
+
 TEST(Params, LemmaOneBoundByHand) {
   GuidanceParams g;
   EXPECT_NEAR(totalForceBound(g), 2 * 3.0 * (std::exp(0.4) - 1), 1e-12);

@@ -130,8 +130,8 @@ TEST(LogReader, MalformedInputNamesFileLineAndColumn) {
     EXPECT_NE(std::string(e.what()).find("not a conav log.csv"), std::string::npos) << e.what();
   }
   std::ofstream(dir / "bad_number.csv") << sim::logCsvHeader() << "\n"
-                                         << "0.000000,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,1\n"
-                                         << "0.001000,1,2,x3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,1\n";
+                                         << "0.000000,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1\n"
+                                         << "0.001000,1,2,x3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1\n";
   try {
     sim::readLog(dir / "bad_number.csv");
     FAIL() << "no error for a bad number";

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "conav/core/kinematic_plant.hpp"
 #include "conav/core/pilot.hpp"
@@ -84,6 +86,49 @@ TEST(Episode, WithoutGuidanceThePilotCanCollide) {
   EXPECT_GT(collisions_none, 0);
   EXPECT_LT(collisions_guided, collisions_none);
   std::printf("collisions over 20 seeds: none %d, collision-only %d\n", collisions_none, collisions_guided);
+}
+
+namespace {
+
+// A kinematic plant that says it brakes at 2.5 m/s^2, like the MuJoCo and ROS plants.
+class BrakingKinematicPlant final : public core::Plant {
+ public:
+  BrakingKinematicPlant(double radius, std::vector<core::Circle> obstacles) : inner_(radius, std::move(obstacles)) {}
+  void reset(const core::Pose2& start) override { inner_.reset(start); }
+  void step(const core::Twist& command, double dt) override { inner_.step(command, dt); }
+  const core::PlantState& state() const override { return inner_.state(); }
+  const char* name() const override { return "kinematic-braking"; }
+  double brakingDeceleration() const override { return 2.5; }
+
+ private:
+  core::KinematicPlant inner_;
+};
+
+struct BrakingSeen final : sim::EpisodeObserver {
+  std::vector<double> seen;
+  void onStep(const sim::StepRecord& /*record*/, const core::GuidanceController& guidance) override {
+    if (seen.empty() || seen.back() != guidance.brakingDeceleration()) seen.push_back(guidance.brakingDeceleration());
+  }
+};
+
+}  // namespace
+
+TEST(Episode, GuidanceTakesItsPlantsBrakingLimit) {
+  const core::Params params;
+  const sim::Scenario scenario = sim::randomScenario(4, params);
+  core::ReasonableHumanOperator op(params.pilot);
+  core::DirectRolloutPlanner planner(params);
+  core::KinematicPlant kinematic(params.robot.radius, scenario.obstacles);
+  BrakingKinematicPlant braking(params.robot.radius, scenario.obstacles);
+  for (core::Plant* plant : {static_cast<core::Plant*>(&kinematic), static_cast<core::Plant*>(&braking)}) {
+    sim::EpisodeRunner runner(params, *plant, op, planner, scenario, {});
+    BrakingSeen seen;
+    runner.addObserver(&seen);
+    runner.run();
+    ASSERT_EQ(seen.seen.size(), 1u) << plant->name();
+    if (plant == &kinematic) EXPECT_FALSE(std::isfinite(seen.seen[0]));  // eq. 8: the paper's f_c
+    else EXPECT_DOUBLE_EQ(seen.seen[0], 2.5);
+  }
 }
 
 TEST(Logs, SummaryJsonHasTheFields) {

@@ -108,8 +108,11 @@ Logged runLogged(const sim::EpisodeSpec& spec, bool skip, const std::filesystem:
 // The deterministic schedule skips plans whose path Algorithm 2 would discard
 // (GuidanceController::mayTakeNewPath). The claim: the episode is the same,
 // force update for force update; only the planner runs less.
-TEST(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
-  const core::Params params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
+class Schedule : public ::testing::TestWithParam<double> {};
+
+TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
+  core::Params params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
+  params.planner.optimality_gap = GetParam();  // 0: every plan runs the tree (re-parented goal nodes and all)
   std::vector<sim::EpisodeSpec> specs;
   for (const char* name : {"showcase_gap", "showcase_slalom"})
     for (const char* plant : {"kinematic", "mujoco"}) {
@@ -127,7 +130,8 @@ TEST(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
     spec.seed = seed;
     specs.push_back(spec);
   }
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "conav_schedule";
+  const std::filesystem::path dir =
+      std::filesystem::path(testing::TempDir()) / ("conav_schedule_" + std::to_string(GetParam() > 0.0));
   int planned_all = 0, planned_needed = 0;
   for (const sim::EpisodeSpec& spec : specs) {
     SCOPED_TRACE(spec.scenario.source + " on " + spec.plant);
@@ -142,5 +146,8 @@ TEST(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
   EXPECT_LT(planned_needed, planned_all);
   RecordProperty("plans_every_tick", planned_all);
   RecordProperty("plans_needed", planned_needed);
-  std::printf("plans: %d on every tick, %d needed\n", planned_all, planned_needed);
+  std::printf("optimality gap %g, plans: %d on every tick, %d needed\n", GetParam(), planned_all, planned_needed);
 }
+
+INSTANTIATE_TEST_SUITE_P(OptimalityGap, Schedule, ::testing::Values(0.0, 0.02),
+                         [](const auto& info) { return info.param == 0.0 ? std::string("gap0") : std::string("gap002"); });

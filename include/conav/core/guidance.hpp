@@ -33,7 +33,7 @@ struct GuidanceOutput {
   double lambda_o = 0.0;           ///< distance to the nearest active obstacle edge (+inf if none)
   double lambda_c = 0.0;           ///< the distance f_c acts on: λ_o, less the stopping distance (see setBrakingDeceleration)
   double lambda_p = 0.0;           ///< distance to P (+inf if there is no path)
-  int nearest_obstacle = -1;       ///< the obstacle f_c acts against (index into the active set), −1 if none
+  int fc_obstacle = -1;            ///< the obstacle f_c acts against (index into the active set), −1 if none
   std::size_t active_obstacles = 0;
   GoalPrediction goal;             ///< q_g (eq. 4, extended as in Algorithm 1)
   bool has_path = false;
@@ -54,11 +54,12 @@ class GuidanceController {
 
   /// Whether a path planned now, from `pose` to q_g, could replace P at the next
   /// update (Algorithm 2, lines 1-4). False when P is relevant, not exhausted
-  /// and shorter ahead of the robot than any path from q_r into the goal region
-  /// can be (|q_g − q_r| − planner.goal_tolerance): the next update would keep
-  /// P whatever the planner returned, so the deterministic schedule skips that
-  /// plan. `active` as the next update selects it (selectActive, d).
-  bool mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active) const;
+  /// and shorter ahead of the robot than any path from q_r that ends within
+  /// `end_tolerance` of q_g can be (|q_g − q_r| − end_tolerance;
+  /// LocalPlanner::pathEndTolerance): the next update would keep P whatever
+  /// the planner returned, so the deterministic schedule skips that plan.
+  /// `active` as the next update selects it (selectActive, d).
+  bool mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active, double end_tolerance) const;
 
   /// How hard the plant can brake, a (m/s^2; Plant::brakingDeceleration). f_c
   /// then measures from where the robot would stop: for each active obstacle
@@ -67,8 +68,9 @@ class GuidanceController {
   /// λ_c = λ_o, so Proposition 3's equilibrium is unchanged; with inertia, the
   /// robot brakes before it reaches the bound instead of after. +inf (the
   /// default; eq. 8's plant stops at once) is the paper's f_c exactly: the
-  /// nearest obstacle, λ_c = λ_o.
-  void setBrakingDeceleration(double a) { braking_deceleration_ = a; }
+  /// nearest obstacle, λ_c = λ_o. Throws std::invalid_argument unless a > 0
+  /// (NaN included).
+  void setBrakingDeceleration(double a);
   double brakingDeceleration() const { return braking_deceleration_; }
 
   void reset();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,10 @@ class LocalPlanner {
   virtual ~LocalPlanner() = default;
   virtual PlanResult plan(const PlanRequest& request, const PlanBudget& budget) = 0;
   virtual const char* name() const = 0;
+  /// How far from q_g a found path may end (m): the deterministic schedule's
+  /// bound on how short a new path can be (GuidanceController::mayTakeNewPath).
+  /// +inf, the default, for a planner that does not say: nothing is skipped.
+  virtual double pathEndTolerance() const { return std::numeric_limits<double>::infinity(); }
 };
 
 /// Algorithm 1 lines 1–7 shared by all planners: validates the request,
@@ -115,6 +120,8 @@ class DirectRolloutPlanner final : public LocalPlanner {
   explicit DirectRolloutPlanner(const Params& params) : params_(params) {}
   PlanResult plan(const PlanRequest& request, const PlanBudget& budget) override;
   const char* name() const override { return "direct"; }
+  /// The rollout stops within planner.goal_tolerance of q_g.
+  double pathEndTolerance() const override { return params_.planner.goal_tolerance; }
 
  private:
   Params params_;

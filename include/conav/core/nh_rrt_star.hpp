@@ -153,6 +153,10 @@ class NhRrtStarPlanner final : public LocalPlanner {
   ~NhRrtStarPlanner() override;
   PlanResult plan(const PlanRequest& request, const PlanBudget& budget) override;
   const char* name() const override { return "nh-rrt*"; }
+  /// A goal node lies within planner.goal_tolerance of q_g; when it was
+  /// re-parented, its dense path re-rolls the new edge, which stops within the
+  /// rollouts' reach (a quarter of that tolerance) of the node: 1.25 x in all.
+  double pathEndTolerance() const override { return 1.25 * params_.planner.goal_tolerance; }
 
  private:
   struct Impl;
@@ -168,6 +172,8 @@ class ReedsSheppRrtStarPlanner final : public LocalPlanner {
   explicit ReedsSheppRrtStarPlanner(const Params& params) : params_(params) {}
   PlanResult plan(const PlanRequest& request, const PlanBudget& budget) override;
   const char* name() const override { return "rrt*-reeds-shepp"; }
+  /// OMPL's exact solution ends in the goal region (interpolation keeps the end state).
+  double pathEndTolerance() const override { return params_.planner.goal_tolerance; }
 
  private:
   Params params_;

@@ -27,6 +27,7 @@ struct StepRecord {
   double lambda_o = 0.0;    ///< nearest obstacle edge over all obstacles (+inf: none)
   double lambda_p = 0.0;
   double clearance = 0.0;   ///< plant-reported robot geometry clearance
+  double lambda_c = 0.0;    ///< the distance f_c acted on: λ_o of its obstacle less the stopping distance (+inf: none)
   core::Pose2 goal;         ///< q_g
   double path_length = 0.0; ///< length(P) ahead of the robot, 0 without a path
   bool has_path = false;
@@ -74,7 +75,9 @@ class EpisodeObserver {
 /// `skip_discarded`, a tick whose path Algorithm 2 would discard anyway
 /// (GuidanceController::mayTakeNewPath) does not call the planner; since the
 /// seed follows the tick, not the number of plans, every later plan is the
-/// one it would have been, and the episode is the same step for step.
+/// one it would have been, and the episode is the same step for step (for a
+/// planner that follows its seed and iterations: not OMPL's Reeds-Shepp RRT*,
+/// which has a wall-clock budget and OMPL's own random generator).
 class DeterministicPlanSchedule {
  public:
   DeterministicPlanSchedule(const core::Params& params, std::uint64_t seed, bool skip_discarded = true);

@@ -50,6 +50,7 @@ struct LogRow {
   core::Pose2 goal;
   double path_length = 0.0;
   double clearance = 0.0;
+  double lambda_c = 0.0;
   bool has_path = false;
 };
 

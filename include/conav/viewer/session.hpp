@@ -41,9 +41,10 @@ namespace conav::viewer {
 /// When Algorithm 1 runs: `realtime` = core::RealtimePlanner's own thread with a
 /// wall-clock budget (planner.time_budget), at most every sim.replan_period of
 /// sim time; `deterministic` = `conav run`'s schedule inside the force loop
-/// (planner.iterations every sim.replan_period, seeded): the pilot's recording
-/// then equals `conav run`'s log byte for byte, at the price of a force-loop
-/// stall of one plan every replan period.
+/// (sim::DeterministicPlanSchedule: planner.iterations every sim.replan_period,
+/// seeded, a tick skipped when Algorithm 2 would discard its path): the pilot's
+/// recording then equals `conav run`'s log byte for byte, at the price of a
+/// force-loop stall of one plan on each tick that plans.
 enum class Schedule { Realtime, Deterministic };
 const char* toString(Schedule schedule);
 Schedule parseSchedule(const std::string& name);
