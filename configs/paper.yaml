@@ -18,7 +18,9 @@ robot:
                     # robot could stop. Braking from 1 m/s takes v^2 / 2a = 0.2 m of f_c's 0.29 m band (lambda_a
                     # minus Prop. 3's bound); at 1.0 it takes 0.5 m and the MuJoCo plant hits what the kinematic one
                     # (no inertia) stops short of. Seeds 0-99: MuJoCo 89 reached / 9 collided at 1.0, 98 / 2 at 2.5;
-                    # kinematic 98 / 0 at 1.0 (2 timeouts: the pilot circles a goal beside it), 100 / 0 at 2.5
+                    # kinematic 98 / 0 at 1.0 (2 timeouts: the pilot circles a goal beside it), 100 / 0 at 2.5.
+                    # MuJoCo 100 / 0 at 2.5 once its wheels brake first and f_c measures from where the robot would
+                    # stop (MujocoPlant, GuidanceController::setBrakingDeceleration; 999 / 0 of 1000)
   w_max: 10.0       # physical plants only: a Jetbot turns about 10 rad/s at full opposite wheel speed
 
 guidance:
@@ -45,9 +47,11 @@ planner:
   max_t_ahead: 4.0        # stop extending after 4 m of look-ahead: beyond the detection radius
   iterations: 600         # deterministic schedule: a few ms per plan on one core
   time_budget: 0.010      # real-time schedule: 10 ms per plan, 30-60x the paper's 300-600 ms
-  optimality_gap: 0.02    # stop a plan once its path is within 2% of the straight line to q_g (nothing is shorter):
-                          # most replans are such near-straight paths, found by the first rollout; median plan
-                          # 3.0 -> 0.4 ms in the showcase, 100 kinematic trials 16 -> 4 s
+  optimality_gap: 0.02    # stop a plan once its path is within 2% of the straight line to q_g (no path to q_g is
+                          # shorter): most replans are such near-straight paths, found by the first rollout; median
+                          # plan 3.0 -> 0.4 ms in the showcase, 100 kinematic trials 16.4 -> 2.9-3.6 s (1.6 s with
+                          # the skipped ticks of sim.replan_period). It changes which paths are taken: seeds 0-999,
+                          # kinematic, 1000 / 0 / 0 (closest 0.112 m) at 0, 999 / 0 / 1 timeout (0.107 m) at 0.02
   goal_bias: 0.1          # usual RRT* goal bias
   goal_tolerance: 0.05    # a path ends within 5 cm of q_g
   goal_heading_tolerance: 1.5707963267948966  # within 90 deg of q_g's heading: a constant-velocity guess; an extended q_g behind an obstacle is reachable only from the side
