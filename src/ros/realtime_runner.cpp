@@ -304,14 +304,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
         command = u.command;
         user = u.user;
         sum.max_force = std::max(sum.max_force, g.f.norm());
-        rec.fc = g.fc;
-        rec.fo = g.fo;
-        rec.f = g.f;
-        rec.lambda_p = g.lambda_p;
-        rec.lambda_c = g.lambda_c;
-        rec.goal = g.goal.goal;
-        rec.path_length = g.path_remaining;
-        rec.has_path = g.has_path;
+        rec = sim::makeStepRecord(step, s, u, g, lambda_all);  // t: the wall clock's, set below
       } else {
         // 4. watchdog tripped: zero force to the hand, zero velocity to the robot
         user = operator_.act({t, dt, s.pose, s.velocity, zero_force}).user;
