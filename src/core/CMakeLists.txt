@@ -22,6 +22,10 @@ target_include_directories(conav_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(conav_core PUBLIC Eigen3::Eigen conav_ompl Threads::Threads)
 conav_warnings(conav_core)
+# The NH-RRT*'s nearest-neighbour bound pass vectorises only when GCC may
+# evaluate both sides of a floating-point select; nothing here reads the
+# floating-point exception flags, and every result stays the same double.
+set_source_files_properties(nh_rrt_star.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 install(TARGETS conav_core conav_ompl EXPORT conavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

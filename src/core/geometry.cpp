@@ -4,7 +4,7 @@
 
 namespace conav::core {
 
-double wrapAngle(double angle) {
+double wrapAngleRemainder(double angle) {
   if (!std::isfinite(angle)) return angle;
   double a = std::remainder(angle, 2.0 * kPi);  // in [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;

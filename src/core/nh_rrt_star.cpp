@@ -39,27 +39,15 @@ void fromPose(const Pose2& p, ob::State* s) {
   se2->setYaw(p.theta);
 }
 
-/// wrapAngle (geometry.cpp) without its std::remainder for |a| < 3π, where
-/// remainder(a, 2π) is a − 2π·n with n ∈ {−1, 0, 1} and the subtraction is
-/// exact (Sterbenz): the same double for every input. Anything else goes to
-/// wrapAngle itself.
-inline double wrapNear(double a) {
-  constexpr double two_pi = 2.0 * kPi;
-  if (a > kPi && a < 3.0 * kPi) return a - two_pi;
-  if (a < -kPi && a > -3.0 * kPi) return a + two_pi;
-  if (a > -kPi && a <= kPi) return a;
-  return wrapAngle(a);  // −π (→ π), |a| ≥ 3π, NaN, ±inf
-}
-
-/// poseDistance (eq. 5, control_law.cpp) term for term, with wrapNear: the
-/// neighbour scans' hot loop. The same expression, so the same doubles
+/// poseDistance (eq. 5, control_law.cpp) term for term, inline: the neighbour
+/// scans' hot loop. The same expression, so the same doubles
 /// (identical trees on the bench problems); a single-ulp difference under
 /// another compiler's contraction would still be eq. 5, deterministically.
 inline double eq5Distance(const Pose2& from, const Pose2& to, const ControlLawGains& g) {
   const double dx = to.x - from.x, dy = to.y - from.y;
   const double los = std::atan2(dy, dx);
   const double r = std::hypot(dx, dy);
-  const double phi = wrapNear(to.theta - los), delta = wrapNear(from.theta - los);
+  const double phi = wrapAngle(to.theta - los), delta = wrapAngle(from.theta - los);
   return std::sqrt(r * r + g.k_phi * g.k_phi * phi * phi) + g.k_delta * std::abs(delta - std::atan(-g.k_phi * phi));
 }
 
@@ -79,6 +67,23 @@ inline double eq5LowerBound2(double dx, double dy, double hx, double hy, double 
     b2 = std::max(e2 + kphi2 * t_lb2, a * a);
   }
   return b2 * (1.0 - 1e-9);
+}
+
+/// A tighter eq5LowerBound2 for the quadrature case (kφ ≤ kδ(1 + kφ)), free of
+/// branches so that nearestTo's pass over the tree vectorises: the floor on
+/// t = |φ| is asin|sin φ| ≥ s + s³/6 (s = |h × d|/e) when h·d > 0, and
+/// acos(h·d/e) = π/2 + asin(|h·d|/e) ≥ π/2 + |h·d|/e otherwise. `z` is
+/// |θ_to − θ_from| for headings in [−π, π] (the gap is min(z, 2π − z)).
+inline double eq5NearestBound2(double dx, double dy, double hx, double hy, double z, double kphi2, double t_ratio) {
+  constexpr double half_pi = 0.5 * kPi;
+  const double ts = std::max(0.0, std::min(z, 2.0 * kPi - z)) * t_ratio;
+  const double e2 = dx * dx + dy * dy;
+  const double u = hx * dx + hy * dy, w = hx * dy - hy * dx;
+  const double inv_e = 1.0 / std::sqrt(std::max(e2, 1e-300));
+  const double s = std::abs(w) * inv_e;
+  const double ahead = s * (1.0 + s * s * (1.0 / 6.0)), behind = half_pi + std::abs(u) * inv_e;
+  const double t_lb = u <= 0.0 ? behind : e2 > 1e-300 ? ahead : 0.0;
+  return (e2 + kphi2 * std::max(t_lb * t_lb, ts * ts)) * (1.0 - 1e-9);
 }
 
 /// The constants of eq5LowerBound2 for a set of gains.
@@ -203,6 +208,13 @@ double NhRrtStar::distanceLowerBoundSquared(const Pose2& from, const Pose2& to, 
 }
 
 // ---------------------------------------------------------------------------
+double NhRrtStar::nearestBoundSquared(const Pose2& from, const Pose2& to, const ControlLawGains& gains) {
+  const Eq5Bound lb = eq5Bound(gains);
+  if (!lb.quadrature) return distanceLowerBoundSquared(from, to, gains);
+  return eq5NearestBound2(to.x - from.x, to.y - from.y, std::cos(to.theta), std::sin(to.theta),
+                          std::abs(to.theta - from.theta), lb.kphi2, lb.t_ratio);
+}
+
 void NhRrtStar::NodeGrid::reset(double xmin, double ymin, double xmax, double ymax, double cell_size) {
   x0 = xmin;
   y0 = ymin;
@@ -235,51 +247,77 @@ int NhRrtStar::addNode(const Node& node) {
   const int id = static_cast<int>(nodes_.size());
   nodes_.push_back(node);
   keys_.push_back({node.pose.x, node.pose.y, node.pose.theta, std::cos(node.pose.theta), std::sin(node.pose.theta)});
+  node_x_.push_back(node.pose.x);
+  node_y_.push_back(node.pose.y);
+  node_theta_.push_back(node.pose.theta);
   grid_.insert(id, node.pose);
   return id;
 }
 
-int NhRrtStar::nearestTo(const Pose2& sample) const {
-  // Rings of cells around the sample's cell, nearest first; a ring whose
-  // Euclidean lower bound exceeds the best eq. 5 distance ends the search
-  // (Dist(n → x) ≥ |p_n − p_x|), and a node whose eq5LowerBound2 exceeds it is
-  // skipped. Ties go to the lowest index, as a linear scan would.
-  const NodeGrid& g = grid_;
-  const int cx = g.cellX(sample.x), cy = g.cellY(sample.y);
-  const int kmax = std::max({cx, g.nx - 1 - cx, cy, g.ny - 1 - cy});
-  const double hx = std::cos(sample.theta), hy = std::sin(sample.theta);
-  int nearest = -1;
-  double best = std::numeric_limits<double>::infinity();
-  for (int k = 0; k <= kmax; ++k) {
-    if (k > 0) {
-      const double lb = std::min({sample.x - (g.x0 + (cx - k + 1) * g.cell), g.x0 + (cx + k) * g.cell - sample.x,
-                                  sample.y - (g.y0 + (cy - k + 1) * g.cell), g.y0 + (cy + k) * g.cell - sample.y});
-      if (lb > best) break;
+namespace {
+
+/// nearestTo over poses given by coordinate arrays (argmin of eq. 5, Dist(node
+/// → sample), ties to the lowest index). Eq. 5's heading terms keep the
+/// nearest distance large next to the search box, so a spatial cut-off would
+/// see most of the tree anyway; instead one branch-free pass bounds every node
+/// (eq5NearestBound2), the node with the smallest bound is measured first, and
+/// a second pass measures only the nodes whose bound does not exceed the best
+/// distance so far. Only measured distances decide, so the answer is the
+/// linear scan's, bit for bit.
+int nearestByBounds(const double* px, const double* py, const double* pt, std::size_t n, const Pose2& sample,
+                    const ControlLawGains& gains, const Eq5Bound& lb, std::vector<double>& bound2) {
+  if (n == 0) return -1;
+  bound2.resize(n);
+  double* b = bound2.data();
+  const double sx = sample.x, sy = sample.y, st = sample.theta;
+  const double hx = std::cos(st), hy = std::sin(st);
+  if (lb.quadrature) {
+    for (std::size_t i = 0; i < n; ++i)
+      b[i] = eq5NearestBound2(sx - px[i], sy - py[i], hx, hy, std::abs(st - pt[i]), lb.kphi2, lb.t_ratio);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double z = std::abs(st - pt[i]);  // headingGap for headings in [−π, π]
+      b[i] = eq5LowerBound2(sx - px[i], sy - py[i], hx, hy, std::max(0.0, std::min(z, 2.0 * kPi - z)), lb.kphi2,
+                            lb.t_ratio, lb.c, false);
     }
-    const int ylo = std::max(0, cy - k), yhi = std::min(g.ny - 1, cy + k);
-    for (int j = ylo; j <= yhi; ++j) {
-      const bool edge_row = j == cy - k || j == cy + k;
-      const int step = edge_row || k == 0 ? 1 : 2 * k;  // inner rows: only the two ends of the ring
-      for (int i = cx - k; i <= cx + k; i += step) {
-        if (i < 0 || i >= g.nx) continue;
-        for (int id = g.head[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(i)];
-             id >= 0; id = g.next[static_cast<std::size_t>(id)]) {
-          const NodeKey& q = keys_[static_cast<std::size_t>(id)];
-          const double dx = sample.x - q.x, dy = sample.y - q.y;
-          const double e2 = dx * dx + dy * dy, best2 = best * best;
-          if (e2 >= best2 && !(e2 == best2 && id < nearest)) continue;
-          const double gap = headingGap(sample.theta, q.theta);
-          if (eq5LowerBound2(dx, dy, hx, hy, gap, lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > best2) continue;
-          const double d = eq5Distance(nodes_[static_cast<std::size_t>(id)].pose, sample, settings_.gains);
-          if (d < best || (d == best && id < nearest)) {
-            best = d;
-            nearest = id;
-          }
-        }
-      }
+  }
+  std::size_t first = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (b[i] < b[first]) first = i;
+  int nearest = static_cast<int>(first);
+  double best = eq5Distance({px[first], py[first], pt[first]}, sample, gains);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == first || b[i] > best * best) continue;
+    const double d = eq5Distance({px[i], py[i], pt[i]}, sample, gains);
+    const int id = static_cast<int>(i);
+    if (d < best || (d == best && id < nearest)) {
+      best = d;
+      nearest = id;
     }
   }
   return nearest;
+}
+
+}  // namespace
+
+int NhRrtStar::nearestTo(const Pose2& sample) const {
+  Eq5Bound lb;
+  lb.kphi2 = lb_kphi2_;
+  lb.t_ratio = lb_t_;
+  lb.c = lb_c_;
+  lb.quadrature = lb_quadrature_;
+  return nearestByBounds(node_x_.data(), node_y_.data(), node_theta_.data(), node_x_.size(), sample, settings_.gains,
+                         lb, bound2_);
+}
+
+int NhRrtStar::nearestNode(const std::vector<Pose2>& nodes, const Pose2& sample, const ControlLawGains& gains) {
+  std::vector<double> x, y, theta, scratch;
+  for (const Pose2& p : nodes) {
+    x.push_back(p.x);
+    y.push_back(p.y);
+    theta.push_back(p.theta);
+  }
+  return nearestByBounds(x.data(), y.data(), theta.data(), nodes.size(), sample, gains, eq5Bound(gains), scratch);
 }
 
 void NhRrtStar::withinRadius(const Vec2& p, double r, std::vector<int>& out) const {
@@ -378,6 +416,9 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
 
   nodes_.clear();
   keys_.clear();
+  node_x_.clear();
+  node_y_.clear();
+  node_theta_.clear();
   goal_nodes_.clear();
   dense_.clear();
   iterations_ = 0;

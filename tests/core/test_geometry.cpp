@@ -16,6 +16,31 @@ TEST(WrapAngle, MapsIntoHalfOpenInterval) {
   EXPECT_TRUE(std::isnan(wrapAngle(std::nan(""))));
 }
 
+TEST(WrapAngle, FastPathGivesTheRemaindersDoubleExactly) {
+  // wrapAngle skips std::remainder for |a| < 3π; the result must be the same
+  // double as remainder's (then −π → π), or trees and logs would change.
+  const auto reference = [](double a) {
+    double r = std::remainder(a, 2.0 * kPi);
+    if (r <= -kPi) r += 2.0 * kPi;
+    return r;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> wide(-3.2 * kPi, 3.2 * kPi);
+  for (int i = 0; i < 200000; ++i) {
+    const double a = wide(rng);
+    ASSERT_EQ(wrapAngle(a), reference(a)) << std::hexfloat << a;
+  }
+  // The edges of each branch, and a few ulps either side.
+  for (const double edge : {kPi, -kPi, 3.0 * kPi, -3.0 * kPi, 2.0 * kPi, -2.0 * kPi, 0.0}) {
+    double a = edge;
+    for (int k = 0; k < 8; ++k) a = std::nextafter(a, -1e9);
+    for (int k = 0; k < 16; ++k, a = std::nextafter(a, 1e9)) {
+      ASSERT_EQ(wrapAngle(a), reference(a)) << std::hexfloat << a;
+      }
+  }
+  EXPECT_EQ(wrapAngle(-kPi), kPi);
+}
+
 TEST(Unicycle, Eq1RateByHand) {
   // θ = 60°, v = 2, ω = 0.5: ẋ = 2 cos 60° = 1, ẏ = 2 sin 60° = √3.
   const PoseRate r = unicycleRate({1.0, 2.0, kPi / 3.0}, {2.0, 0.5});

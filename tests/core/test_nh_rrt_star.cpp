@@ -277,7 +277,7 @@ TEST(NhRrtStar, Eq5LowerBoundNeverExceedsTheDistance) {
     ControlLawGains g;
     g.k_phi = k_phi;
     g.k_delta = k_delta;
-    double ratio = 0.0;
+    double ratio = 0.0, nearest_ratio = 0.0;
     const int n = 20000;
     for (int i = 0; i < n; ++i) {
       const double scale = i % 3 == 0 ? 0.05 : 2.0;  // near pairs too, where the angular terms dominate
@@ -287,9 +287,57 @@ TEST(NhRrtStar, Eq5LowerBoundNeverExceedsTheDistance) {
       const double lb2 = NhRrtStar::distanceLowerBoundSquared(a, b, g);
       ASSERT_LE(lb2, d * d) << "k_phi " << k_phi << " k_delta " << k_delta << " pair " << i;
       ratio += std::sqrt(lb2) / d;
+      // The nearest-node pass's tighter bound (asin and acos floors on |φ|).
+      const double nb2 = NhRrtStar::nearestBoundSquared(a, b, g);
+      ASSERT_LE(nb2, d * d) << "k_phi " << k_phi << " k_delta " << k_delta << " pair " << i;
+      ASSERT_GE(nb2, lb2 * (1.0 - 1e-12)) << "pair " << i;
+      nearest_ratio += std::sqrt(nb2) / d;
     }
-    if (k_phi == 6.0) EXPECT_GT(ratio / n, 0.4);  // and tight enough to prune (≈ 0.48 on these pairs)
+    if (k_phi == 6.0) {
+      EXPECT_GT(ratio / n, 0.4);  // and tight enough to prune (≈ 0.48 on these pairs)
+      EXPECT_GT(nearest_ratio / n, ratio / n + 0.02);
+    }
   }
+}
+
+// The steering step's nearest node is the linear scan's, index for index:
+// random trees (with duplicated poses for ties, and clusters where the heading
+// terms dominate) and random samples, the paper's gains and others.
+TEST(NhRrtStar, NearestNodeIsTheLinearScansAnswer) {
+  Random rng(5);
+  int ties = 0;
+  for (const auto& [k_phi, k_delta] : std::vector<std::pair<double, double>>{{6.0, 3.0}, {10.0, 0.5}, {1.0, 0.1}}) {
+    ControlLawGains g;
+    g.k_phi = k_phi;
+    g.k_delta = k_delta;
+    for (int trial = 0; trial < 300; ++trial) {
+      const int n = 1 + static_cast<int>(rng.uniform(0.0, 600.0));
+      const double scale = trial % 4 == 0 ? 0.05 : 1.5;
+      std::vector<Pose2> nodes;
+      for (int i = 0; i < n; ++i) {
+        if (i > 0 && rng.uniform() < 0.05) nodes.push_back(nodes[static_cast<std::size_t>(rng.uniform(0.0, i - 1e-9))]);
+        else nodes.push_back({rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)});
+      }
+      for (int q = 0; q < 20; ++q) {
+        const Pose2 sample{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+        int expected = -1;
+        double best = 0.0;
+        for (int i = 0; i < n; ++i) {
+          const double d = poseDistance(nodes[static_cast<std::size_t>(i)], sample, g);
+          if (expected < 0 || d < best) {
+            expected = i;
+            best = d;
+          }
+        }
+        for (int i = expected + 1; i < n; ++i)
+          if (poseDistance(nodes[static_cast<std::size_t>(i)], sample, g) == best) ++ties;
+        ASSERT_EQ(NhRrtStar::nearestNode(nodes, sample, g), expected)
+            << "k_phi " << k_phi << " trial " << trial << " query " << q << " of " << n << " nodes";
+      }
+    }
+  }
+  EXPECT_EQ(NhRrtStar::nearestNode({}, {0, 0, 0}, ControlLawGains{}), -1);
+  EXPECT_GT(ties, 0);  // duplicates were nearest, and the lowest index won
 }
 
 namespace {

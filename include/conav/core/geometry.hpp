@@ -13,8 +13,20 @@ using Vec2 = Eigen::Vector2d;
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-/// Wraps an angle to (-pi, pi].
-double wrapAngle(double angle);
+/// wrapAngle's general case: std::remainder, then −π → π. Also for NaN, ±inf.
+double wrapAngleRemainder(double angle);
+
+/// Wraps an angle to (-pi, pi]. Inline, without a remainder for |a| < 3π (the
+/// rollouts' and the plants' inputs): there remainder(a, 2π) is a − 2π·n with
+/// n ∈ {−1, 0, 1}, and that subtraction is exact (Sterbenz), so both ways give
+/// the same double for every input; tests/core/test_geometry.cpp checks it.
+inline double wrapAngle(double angle) {
+  constexpr double two_pi = 2.0 * kPi;
+  if (angle > -kPi && angle <= kPi) return angle;
+  if (angle > kPi && angle < 3.0 * kPi) return angle - two_pi;
+  if (angle < -kPi && angle > -3.0 * kPi) return angle + two_pi;
+  return wrapAngleRemainder(angle);  // −π (→ π), |a| ≥ 3π, NaN, ±inf
+}
 
 /// Planar pose q = [x, y, theta]: position of the centre of the wheels' axis
 /// and heading in the world frame.

@@ -67,6 +67,14 @@ class NhRrtStar : public ompl::base::Planner {
   /// scans prune with (headings in [−π, π]; see the members below). For tests:
   /// it must never exceed poseDistance(from, to)².
   static double distanceLowerBoundSquared(const Pose2& from, const Pose2& to, const ControlLawGains& gains);
+  /// The tighter bound of the nearest-node pass (the same one for gains where
+  /// the quadrature bound does not hold). Also never above poseDistance².
+  static double nearestBoundSquared(const Pose2& from, const Pose2& to, const ControlLawGains& gains);
+
+  /// The steering step's nearest-node search over `nodes` (headings in
+  /// [−π, π]): the index minimising eq. 5, Dist(node → sample), ties to the
+  /// lowest, −1 if empty. For tests: it must be a linear scan's answer.
+  static int nearestNode(const std::vector<Pose2>& nodes, const Pose2& sample, const ControlLawGains& gains);
 
  private:
   struct Node {
@@ -79,8 +87,7 @@ class NhRrtStar : public ompl::base::Planner {
   };
 
   /// A uniform grid over the search box holding every node (root, tree and
-  /// goal nodes): the nearest and near-set scans visit only cells whose
-  /// Euclidean distance can beat the current bound, since eq. 5 ≥ Euclidean.
+  /// goal nodes): the near-set scans visit only cells within the radius.
   struct NodeGrid {
     double x0 = 0.0, y0 = 0.0, cell = 1.0;
     int nx = 1, ny = 1;
@@ -115,6 +122,9 @@ class NhRrtStar : public ompl::base::Planner {
   Settings settings_;
   std::vector<Node> nodes_;
   std::vector<NodeKey> keys_;  ///< parallel to nodes_
+  // nearestTo's flat pass: positions and headings by node, and its bounds.
+  std::vector<double> node_x_, node_y_, node_theta_;
+  mutable std::vector<double> bound2_;
   NodeGrid grid_;
   std::vector<int> near_;
   const PlanningObstacles* obstacles_ = nullptr;  ///< the fast path when the checker is ours
