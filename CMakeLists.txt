@@ -58,7 +58,14 @@ if(CONAV_BUILD_BENCH)
 endif()
 
 # ---- install + CMake package -------------------------------------------------
-install(DIRECTORY include/conav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Headers of the exported libraries only: the ROS backend and the viewer are
+# programs (conav-ros, conav-view), not libraries of the package.
+foreach(part core config sim)
+  install(DIRECTORY include/conav/${part} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/conav)
+endforeach()
+if(TARGET conav_render)
+  install(DIRECTORY include/conav/render DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/conav)
+endif()
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/conav/configs)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/conav/models OPTIONAL)
 install(EXPORT conavTargets NAMESPACE conav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/conav)

@@ -28,3 +28,9 @@ target_link_libraries(conav_render
           Threads::Threads)
 target_compile_definitions(conav_render PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 conav_warnings(conav_render)
+
+# Exported as conav::render_overlays and conav::render; the package config
+# finds OSMesa and FFmpeg again (a static library's private dependencies are
+# linked by its consumers).
+install(TARGETS conav_render_overlays conav_render EXPORT conavTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
