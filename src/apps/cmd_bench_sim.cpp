@@ -38,14 +38,14 @@ int benchSim(const BenchSimArgs& a) {
   out["scenario"] = a.scenario;
   out["repetitions"] = a.repetitions;
   if (!a.json)
-    std::printf("%-10s %-8s %12s %12s %16s %10s %s\n", "plant", "operator", "RTF median", "RTF p99-low",
-                "RTF w/o planner", "plan ms", "outcome");
+    std::printf("%-10s %-8s %12s %12s %16s %10s %14s %s\n", "plant", "operator", "RTF median", "RTF p99-low",
+                "RTF w/o planner", "plan ms", "planner ms/s", "outcome");
   for (const auto& [plant, op] : std::vector<std::pair<std::string, std::string>>{
            {"kinematic", "pilot"}, {"mujoco", "pilot"}, {"mujoco", "stylus"}}) {
     sim::EpisodeSpec spec = base;
     spec.plant = plant;
     spec.op = op;
-    std::vector<double> rtf, rtf_physics, plan_ms;
+    std::vector<double> rtf, rtf_physics, plan_ms, plan_ms_per_s;
     sim::EpisodeSummary last;
     for (int r = 0; r < a.repetitions; ++r) {
       std::fprintf(stderr, "\rconav bench sim: %s/%s %d/%d", plant.c_str(), op.c_str(), r + 1, a.repetitions);
@@ -53,12 +53,14 @@ int benchSim(const BenchSimArgs& a) {
       const double plan_s = std::accumulate(last.plan_times_s.begin(), last.plan_times_s.end(), 0.0);
       rtf.push_back(last.duration_s / last.wall_s);
       rtf_physics.push_back(last.duration_s / std::max(1e-9, last.wall_s - plan_s));
+      plan_ms_per_s.push_back(1e3 * plan_s / std::max(1e-9, last.duration_s));
       for (double t : last.plan_times_s) plan_ms.push_back(1e3 * t);
     }
     std::fprintf(stderr, "\r%60s\r", "");
     // The slow tail of a real-time factor is its low percentile: report the 1st.
     const double med = sim::percentile(rtf, 50), low = sim::percentile(rtf, 1);
     const double med_phys = sim::percentile(rtf_physics, 50), plan_med = sim::percentile(plan_ms, 50);
+    const double per_s = sim::percentile(plan_ms_per_s, 50);
     out["results"].push_back({{"plant", plant},
                               {"operator", op},
                               {"sim_seconds", last.duration_s},
@@ -69,16 +71,18 @@ int benchSim(const BenchSimArgs& a) {
                               {"rtf_without_planner_median", med_phys},
                               {"plan_ms_median", plan_med},
                               {"plan_ms_p99", sim::percentile(plan_ms, 99)},
+                              {"planner_ms_per_sim_s_median", per_s},
                               {"outcome", sim::toString(last.outcome)}});
     if (!a.json)
-      std::printf("%-10s %-8s %11.1fx %11.1fx %15.1fx %10.2f %s\n", plant.c_str(), op.c_str(), med, low, med_phys,
-                  plan_med, sim::toString(last.outcome));
+      std::printf("%-10s %-8s %11.1fx %11.1fx %15.1fx %10.2f %14.2f %s\n", plant.c_str(), op.c_str(), med, low,
+                  med_phys, plan_med, per_s, sim::toString(last.outcome));
   }
   if (a.json) std::printf("%s\n", out.dump(2).c_str());
   else
     std::printf("RTF = simulated seconds per wall second, one core, planner every sim.replan_period = %g s (except "
                 "when Algorithm 2 would discard its path) with planner.iterations = %d, planner.optimality_gap = %g; "
-                "'w/o planner' excludes the planner's time (physics + force loop only)\n",
+                "'w/o planner' excludes the planner's time (physics + force loop only); 'plan ms' is the median "
+                "plan, 'planner ms/s' the planner's time per simulated second\n",
                 base.params.sim.replan_period, base.params.planner.iterations, base.params.planner.optimality_gap);
   return 0;
 }

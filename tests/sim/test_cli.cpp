@@ -1,6 +1,8 @@
 // The conav command line: exit codes and messages, as a user sees them.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +100,23 @@ TEST(Cli, UnknownOptionValuesAreBadInput) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("bogus"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("mujoco"), std::string::npos) << "the message should list the accepted values: " << r.output;
+}
+
+TEST(Cli, BenchSimSplitsThePlannersTimeFromThePlantAndForceLoop) {
+  const Result r = run("bench sim --config " + kPaper + " --repetitions 1 --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  ASSERT_EQ(j.at("results").size(), 3u) << r.output;
+  for (const auto& res : j.at("results")) {
+    SCOPED_TRACE(res.dump());
+    EXPECT_EQ(res.at("outcome"), "reached_goal");
+    const double rtf = res.at("rtf_median"), without = res.at("rtf_without_planner_median");
+    const double per_s = res.at("planner_ms_per_sim_s_median");
+    EXPECT_GT(rtf, 0.0);
+    EXPECT_GT(per_s, 0.0);
+    // One episode: wall / sim = (wall − planner) / sim + planner / sim.
+    EXPECT_NEAR(1.0 / rtf, 1.0 / without + 1e-3 * per_s, 1e-9 + 1e-6 / rtf);
+  }
 }
 
 TEST(Cli, BenchPlannerReportsBothPlannersAtTheChosenLookAhead) {
