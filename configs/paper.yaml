@@ -74,7 +74,8 @@ sim:
   timeout: 60.0       # an episode of the protocol takes ~5-10 s at unit speed
   replan_period: 0.1  # deterministic schedule: 10 Hz, 3-6x the paper's replanning rate (a tick whose path Algorithm 2
                       # would discard is skipped: the same episode, ~60 % fewer plans). At 0.2 s the 100-trial
-                      # minimum falls under the Prop. 3 bound (0.095 m kinematic, 0.106 m MuJoCo, against 0.112)
+                      # minimum falls from 0.120 / 0.116 m (kinematic / MuJoCo) to 0.095 / 0.106 m, under the
+                      # Prop. 3 bound of 0.112
 
 stylus:               # the virtual Geomagic Touch (models/stylus.xml) held by the pilot's hand; --operator stylus
   v_at_limit: 2.0     # full forward travel (80 mm) = 2 m/s: the pilot's 1 m/s sits mid-travel, so f_v shows both ways

@@ -57,7 +57,8 @@ inline double eq5LowerBound2(double dx, double dy, double hx, double hy, double 
                              double c, bool quadrature) {
   const double e2 = dx * dx + dy * dy;
   const double u = hx * dx + hy * dy, w = hx * dy - hy * dx;
-  const double t_lb2 = u <= 0.0 ? 0.25 * kPi * kPi : e2 > 1e-300 ? w * w / e2 : 0.0;
+  // At d = 0 eq. 5 measures φ from atan2(0, 0) = 0: no floor on |φ| (and h·d = 0 says nothing).
+  const double t_lb2 = !(e2 > 1e-300) ? 0.0 : u <= 0.0 ? 0.25 * kPi * kPi : w * w / e2;
   double b2;
   if (quadrature) {
     const double ts = gap * t_ratio;
@@ -82,7 +83,7 @@ inline double eq5NearestBound2(double dx, double dy, double hx, double hy, doubl
   const double inv_e = 1.0 / std::sqrt(std::max(e2, 1e-300));
   const double s = std::abs(w) * inv_e;
   const double ahead = s * (1.0 + s * s * (1.0 / 6.0)), behind = half_pi + std::abs(u) * inv_e;
-  const double t_lb = u <= 0.0 ? behind : e2 > 1e-300 ? ahead : 0.0;
+  const double t_lb = !(e2 > 1e-300) ? 0.0 : u <= 0.0 ? behind : ahead;  // d = 0: see eq5LowerBound2
   return (e2 + kphi2 * std::max(t_lb * t_lb, ts * ts)) * (1.0 - 1e-9);
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "conav/core/geometry.hpp"
@@ -16,6 +17,11 @@ TEST(WrapAngle, MapsIntoHalfOpenInterval) {
   EXPECT_TRUE(std::isnan(wrapAngle(std::nan(""))));
 }
 
+namespace {
+// Bit for bit: +0 and −0 differ.
+bool sameDouble(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+}  // namespace
+
 TEST(WrapAngle, FastPathGivesTheRemaindersDoubleExactly) {
   // wrapAngle skips std::remainder for |a| < 3π; the result must be the same
   // double as remainder's (then −π → π), or trees and logs would change.
@@ -28,17 +34,20 @@ TEST(WrapAngle, FastPathGivesTheRemaindersDoubleExactly) {
   std::uniform_real_distribution<double> wide(-3.2 * kPi, 3.2 * kPi);
   for (int i = 0; i < 200000; ++i) {
     const double a = wide(rng);
-    ASSERT_EQ(wrapAngle(a), reference(a)) << std::hexfloat << a;
+    ASSERT_TRUE(sameDouble(wrapAngle(a), reference(a))) << std::hexfloat << a;
   }
   // The edges of each branch, and a few ulps either side.
   for (const double edge : {kPi, -kPi, 3.0 * kPi, -3.0 * kPi, 2.0 * kPi, -2.0 * kPi, 0.0}) {
     double a = edge;
     for (int k = 0; k < 8; ++k) a = std::nextafter(a, -1e9);
     for (int k = 0; k < 16; ++k, a = std::nextafter(a, 1e9)) {
-      ASSERT_EQ(wrapAngle(a), reference(a)) << std::hexfloat << a;
+      ASSERT_TRUE(sameDouble(wrapAngle(a), reference(a))) << std::hexfloat << a;
       }
   }
   EXPECT_EQ(wrapAngle(-kPi), kPi);
+  EXPECT_TRUE(std::signbit(wrapAngle(-2.0 * kPi)));  // −0, as remainder gives it
+  EXPECT_FALSE(std::signbit(wrapAngle(2.0 * kPi)));
+  EXPECT_TRUE(sameDouble(wrapAngle(-0.0), -0.0));
 }
 
 TEST(Unicycle, Eq1RateByHand) {

@@ -282,7 +282,8 @@ TEST(NhRrtStar, Eq5LowerBoundNeverExceedsTheDistance) {
     for (int i = 0; i < n; ++i) {
       const double scale = i % 3 == 0 ? 0.05 : 2.0;  // near pairs too, where the angular terms dominate
       const Pose2 a{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
-      const Pose2 b{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+      Pose2 b{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+      if (i % 7 == 0) b = {a.x, a.y, b.theta};  // the same position: eq. 5 takes los = atan2(0, 0) = 0
       const double d = poseDistance(a, b, g);
       const double lb2 = NhRrtStar::distanceLowerBoundSquared(a, b, g);
       ASSERT_LE(lb2, d * d) << "k_phi " << k_phi << " k_delta " << k_delta << " pair " << i;
@@ -319,7 +320,12 @@ TEST(NhRrtStar, NearestNodeIsTheLinearScansAnswer) {
         else nodes.push_back({rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)});
       }
       for (int q = 0; q < 20; ++q) {
-        const Pose2 sample{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+        Pose2 sample{rng.uniform(-scale, scale), rng.uniform(-scale, scale), rng.uniform(-kPi, kPi)};
+        if (q % 3 == 0) {  // on a node's position (the goal-biased sample on a node at q_g, say)
+          const Pose2& on = nodes[static_cast<std::size_t>(rng.uniform(0.0, n - 1e-9))];
+          sample.x = on.x;
+          sample.y = on.y;
+        }
         int expected = -1;
         double best = 0.0;
         for (int i = 0; i < n; ++i) {

@@ -103,7 +103,8 @@ TEST(Cli, UnknownOptionValuesAreBadInput) {
 }
 
 TEST(Cli, BenchSimSplitsThePlannersTimeFromThePlantAndForceLoop) {
-  const Result r = run("bench sim --config " + kPaper + " --repetitions 1 --json");
+  const Result r = run("bench sim --config " + kPaper + " --scenario " CONAV_SOURCE_DIR
+                       "/configs/scenarios/showcase_gap.yaml --repetitions 1 --json");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
   ASSERT_EQ(j.at("results").size(), 3u) << r.output;

@@ -24,7 +24,10 @@ inline double wrapAngle(double angle) {
   constexpr double two_pi = 2.0 * kPi;
   if (angle > -kPi && angle <= kPi) return angle;
   if (angle > kPi && angle < 3.0 * kPi) return angle - two_pi;
-  if (angle < -kPi && angle > -3.0 * kPi) return angle + two_pi;
+  if (angle < -kPi && angle > -3.0 * kPi) {
+    const double r = angle + two_pi;
+    return r == 0.0 ? -0.0 : r;  // remainder's zero takes the sign of the angle: −2π → −0
+  }
   return wrapAngleRemainder(angle);  // −π (→ π), |a| ≥ 3π, NaN, ±inf
 }
 
