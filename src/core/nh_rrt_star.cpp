@@ -174,6 +174,10 @@ NhRrtStar::NhRrtStar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "NhRrt
 void NhRrtStar::clear() {
   Planner::clear();
   nodes_.clear();
+  keys_.clear();
+  node_x_.clear();
+  node_y_.clear();
+  node_theta_.clear();
   goal_nodes_.clear();
   dense_.clear();
   iterations_ = 0;
