@@ -14,7 +14,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, std::size_t max_path_points,
                                        std::size_t max_obstacles)
-    : params_(params), mode_(mode), braking_deceleration_(std::numeric_limits<double>::infinity()) {
+    : params_(params), mode_(mode), braking_deceleration_(kInfinity) {
   path_.reserve(max_path_points);
   active_.reserve(max_obstacles);
 }
@@ -50,7 +50,6 @@ bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& veloc
 }
 
 const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   const GuidanceParams& g = params_.guidance;
   out_.path_swapped = false;
   out_.input_valid = in.pose.isFinite() && in.velocity.isFinite();
@@ -58,7 +57,7 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
     // A non-finite pose gives no force at all rather than a NaN force.
     out_.fc = out_.fo = out_.f = {};
     out_.fc_world = out_.fo_world = out_.f_world = Vec2::Zero();
-    out_.lambda_o = out_.lambda_c = out_.lambda_p = kInf;
+    out_.lambda_o = out_.lambda_c = out_.lambda_p = kInfinity;
     out_.fc_obstacle = -1;
     return out_;
   }
@@ -94,29 +93,35 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
   }
 
   // Line 6: λ_o, λ_p; the obstacle f_c acts against (setBrakingDeceleration).
-  const NearestObstacle nearest = nearestObstacle(p, active_);
-  out_.lambda_o = nearest.distance;
-  NearestObstacle against = nearest;
-  if (braking_deceleration_ < kInf) {
+  NearestObstacle against;
+  against.distance = kInfinity;  // no active obstacle: no f_c
+  if (braking_deceleration_ < kInfinity) {
+    // One pass for both: λ_o (nearestObstacle's arithmetic) and the smallest λ_c.
     const Vec2 velocity(in.velocity.xdot, in.velocity.ydot);
     const double two_a = 2.0 * braking_deceleration_;
+    out_.lambda_o = kInfinity;
     for (std::size_t i = 0; i < active_.size(); ++i) {
       const Vec2 d = p - active_[i].center;
       const double centre_distance = d.norm();
+      const double edge = centre_distance - active_[i].radius;
+      out_.lambda_o = std::min(out_.lambda_o, edge);
       const Vec2 away = centre_distance > 1e-12 ? Vec2(d / centre_distance) : Vec2(1.0, 0.0);
       const double v_n = std::max(0.0, -velocity.dot(away));
-      const double stop_at = centre_distance - active_[i].radius - v_n * v_n / two_a;
+      const double stop_at = edge - v_n * v_n / two_a;
       if (i == 0 || stop_at < against.distance) {
         against.index = static_cast<int>(i);
         against.distance = stop_at;
         against.away = away;
       }
     }
+  } else {
+    against = nearestObstacle(p, active_);  // the paper's f_c: the nearest obstacle, λ_c = λ_o
+    out_.lambda_o = against.distance;
   }
   out_.lambda_c = against.distance;
   out_.fc_obstacle = against.index;
   out_.has_path = proj.valid;
-  out_.lambda_p = proj.valid ? proj.distance : kInf;
+  out_.lambda_p = proj.valid ? proj.distance : kInfinity;
   out_.path_remaining = remainingLength(path_, proj);
 
   // Lines 7–8: f = k(f_o + f_c).

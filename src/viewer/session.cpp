@@ -71,8 +71,7 @@ void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
   plant_ = sim::makePlant(spec);
   planner_ = sim::makePlanner(spec);
   mujoco_ = dynamic_cast<sim::MujocoPlant*>(plant_.get());
-  guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
-  guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
+  makeGuidance();
   live_.setName(toString(input_));
   op_ = input_ == InputKind::Pilot ? static_cast<core::Operator*>(&pilot_) : &live_;
   ended_ = false;
@@ -211,6 +210,11 @@ void Session::notice(const std::string& text) {
   ++shared_.message_id;
 }
 
+void Session::makeGuidance() {
+  guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
+  guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
+}
+
 void Session::makeRealtimePlanner() {
   if (rt_) rt_->stop();
   rt_.reset();
@@ -260,8 +264,7 @@ void Session::applyRequests(Requests& r) {
   }
   if (r.mode && *r.mode != mode_) {
     mode_ = *r.mode;
-    guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
-    guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
+    makeGuidance();
     last_path_size_ = static_cast<std::size_t>(-1);
     if (recorder_) mixed_mode_ = true;
   }

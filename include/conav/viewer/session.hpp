@@ -185,6 +185,7 @@ class Session {
   void finishRecording(sim::Outcome outcome);
   void startRecorder(const std::filesystem::path& dir);
   void publish(bool path_changed);
+  void makeGuidance();  // Algorithm 2 for mode_, with the plant's braking limit
   void makeRealtimePlanner();
   void notice(const std::string& text);
 
