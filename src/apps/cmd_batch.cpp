@@ -25,6 +25,8 @@ namespace {
 struct BatchArgs {
   std::string config, out, plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
   std::string shard = "0/1";
+  std::string protocol;
+  std::vector<std::string> sets;
   int trials = 100;
   std::int64_t seed = 0;
   int jobs = 0;
@@ -79,8 +81,9 @@ class ProgressBar {
 void printOutcome(const char* who, const sim::BatchResult& b, const std::string& out) {
   const sim::BatchAggregate a = sim::aggregate(b);
   const sim::TrialRange r = sim::shardTrials(b.meta.trials, b.meta.shard);
-  std::printf("%s: %s, %s, %s, %s plant, %s operator: %d trials (seeds %llu..%llu%s)\n", who, b.meta.config_path.c_str(),
-              b.meta.condition.c_str(), b.meta.planner.c_str(), b.meta.plant.c_str(), b.meta.op.c_str(), a.trials,
+  std::printf("%s: %s, %s protocol, %s, %s, %s plant, %s operator: %d trials (seeds %llu..%llu%s)\n", who,
+              b.meta.config_path.c_str(), b.meta.protocol.c_str(), b.meta.condition.c_str(), b.meta.planner.c_str(),
+              b.meta.plant.c_str(), b.meta.op.c_str(), a.trials,
               static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.begin)),
               static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.end - 1)),
               b.meta.shard.count > 1 ? (", shard " + b.meta.shard.str()).c_str() : "");
@@ -89,6 +92,11 @@ void printOutcome(const char* who, const sim::BatchResult& b, const std::string&
   std::printf("  min obstacle distance %.3f m (Proposition 3 bound %.3f m), max final goal distance %.3f m, mean time "
               "to goal %.2f s\n",
               a.min_obstacle_distance, a.proposition3_bound, a.max_final_goal_distance, a.mean_time_to_goal);
+  std::printf("  longest standstill %.1f s (%d trials stood within 5 cm of one spot for more than 10 s)\n",
+              a.longest_standstill_s, a.standstills_over_10s);
+  if (b.params.supervisor.mode != core::SupervisorMode::Off)
+    std::printf("  supervisory speed limit acted in %.3f %% of the steps, in %d trials\n", 100.0 * a.supervised_fraction,
+                a.supervised_trials);
   std::printf("  %lld plans, %lld failed; replanning time p50 %.2f ms, p99 %.2f ms; |f| p99 %.3f, max %.3f\n",
               static_cast<long long>(a.plans), static_cast<long long>(a.plan_failures), a.plan_time_p50 * 1e3,
               a.plan_time_p99 * 1e3, a.force_p99, a.force_max);
@@ -126,11 +134,10 @@ int runBatchCmd(const BatchArgs& args) {
     spec.meta.trajectory_period = args.trajectory_period;
     spec.jobs = args.jobs;
     sim::checkBatchSpec(spec);
-    spec.params = config::loadParams(args.config);
-    std::ifstream in(args.config, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    spec.config_text = text.str();
+    // config.yaml records the parameters as run: the file's, with --protocol and --set applied.
+    spec.params = loadEffectiveParams(args.config, args.protocol, args.sets);
+    spec.meta.overrides = overridesText(args.protocol, args.sets);
+    spec.config_text = effectiveConfigText(args.config, args.protocol, args.sets, spec.params);
     sim::prepareOutputDir(args.out);  // fail before a long run, not after it
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav batch: %s\n", e.what());
@@ -196,6 +203,8 @@ void addBatchCommands(CLI::App& app, Registry& registry) {
   sub->add_option("--out", a->out, "output directory (created if missing; files in it are replaced)")->required();
   sub->add_option("--seed", a->seed, "S: trial i draws randomScenario(S + i) and seeds its planner with S + i")
       ->capture_default_str();
+  sub->add_option("--protocol", a->protocol, protocolHelp());
+  addSetOption(sub, a->sets);
   sub->add_option("--jobs,-j", a->jobs,
                   "threads (0: all cores, " + std::to_string(std::thread::hardware_concurrency()) +
                       " here); results do not depend on it")

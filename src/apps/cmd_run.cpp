@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +28,8 @@ void addEpisodeOptions(CLI::App* sub, EpisodeArgs& a, bool with_scenario) {
                   "seeds the planner (default 1); without --scenario also draws a random scenario by the paper's "
                   "protocol (Section VI-A). A scenario file plus the seed of a run replays it exactly")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--protocol", a.protocol, protocolHelp());
+  addSetOption(sub, a.sets);
   sub->add_option("--plant", a.plant, "what is driven: kinematic (eq. 8, the paper's model), mujoco (Jetbot physics)")->check(CLI::IsMember(sim::plantNames()))->capture_default_str();
   sub->add_option("--operator", a.op, "who steers: pilot (eq. 9 virtual pilot), stylus (the pilot's hand on the MuJoCo stylus)")
       ->check(CLI::IsMember(sim::operatorNames()))
@@ -41,12 +45,64 @@ void addEpisodeOptions(CLI::App* sub, EpisodeArgs& a, bool with_scenario) {
       ->capture_default_str();
 }
 
+std::string protocolHelp() {
+  std::string names;
+  for (const auto& n : core::protocolNames()) names += (names.empty() ? "" : "|") + n;
+  return names + ": the random scenes' protocol section (arena, obstacles, radii, start/goal rules) from a named "
+                 "preset instead of the config's: paper (Section VI-A: 5 circles of radius 0.2-0.5 m in 5 x 5 m), "
+                 "wide (radii up to 1.0 m in 6 x 6 m)";
+}
+
+void applyProtocol(core::Params& params, const std::string& name) {
+  try {
+    params.protocol = core::protocolPreset(name);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--protocol: ") + e.what());
+  }
+}
+
+void addSetOption(CLI::App* sub, std::vector<std::string>& sets) {
+  sub->add_option("--set", sets,
+                  "KEY=VALUE: override one parameter of --config (repeatable, applied in order, validated like the "
+                  "file), e.g. --set guidance.k=4 --set planner.search_area=box")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+core::Params loadEffectiveParams(const std::string& config_path, const std::string& protocol,
+                                 const std::vector<std::string>& sets) {
+  core::Params params = config::loadParams(config_path);
+  if (!protocol.empty()) applyProtocol(params, protocol);
+  if (!sets.empty()) config::applyOverrides(params, sets);
+  return params;
+}
+
+std::string overridesText(const std::string& protocol, const std::vector<std::string>& sets) {
+  std::string s = protocol.empty() ? "" : "--protocol " + protocol;
+  for (const auto& kv : sets) s += (s.empty() ? "" : " ") + std::string("--set ") + kv;
+  return s;
+}
+
+std::string effectiveConfigText(const std::string& config_path, const std::string& protocol,
+                                const std::vector<std::string>& sets, const core::Params& params) {
+  const std::string overrides = overridesText(protocol, sets);
+  if (!overrides.empty()) return "# " + config_path + " with " + overrides + "\n" + config::dumpParams(params);
+  std::ifstream in(config_path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& a) {
   if (a.scenario.empty() && a.seed < 0)
     throw std::runtime_error("give a scenario: --scenario FILE, or --seed N for a random one");
+  if (!a.scenario.empty() && !a.protocol.empty())
+    throw std::runtime_error("--protocol " + a.protocol + " draws random scenes; it does not apply to --scenario " +
+                             a.scenario + " (drop one of them)");
   sim::EpisodeSpec spec;
   try {
-    spec.params = config::loadParams(a.config);
+    spec.params = loadEffectiveParams(a.config, a.protocol, a.sets);
     spec.scenario = a.scenario.empty() ? sim::randomScenario(static_cast<std::uint64_t>(a.seed), spec.params)
                                        : sim::loadScenario(a.scenario, spec.params);
   } catch (const std::exception& e) {

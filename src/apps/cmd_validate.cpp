@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "conav/config/params_yaml.hpp"
@@ -11,11 +12,13 @@ namespace conav::app {
 
 void addValidateCommand(CLI::App& app, Registry& registry) {
   auto config = std::make_shared<std::string>();
-  auto* sub = app.add_subcommand("validate", "Check a parameter file against every rule; exit 2 if invalid");
+  auto sets = std::make_shared<std::vector<std::string>>();
+  auto* sub = app.add_subcommand("validate", "Check a parameter file (and --set overrides) against every rule; exit 2 if invalid");
   sub->add_option("--config", *config, "parameter file (YAML)")->required();
-  registry.add(sub, [config]() {
+  addSetOption(sub, *sets);
+  registry.add(sub, [config, sets]() {
     try {
-      const core::Params p = config::loadParams(*config);
+      const core::Params p = loadEffectiveParams(*config, "", *sets);
       std::printf("%s: valid (k = %g, lambda_a = %g, lambda_sf_obs = %g, dt = %g s, Prop. 3 bound = %.4f m, "
                   "Lemma 1 bound |f| <= %.4f)\n",
                   config->c_str(), p.guidance.k, p.guidance.lambda_a, p.planner.lambda_sf_obs, p.sim.dt,

@@ -32,13 +32,31 @@ struct Registry {
 /// The options every episode-running command shares (run, batch, render's live mode).
 struct EpisodeArgs {
   std::string config, scenario, plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
+  std::string protocol;  ///< --protocol: a named preset for the random scene's protocol section; empty: the config's
+  std::vector<std::string> sets;  ///< --set KEY=VALUE, in order, after the file and --protocol
   std::int64_t seed = -1;
 };
-/// Adds --config, --scenario (if `with_scenario`), --seed, --plant, --operator, --condition, --planner.
+/// Adds --config, --scenario (if `with_scenario`), --seed, --protocol, --plant, --operator, --condition, --planner.
 void addEpisodeOptions(CLI::App* sub, EpisodeArgs& args, bool with_scenario = true);
 /// Loads config and scenario (file, or random from --seed). Throws std::runtime_error
 /// with the file, the offending value and the rule; callers exit kExitBadInput.
 sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& args);
+/// Replaces params.protocol by the named preset (--protocol); throws
+/// std::invalid_argument naming the value and the accepted ones.
+void applyProtocol(core::Params& params, const std::string& name);
+/// --protocol's help text.
+std::string protocolHelp();
+/// Adds the repeatable `--set KEY=VALUE` to `sub`.
+void addSetOption(CLI::App* sub, std::vector<std::string>& sets);
+/// The config file with --protocol and --set applied, validated: throws
+/// config::ConfigError or std::invalid_argument naming the value and the rule.
+core::Params loadEffectiveParams(const std::string& config, const std::string& protocol,
+                                 const std::vector<std::string>& sets);
+/// The options that changed the file's parameters, as a command line would give them ("--protocol wide --set k=4").
+std::string overridesText(const std::string& protocol, const std::vector<std::string>& sets);
+/// What DIR/config.yaml records: the file's bytes, or the effective parameters when options changed them.
+std::string effectiveConfigText(const std::string& config, const std::string& protocol,
+                                const std::vector<std::string>& sets, const core::Params& params);
 
 void addValidateCommand(CLI::App& app, Registry& registry);
 void addRunCommand(CLI::App& app, Registry& registry);

@@ -80,8 +80,8 @@ bool parseNumber(const std::string& text, double& out) {
 ConfigError::ConfigError(std::string source, std::vector<std::string> problems)
     : std::runtime_error(joinProblems(source, problems)), source_(std::move(source)), problems_(std::move(problems)) {}
 
-core::Params parseParams(const std::string& text, const std::string& source) {
-  core::Params params;
+core::Params parseParams(const std::string& text, const std::string& source, const core::Params& base) {
+  core::Params params = base;
   std::vector<std::string> problems;
   YAML::Node root;
   try {
@@ -89,7 +89,11 @@ core::Params parseParams(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(source, {std::string("not valid YAML: ") + e.what()});
   }
-  if (root.IsNull()) return params;  // an empty file: all defaults
+  if (root.IsNull()) {  // an empty file: all defaults
+    for (const auto& e : core::validate(params)) problems.push_back(e.message());
+    if (!problems.empty()) throw ConfigError(source, problems);
+    return params;
+  }
   if (!root.IsMap()) throw ConfigError(source, {"the top level must be a map of parameter groups"});
 
   for (const auto& group : root) {
@@ -109,27 +113,68 @@ core::Params parseParams(const std::string& text, const std::string& source) {
         problems.push_back("unknown key '" + key + "'" + lineOf(item.first) + suggestion(key));
         continue;
       }
-      double value = 0.0;
-      if (!item.second.IsScalar() || !parseNumber(item.second.Scalar(), value)) {
-        problems.push_back(key + ": expected a number, got '" +
-                           (item.second.IsScalar() ? item.second.Scalar() : std::string("a non-scalar")) + "'" +
-                           lineOf(item.second));
+      if (!item.second.IsScalar()) {
+        problems.push_back(key + ": expected " + (info->kind == core::ParamKind::Choice ? "a name" : "a number") +
+                           ", got a non-scalar" + lineOf(item.second));
         continue;
       }
-      if (info->integer != nullptr) {
-        if (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 1e9) {
-          problems.push_back(key + " = " + item.second.Scalar() + ": must be an integer" + lineOf(item.second));
-          continue;
-        }
-        *info->integer(params) = static_cast<int>(value);
-      } else {
-        *info->real(params) = value;
-      }
+      std::string why;
+      if (!setParamFromText(params, *info, item.second.Scalar(), why)) problems.push_back(why + lineOf(item.second));
     }
   }
   for (const auto& e : core::validate(params)) problems.push_back(e.message());
   if (!problems.empty()) throw ConfigError(source, problems);
   return params;
+}
+
+bool setParamFromText(core::Params& params, const core::ParamInfo& info, const std::string& text, std::string& why) {
+  const std::string key = info.key;
+  if (info.kind == core::ParamKind::Choice) {
+    for (std::size_t i = 0; i < info.choices.size(); ++i) {
+      if (text == info.choices[i]) {
+        info.set(params, static_cast<double>(i));
+        return true;
+      }
+    }
+    std::string list;
+    for (const auto& n : info.choices) list += (list.empty() ? "" : ", ") + n;
+    why = key + ": expected one of " + list + ", got '" + text + "'";
+    return false;
+  }
+  double value = 0.0;
+  if (!parseNumber(text, value)) {
+    why = key + ": expected a number, got '" + text + "'";
+    return false;
+  }
+  if (info.kind == core::ParamKind::Integer &&
+      (!std::isfinite(value) || value != std::floor(value) || std::abs(value) > 1e9)) {
+    why = key + " = " + text + ": must be an integer";
+    return false;
+  }
+  info.set(params, value);
+  return true;
+}
+
+void applyOverrides(core::Params& params, const std::vector<std::string>& overrides) {
+  std::vector<std::string> problems;
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      problems.push_back("'" + o + "': expected KEY=VALUE, e.g. --set guidance.k=4");
+      continue;
+    }
+    const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
+    const core::ParamInfo* info = core::findParam(key);
+    if (info == nullptr) {
+      problems.push_back("unknown key '" + key + "'" + suggestion(key) + " (every key: docs/parameters.md)");
+      continue;
+    }
+    std::string why;
+    if (!setParamFromText(params, *info, value, why)) problems.push_back(why);
+  }
+  if (problems.empty())
+    for (const auto& e : core::validate(params)) problems.push_back(e.message());
+  if (!problems.empty()) throw ConfigError("--set", problems);
 }
 
 core::Params loadParams(const std::string& path) {
@@ -151,7 +196,7 @@ std::string dumpParams(const core::Params& params) {
       group = key.substr(0, dot);
       os << group << ":\n";
     }
-    os << "  " << key.substr(dot + 1) << ": " << core::paramValue(params, info) << "\n";
+    os << "  " << key.substr(dot + 1) << ": " << core::paramText(params, info) << "\n";
   }
   return os.str();
 }

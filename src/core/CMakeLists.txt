@@ -14,6 +14,7 @@ add_library(conav_core
   local_planner.cpp
   nh_rrt_star.cpp
   realtime_planner.cpp
+  supervisor.cpp
 )
 add_library(conav::core ALIAS conav_core)
 set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)

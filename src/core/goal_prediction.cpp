@@ -39,4 +39,20 @@ SearchArea searchArea(const Pose2& r, const Pose2& g, double eps, double psi) {
   return a;
 }
 
+SearchArea coverObstacles(const SearchArea& area, Span<Circle> obstacles, double inflation, double room) {
+  SearchArea out = area;
+  for (const Circle& c : obstacles) {
+    const double grown = c.radius + inflation;
+    const double dx = std::max({area.xmin - c.center.x(), 0.0, c.center.x() - area.xmax});
+    const double dy = std::max({area.ymin - c.center.y(), 0.0, c.center.y() - area.ymax});
+    if (dx * dx + dy * dy >= grown * grown) continue;  // the grown disc does not meet the box
+    const double reach = grown + room;
+    out.xmin = std::min(out.xmin, c.center.x() - reach);
+    out.xmax = std::max(out.xmax, c.center.x() + reach);
+    out.ymin = std::min(out.ymin, c.center.y() - reach);
+    out.ymax = std::max(out.ymax, c.center.y() + reach);
+  }
+  return out;
+}
+
 }  // namespace conav::core

@@ -17,6 +17,8 @@ GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, 
     : params_(params), mode_(mode), braking_deceleration_(kInfinity) {
   path_.reserve(max_path_points);
   active_.reserve(max_obstacles);
+  arc_.reserve(max_obstacles);
+  features_.reserve(4 * max_obstacles);  // arcs and bridges: a disc rarely has more than three close neighbours
 }
 
 void GuidanceController::setBrakingDeceleration(double a) {
@@ -30,6 +32,93 @@ void GuidanceController::reset() {
   path_.clear();
   active_.clear();
   out_ = GuidanceOutput{};
+}
+
+Vec2 GuidanceController::collisionForceDirection(const Pose2& pose, const PoseRate& velocity,
+                                                 const NearestObstacle& nearest) {
+  const GuidanceParams& g = params_.guidance;
+  const bool stopping = g.fc_reference == FcReference::StoppingPoint;
+  const bool merge = g.fc_merge_gap > 0.0;
+  const bool ahead = g.fc_point == FcPoint::Lookahead;
+  const bool tangential = g.fc_tangential > 0.0;
+  if (!stopping && !merge && !ahead && !tangential && g.fc_combine == FcCombine::Single) {
+    // The paper: eq. 6 on the nearest obstacle, λ_c = λ_o.
+    out_.lambda_c = nearest.distance;
+    out_.fc_obstacle = nearest.index;
+    return nearest.index >= 0 ? collisionForce(nearest.away, nearest.distance, g.lambda_a) : Vec2(Vec2::Zero());
+  }
+  // The point f_c measures from, and its velocity: the centre, or l = 1/angular_gain ahead of it (P = p + l h,
+  // Ṗ = ṗ + l θ̇ n), the point the force mapping moves holonomically.
+  const double l = ahead ? 1.0 / g.angular_gain : 0.0;
+  const Vec2 p = pose.position() + l * pose.heading();
+  const Vec2 v = Vec2(velocity.xdot, velocity.ydot) + l * velocity.thetadot * pose.leftNormal();
+  const double lead = stopping ? g.fc_lead_time : 0.0;
+  const double two_a = stopping ? 2.0 * braking_deceleration_ : kInfinity;
+  const std::size_t n = active_.size();
+
+  // The edge features f_c sees: each obstacle's arc, and with fc_merge_gap the bridge across every gap narrower
+  // than it (the two discs then act as their convex hull: the robot cannot pass between them, and f_c pushes out
+  // of the gap along the hull's normal instead of toward the other disc). A merged disc's arc counts once, and
+  // only where no bridge of its hulls is nearer (there the bridge stands for it).
+  features_.clear();
+  arc_.assign(n, 1);  // 1: the arc counts, 0: a bridge stands for it
+  if (merge) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (!(edgeGap(active_[i], active_[j]) < g.fc_merge_gap)) continue;
+        const HullPoint h = hullNearest(p, active_[i], active_[j]);
+        if (h.part == HullPoint::Bridge) {
+          arc_[i] = arc_[j] = 0;
+          const int index = static_cast<int>(distanceToEdge(p, active_[i]) <= distanceToEdge(p, active_[j]) ? i : j);
+          features_.push_back({index, h.distance, h.away});
+        } else if (h.part == HullPoint::ArcA) {
+          arc_[j] = 0;  // b's arc lies inside this hull on the side facing the point
+        } else {
+          arc_[i] = 0;
+        }
+      }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!arc_[i]) continue;
+    const Vec2 d = p - active_[i].center;
+    const double centre_distance = d.norm();
+    features_.push_back({static_cast<int>(i), centre_distance - active_[i].radius,
+                         centre_distance > 1e-12 ? Vec2(d / centre_distance) : Vec2(1.0, 0.0)});
+  }
+
+  // λ_c of each: λ less what the robot covers, approaching at v_n, in the lead time and while braking.
+  // With fc_tangential γ, u_c turns toward the side the robot heads past the obstacle, (u_c + γ' t)/√(1 + γ'²)
+  // with t ⊥ u_c and t·h ≥ 0 (the robot's left when heading straight at it), by γ' = γ(1 − |q̇_r|/v_max): at a
+  // standstill in front of an obstacle (the Proposition 3 equilibrium) the pilot's push is turned aside
+  // instead of held, and the robot slides around it; at speed f_c stays radial.
+  const Vec2 h = pose.heading(), left = pose.leftNormal();
+  const double speed = std::hypot(velocity.xdot, velocity.ydot);
+  const double gamma = tangential ? g.fc_tangential * std::max(0.0, 1.0 - speed / params_.robot.v_max) : 0.0;
+  const double tangent_scale = 1.0 / std::sqrt(1.0 + gamma * gamma);
+  NearestObstacle best;
+  best.distance = kInfinity;
+  Vec2 sum = Vec2::Zero();
+  for (NearestObstacle& f : features_) {
+    if (stopping) {
+      const double v_n = std::max(0.0, -v.dot(f.away));
+      f.distance -= v_n * lead + v_n * v_n / two_a;
+    }
+    if (gamma > 0.0) {
+      Vec2 t(-f.away.y(), f.away.x());
+      const double along = t.dot(h);
+      if (along < 0.0 || (along == 0.0 && t.dot(left) < 0.0)) t = -t;
+      f.away = (f.away + gamma * t) * tangent_scale;
+    }
+    if (best.index < 0 || f.distance < best.distance) best = f;
+    if (g.fc_combine == FcCombine::Sum) sum += collisionForce(f.away, f.distance, g.lambda_a);
+  }
+  out_.lambda_c = best.distance;
+  out_.fc_obstacle = best.index;
+  if (best.index < 0) return Vec2::Zero();
+  if (g.fc_combine == FcCombine::Single) return collisionForce(best.away, best.distance, g.lambda_a);
+  // Clipped to eq. 6's largest magnitude, e^{λ_a} − 1: Lemma 1's bound holds for the sum too.
+  const double limit = forceComponentBound(g.lambda_a), norm = sum.norm();
+  return norm > limit ? Vec2(sum * (limit / norm)) : sum;
 }
 
 bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active,
@@ -92,34 +181,10 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
     proj = PathProjection{};
   }
 
-  // Line 6: λ_o, λ_p; the obstacle f_c acts against (setBrakingDeceleration).
-  NearestObstacle against;
-  against.distance = kInfinity;  // no active obstacle: no f_c
-  if (braking_deceleration_ < kInfinity) {
-    // One pass for both: λ_o (nearestObstacle's arithmetic) and the smallest λ_c.
-    const Vec2 velocity(in.velocity.xdot, in.velocity.ydot);
-    const double two_a = 2.0 * braking_deceleration_;
-    out_.lambda_o = kInfinity;
-    for (std::size_t i = 0; i < active_.size(); ++i) {
-      const Vec2 d = p - active_[i].center;
-      const double centre_distance = d.norm();
-      const double edge = centre_distance - active_[i].radius;
-      out_.lambda_o = std::min(out_.lambda_o, edge);
-      const Vec2 away = centre_distance > 1e-12 ? Vec2(d / centre_distance) : Vec2(1.0, 0.0);
-      const double v_n = std::max(0.0, -velocity.dot(away));
-      const double stop_at = edge - v_n * v_n / two_a;
-      if (i == 0 || stop_at < against.distance) {
-        against.index = static_cast<int>(i);
-        against.distance = stop_at;
-        against.away = away;
-      }
-    }
-  } else {
-    against = nearestObstacle(p, active_);  // the paper's f_c: the nearest obstacle, λ_c = λ_o
-    out_.lambda_o = against.distance;
-  }
-  out_.lambda_c = against.distance;
-  out_.fc_obstacle = against.index;
+  // Line 6: λ_o, λ_p; f_c's direction and the distance it acts on (collisionForceDirection).
+  const NearestObstacle nearest = nearestObstacle(p, active_);
+  out_.lambda_o = nearest.distance;
+  const Vec2 fc_unit = collisionForceDirection(in.pose, in.velocity, nearest);
   out_.has_path = proj.valid;
   out_.lambda_p = proj.valid ? proj.distance : kInfinity;
   out_.path_remaining = remainingLength(path_, proj);
@@ -127,8 +192,7 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
   // Lines 7–8: f = k(f_o + f_c).
   const bool use_fc = mode_ != GuidanceMode::None;
   const bool use_fo = mode_ == GuidanceMode::Proposed;
-  out_.fc_world = use_fc && against.index >= 0 ? Vec2(g.k * collisionForce(against.away, against.distance, g.lambda_a))
-                                               : Vec2::Zero();
+  out_.fc_world = use_fc ? Vec2(g.k * fc_unit) : Vec2(Vec2::Zero());
   out_.fo_world = use_fo && proj.valid ? Vec2(g.k * obstacleForce(proj.toward, proj.distance, g)) : Vec2::Zero();
   out_.f_world = out_.fc_world + out_.fo_world;
   out_.fc = worldToCommand(out_.fc_world, in.pose.theta, g.angular_gain);

@@ -72,6 +72,8 @@ bool preparePlan(const Params& params, const PlanRequest& req, PlanResult& res) 
   res.goal = extendGoal(req.pose, req.velocity, params.tAhead(), req.obstacles, pp.lambda_sf_obs,
                         pp.goal_extension_step, pp.max_t_ahead);
   res.area = searchArea(req.pose, res.goal.goal, pp.epsilon, pp.psi);
+  if (pp.search_area == SearchAreaMode::Cover)
+    res.area = coverObstacles(res.area, req.obstacles, pp.lambda_sf_obs, 2.0 * params.robot.radius);
   if (!res.goal.free) {
     res.status = PlanStatus::GoalBlocked;
     return false;

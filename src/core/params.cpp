@@ -2,13 +2,29 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace conav::core {
 
-#define CONAV_REAL(group, name, unit, desc) \
-  ParamInfo{#group "." #name, unit, desc, [](Params& p) { return &p.group.name; }, nullptr}
-#define CONAV_INT(group, name, unit, desc) \
-  ParamInfo{#group "." #name, unit, desc, nullptr, [](Params& p) { return &p.group.name; }}
+#define CONAV_REAL(group, name, unit, desc)                                                          \
+  ParamInfo {                                                                                       \
+    #group "." #name, unit, desc, ParamKind::Real, [](const Params& p) { return p.group.name; },    \
+        [](Params& p, double v) { p.group.name = v; }, {}                                           \
+  }
+#define CONAV_INT(group, name, unit, desc)                                                          \
+  ParamInfo {                                                                                       \
+    #group "." #name, unit, desc, ParamKind::Integer,                                               \
+        [](const Params& p) { return static_cast<double>(p.group.name); },                          \
+        [](Params& p, double v) { p.group.name = static_cast<int>(v); }, {}                         \
+  }
+// An enum class field whose values are 0..n-1, named in that order.
+#define CONAV_CHOICE(group, name, desc, ...)                                                        \
+  ParamInfo {                                                                                       \
+    #group "." #name, "-", desc, ParamKind::Choice,                                                 \
+        [](const Params& p) { return static_cast<double>(static_cast<int>(p.group.name)); },       \
+        [](Params& p, double v) { p.group.name = static_cast<decltype(p.group.name)>(static_cast<int>(v)); }, \
+        { __VA_ARGS__ }                                                                             \
+  }
 
 const std::vector<ParamInfo>& paramTable() {
   static const std::vector<ParamInfo> table = {
@@ -28,6 +44,13 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(guidance, detection_radius, "m", "obstacle detection radius d"),
       CONAV_REAL(guidance, angular_gain, "-", "gain of f_w = F.n"),
       CONAV_REAL(guidance, path_irrelevance, "m", "path end farther than this from q_g is irrelevant"),
+      CONAV_CHOICE(guidance, fc_reference, "what f_c's distance is measured from (eq. 6)", "nearest", "stopping_point"),
+      CONAV_REAL(guidance, fc_lead_time, "s", "stopping_point: reaction allowance t_lead in lambda_c"),
+      CONAV_REAL(guidance, fc_merge_gap, "m", "f_c treats obstacles closer than this as their convex hull"),
+      CONAV_CHOICE(guidance, fc_combine, "f_c from one obstacle (eq. 6) or the clipped sum over all", "single", "sum"),
+      CONAV_CHOICE(guidance, fc_point, "where f_c measures from: the centre, or 1/angular_gain ahead", "centre",
+                   "lookahead"),
+      CONAV_REAL(guidance, fc_tangential, "-", "f_c's tangential share at a standstill (0 at v_max)"),
       CONAV_REAL(planner, lambda_sf_obs, "m", "obstacle inflation for planning (Remark 1)"),
       CONAV_REAL(planner, epsilon, "m", "search box margin (Alg. 1)"),
       CONAV_REAL(planner, psi, "rad", "search heading half-window (Alg. 1)"),
@@ -43,6 +66,8 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(planner, rollout_step, "m", "rollout integration and check step"),
       CONAV_REAL(planner, near_radius, "-", "eq. 5 radius of the neighbour sets"),
       CONAV_REAL(planner, max_curvature, "1/m", "curvature limit of rollouts"),
+      CONAV_CHOICE(planner, search_area, "search area: the box of Alg. 1, or it grown to cover the obstacles it meets",
+                   "box", "cover"),
       CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
       CONAV_REAL(pilot, kp, "1/s", "pilot heading proportional gain"),
       CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),
@@ -54,15 +79,30 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(stylus, hand_stiffness, "N/m", "hand stiffness holding the stylus"),
       CONAV_REAL(stylus, hand_damping, "N s/m", "hand damping"),
       CONAV_REAL(stylus, reaction_delay, "s", "hand reaction delay"),
+      CONAV_REAL(stylus, force_gain, "-", "the hand follows this multiple of the felt force (1: Assumption 3)"),
+      CONAV_REAL(stylus, intent_noise_v, "m/s", "std dev of the noise on the intended v"),
+      CONAV_REAL(stylus, intent_noise_w, "rad/s", "std dev of the noise on the intended omega"),
+      CONAV_REAL(stylus, intent_noise_tau, "s", "correlation time of the intent noise"),
       CONAV_REAL(sim, dt, "s", "physics and force-loop step"),
       CONAV_REAL(sim, timeout, "s", "episode time limit"),
       CONAV_REAL(sim, replan_period, "s", "planning period (deterministic schedule)"),
+      CONAV_CHOICE(supervisor, mode, "supervisory speed limit near obstacles (paper: off)", "off", "speed_limit"),
+      CONAV_REAL(supervisor, stop_distance, "m", "distance to an obstacle edge the speed limit defends"),
+      CONAV_REAL(supervisor, rate, "1/s", "closing speed allowed per metre above stop_distance"),
+      CONAV_REAL(protocol, arena_width, "m", "random scenes: arena x extent, centred"),
+      CONAV_REAL(protocol, arena_height, "m", "random scenes: arena y extent, centred"),
+      CONAV_INT(protocol, obstacles, "-", "random scenes: number of non-overlapping circles"),
+      CONAV_REAL(protocol, min_radius, "m", "random scenes: smallest obstacle radius"),
+      CONAV_REAL(protocol, max_radius, "m", "random scenes: largest obstacle radius"),
+      CONAV_REAL(protocol, min_start_goal, "m", "random scenes: least start-goal distance"),
+      CONAV_REAL(protocol, start_heading_spread, "rad", "random scenes: start heading spread about the goal bearing"),
   };
   return table;
 }
 
 #undef CONAV_REAL
 #undef CONAV_INT
+#undef CONAV_CHOICE
 
 const ParamInfo* findParam(const std::string& key) {
   for (const auto& info : paramTable())
@@ -70,9 +110,48 @@ const ParamInfo* findParam(const std::string& key) {
   return nullptr;
 }
 
-double paramValue(const Params& params, const ParamInfo& info) {
-  auto& p = const_cast<Params&>(params);
-  return info.real ? *info.real(p) : static_cast<double>(*info.integer(p));
+double paramValue(const Params& params, const ParamInfo& info) { return info.get(params); }
+
+std::string paramText(const Params& params, const ParamInfo& info) {
+  const double v = info.get(params);
+  if (info.kind == ParamKind::Choice) {
+    const auto i = static_cast<std::size_t>(v);
+    return v >= 0.0 && i < info.choices.size() ? info.choices[i] : std::to_string(static_cast<long long>(v));
+  }
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+ProtocolParams protocolPreset(const std::string& name) {
+  ProtocolParams p;  // paper (Section VI-A)
+  if (name == "paper") return p;
+  if (name == "wide") {
+    p.arena_width = 6.0;
+    p.arena_height = 6.0;
+    p.max_radius = 1.0;
+    return p;
+  }
+  std::string list;
+  for (const auto& n : protocolNames()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown protocol '" + name + "' (expected one of: " + list + ")");
+}
+
+const std::vector<std::string>& protocolNames() {
+  static const std::vector<std::string> names{"paper", "wide"};
+  return names;
+}
+
+std::string protocolName(const ProtocolParams& p) {
+  for (const auto& name : protocolNames()) {
+    const ProtocolParams q = protocolPreset(name);
+    if (p.arena_width == q.arena_width && p.arena_height == q.arena_height && p.obstacles == q.obstacles &&
+        p.min_radius == q.min_radius && p.max_radius == q.max_radius && p.min_start_goal == q.min_start_goal &&
+        p.start_heading_spread == q.start_heading_spread)
+      return name;
+  }
+  return "custom";
 }
 
 std::string ParamError::message() const {
@@ -137,14 +216,47 @@ std::vector<ParamError> validate(const Params& p) {
                           "planner.max_edge_length", "planner.rollout_step", "planner.near_radius",
                           "planner.max_curvature", "pilot.speed", "pilot.max_turn_rate", "pilot.stop_distance",
                           "stylus.v_at_limit", "stylus.w_at_limit", "stylus.force_scale", "stylus.hand_stiffness",
-                          "sim.dt", "sim.timeout", "sim.replan_period"})
+                          "stylus.intent_noise_tau",
+                          "sim.dt", "sim.timeout", "sim.replan_period", "supervisor.rate", "protocol.arena_width",
+                          "protocol.arena_height", "protocol.min_radius"})
     c.positive(key);
   for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "pilot.kp", "pilot.kd", "stylus.hand_damping",
-                          "stylus.reaction_delay"})
+                          "stylus.reaction_delay", "stylus.force_gain", "stylus.intent_noise_v", "stylus.intent_noise_w",
+                          "guidance.fc_lead_time", "guidance.fc_merge_gap", "guidance.fc_tangential",
+                          "protocol.min_start_goal", "protocol.start_heading_spread"})
     c.nonNegative(key);
+  for (const auto& info : paramTable()) {
+    const double v = paramValue(p, info);
+    if (info.kind == ParamKind::Choice && !(v >= 0.0 && v < static_cast<double>(info.choices.size()))) {
+      std::string list;
+      for (const auto& n : info.choices) list += (list.empty() ? "" : ", ") + n;
+      c.fail(info.key, "must be one of: " + list);
+    }
+  }
   if (p.stylus.reaction_delay > 1.0) c.fail("stylus.reaction_delay", "must be <= 1 s (a human reacts in 0.1-0.3 s)");
+  if (p.stylus.force_gain > 5.0) c.fail("stylus.force_gain", "must be <= 5 (a hand that amplifies the force fivefold)");
 
   if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
+  if (p.guidance.fc_lead_time > 2.0) c.fail("guidance.fc_lead_time", "must be <= 2 s (a reaction allowance)");
+  if (p.guidance.fc_lead_time > 0.0 && p.guidance.fc_reference != FcReference::StoppingPoint)
+    c.fail("guidance.fc_lead_time", "acts only with guidance.fc_reference: stopping_point (set it, or set the lead to 0)");
+
+  if (!(p.supervisor.stop_distance > p.robot.radius))
+    c.fail("supervisor.stop_distance", "must be > robot.radius = " + num(p.robot.radius) + " (the distance it defends)");
+  if (p.supervisor.rate * p.sim.dt > 1.0)
+    c.fail("supervisor.rate", "must be <= 1 / sim.dt = " + num(1.0 / p.sim.dt) + " or one step overshoots the limit");
+
+  const ProtocolParams& pr = p.protocol;
+  if (pr.obstacles < 0 || pr.obstacles > 1000) c.fail("protocol.obstacles", "must be an integer in [0, 1000]");
+  if (pr.max_radius < pr.min_radius)
+    c.fail("protocol.max_radius", "must be >= protocol.min_radius = " + num(pr.min_radius));
+  if (pr.start_heading_spread > kPi) c.fail("protocol.start_heading_spread", "must lie in [0, pi]");
+  const double diagonal = std::hypot(pr.arena_width, pr.arena_height) - 2.0 * std::sqrt(2.0) * p.robot.radius;
+  if (pr.arena_width > 0.0 && pr.arena_height > 0.0 && pr.min_start_goal >= diagonal)
+    c.fail("protocol.min_start_goal", "must be < the arena's diagonal less the robot = " + num(diagonal) +
+                                          " m, or no start and goal can be placed");
+  if (pr.arena_width > 0.0 && pr.arena_height > 0.0 && 2.0 * pr.min_radius >= std::min(pr.arena_width, pr.arena_height))
+    c.fail("protocol.min_radius", "must leave room in the arena: 2 x min_radius < min(arena_width, arena_height)");
   if (p.planner.psi <= 0.0 || p.planner.psi > kPi) c.fail("planner.psi", "must lie in (0, pi]");
   if (p.planner.goal_bias < 0.0 || p.planner.goal_bias > 1.0)
     c.fail("planner.goal_bias", "must lie in [0, 1]");
@@ -160,11 +272,12 @@ std::vector<ParamError> validate(const Params& p) {
            "must be >= guidance.lambda_a = " + num(g.lambda_a) + " or f_c never sees the obstacle it acts on");
   else if (p.robot.a_max > 0.0 && p.robot.v_max > 0.0) {
     // On a plant that brakes at a_max, f_c acts from lambda_a plus the stopping distance (setBrakingDeceleration).
-    const double reach = g.lambda_a + p.robot.v_max * p.robot.v_max / (2.0 * p.robot.a_max);
+    const double reach =
+        g.lambda_a + p.robot.v_max * g.fc_lead_time + p.robot.v_max * p.robot.v_max / (2.0 * p.robot.a_max);
     if (g.detection_radius < reach)
       c.fail("guidance.detection_radius",
-             "must be >= guidance.lambda_a + robot.v_max^2 / (2 robot.a_max) = " + num(reach) +
-                 " or f_c on a plant with inertia misses an obstacle it must brake for");
+             "must be >= guidance.lambda_a + robot.v_max * guidance.fc_lead_time + robot.v_max^2 / (2 robot.a_max) = " +
+                 num(reach) + " or f_c on a plant with inertia misses an obstacle it must brake for");
   }
 
   // Section III: λ_sf_obs > v_max Δt + R, or one step can carry the robot into an obstacle.

@@ -245,6 +245,7 @@ BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
   out.params = spec.params;
   out.config_text = spec.config_text;
   if (out.meta.config_hash.empty()) out.meta.config_hash = configHash(spec.params);
+  out.meta.protocol = core::protocolName(spec.params.protocol);
   out.trials.resize(static_cast<std::size_t>(n));
 
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
@@ -302,6 +303,7 @@ BatchAggregate aggregate(const BatchResult& b) {
   a.min_obstacle_distance_reached = std::numeric_limits<double>::infinity();
   LogHistogram force = LogHistogram::forces(), plan_time = LogHistogram::planTimes();
   double time_sum = 0.0;
+  std::int64_t supervised = 0;
   for (std::size_t i = 0; i < b.trials.size(); ++i) {
     const TrialResult& r = b.trials[i];
     const EpisodeSummary& s = r.summary;
@@ -315,6 +317,10 @@ BatchAggregate aggregate(const BatchResult& b) {
     }
     a.min_clearance = std::min(a.min_clearance, s.min_clearance);
     a.max_final_goal_distance = std::max(a.max_final_goal_distance, s.final_goal_distance);
+    a.longest_standstill_s = std::max(a.longest_standstill_s, s.longest_standstill_s);
+    a.standstills_over_10s += s.longest_standstill_s > 10.0 ? 1 : 0;
+    supervised += s.supervised_steps;
+    a.supervised_trials += s.supervised_steps > 0 ? 1 : 0;
     if (s.reached_goal) {
       a.min_obstacle_distance_reached = std::min(a.min_obstacle_distance_reached, s.min_obstacle_distance);
       time_sum += s.duration_s;
@@ -332,6 +338,7 @@ BatchAggregate aggregate(const BatchResult& b) {
     plan_time.merge(r.plan_time);
   }
   if (a.reached_goal > 0) a.mean_time_to_goal = time_sum / a.reached_goal;
+  a.supervised_fraction = a.steps > 0 ? static_cast<double>(supervised) / static_cast<double>(a.steps) : 0.0;
   a.plan_time_p50 = plan_time.percentile(50);
   a.plan_time_p90 = plan_time.percentile(90);
   a.plan_time_p99 = plan_time.percentile(99);
@@ -367,8 +374,9 @@ BatchAggregate aggregate(const BatchResult& b) {
 
 std::string replayCommand(const BatchMeta& m, const TrialResult& t) {
   const std::string seed = std::to_string(t.summary.seed);
-  return "conav run --config " + m.config_path + " --seed " + seed + " --plant " + m.plant + " --operator " + m.op +
-         " --planner " + m.planner + " --condition " + m.condition + " --out replay-" + seed;
+  return "conav run --config " + m.config_path + (m.overrides.empty() ? "" : " " + m.overrides) + " --seed " + seed +
+         " --plant " + m.plant + " --operator " + m.op + " --planner " + m.planner + " --condition " + m.condition +
+         " --out replay-" + seed;
 }
 
 // ---- CSV --------------------------------------------------------------------
@@ -420,7 +428,8 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 const char* const kTrialsHeader =
     "trial,seed,scenario,outcome,reached_goal,collided,min_obstacle_distance,min_clearance,final_goal_distance,"
-    "duration_s,steps,plans,plan_failures,max_force,plant,operator,planner,condition,"
+    "duration_s,steps,plans,plan_failures,max_force,longest_standstill_s,supervised_steps,plant,operator,planner,"
+    "condition,"
     "wall_s,plan_time_median_s,plan_time_p99_s,plan_time_max_s";
 const char* const kHistogramsHeader = "trial,force_bins,plan_time_bins";
 const char* const kTrajectoriesHeader = "trial,t,x,y,theta";
@@ -504,7 +513,7 @@ std::string trialsCsv(const std::vector<TrialResult>& trials) {
          ',' + (e.reached_goal ? '1' : '0') + ',' + (e.collided ? '1' : '0') + ',' + num(e.min_obstacle_distance) +
          ',' + num(e.min_clearance) + ',' + num(e.final_goal_distance) + ',' + num(e.duration_s) + ',' +
          std::to_string(e.steps) + ',' + std::to_string(e.plans) + ',' + std::to_string(e.plan_failures) + ',' +
-         num(e.max_force) + ',' + field(e.plant) + ',' + field(e.operator_name) + ',' + field(e.planner) + ',' +
+         num(e.max_force) + ',' + num(e.longest_standstill_s) + ',' + std::to_string(e.supervised_steps) + ',' + field(e.plant) + ',' + field(e.operator_name) + ',' + field(e.planner) + ',' +
          field(e.condition) + ',' + num(e.wall_s) + ',' + num(t.plan_time_median_s) + ',' + num(t.plan_time_p99_s) +
          ',' + num(t.plan_time_max_s) + '\n';
   }
@@ -543,6 +552,10 @@ std::string batchSummaryJson(const BatchResult& b) {
   j["min_obstacle_distance_reached_goal"] = finiteOrNull(a.min_obstacle_distance_reached);
   j["min_clearance"] = finiteOrNull(a.min_clearance);
   j["max_final_goal_distance"] = a.max_final_goal_distance;
+  j["longest_standstill_s"] = a.longest_standstill_s;
+  j["standstills_over_10s"] = a.standstills_over_10s;
+  j["supervised_fraction"] = a.supervised_fraction;
+  j["supervised_trials"] = a.supervised_trials;
   j["mean_time_to_goal"] = a.mean_time_to_goal >= 0 ? json(a.mean_time_to_goal) : json();
   j["max_time_to_goal"] = a.max_time_to_goal >= 0 ? json(a.max_time_to_goal) : json();
   j["steps"] = a.steps;
@@ -580,6 +593,8 @@ std::string batchSummaryJson(const BatchResult& b) {
   j["run"] = {{"config", m.config_path},
               {"config_copy", "config.yaml"},
               {"config_hash", m.config_hash},
+              {"protocol", m.protocol},
+              {"overrides", m.overrides},
               {"plant", m.plant},
               {"operator", m.op},
               {"planner", m.planner},
@@ -629,6 +644,8 @@ BatchResult readBatch(const fs::path& dir) {
     BatchMeta& m = b.meta;
     m.config_path = r.at("config").get<std::string>();
     m.config_hash = r.at("config_hash").get<std::string>();
+    m.protocol = r.at("protocol").get<std::string>();
+    m.overrides = r.at("overrides").get<std::string>();
     m.plant = r.at("plant").get<std::string>();
     m.op = r.at("operator").get<std::string>();
     m.planner = r.at("planner").get<std::string>();
@@ -657,7 +674,7 @@ BatchResult readBatch(const fs::path& dir) {
   }
   if (configHash(b.params) != b.meta.config_hash)
     throw BatchError("'" + (dir / "config.yaml").string() + "' does not match config_hash " + b.meta.config_hash +
-                     " in summary.json (edited after the run?)");
+                     " in summary.json (edited after the run, or written by another version of conav?)");
 
   const TrialRange range = shardTrials(b.meta.trials, b.meta.shard);
   const CsvReader t(dir / "trials.csv", kTrialsHeader);
@@ -694,6 +711,8 @@ BatchResult readBatch(const fs::path& dir) {
     s.plans = static_cast<int>(t.integer(i, "plans"));
     s.plan_failures = static_cast<int>(t.integer(i, "plan_failures"));
     s.max_force = t.real(i, "max_force");
+    s.longest_standstill_s = t.real(i, "longest_standstill_s");
+    s.supervised_steps = t.integer(i, "supervised_steps");
     s.plant = t.str(i, "plant");
     s.operator_name = t.str(i, "operator");
     s.planner = t.str(i, "planner");
@@ -745,9 +764,10 @@ BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vecto
     auto same = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b)
         throw BatchError("cannot merge: " + name(i) + " has " + what + " " + b + " but " + name(0) + " has " + a +
-                         " (shards of one sweep share config hash, plant, operator, planner, condition, seed, "
-                         "trials and trajectory period)");
+                         " (shards of one sweep share protocol, config hash, plant, operator, planner, condition, "
+                         "seed, trials and trajectory period)");
     };
+    same("protocol", m0.protocol, m.protocol);
     same("config_hash", m0.config_hash, m.config_hash);
     same("plant", m0.plant, m.plant);
     same("operator", m0.op, m.op);

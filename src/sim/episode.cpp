@@ -30,6 +30,23 @@ StepRecord makeStepRecord(std::int64_t step, const core::PlantState& s, const co
   return rec;
 }
 
+StepRecord makeStepRecord(std::int64_t step, const core::PlantState& s, const core::OperatorOutput& u,
+                          const core::GuidanceOutput& g, double lambda_o, const core::SupervisedCommand& sent) {
+  StepRecord rec = makeStepRecord(step, s, u, g, lambda_o);
+  rec.command = sent.command;
+  rec.supervised = sent.acted;
+  return rec;
+}
+
+void StandstillTracker::add(double t, const core::Vec2& p) {
+  if (!started_ || !((p - anchor_).norm() <= radius_)) {
+    started_ = true;
+    anchor_ = p;
+    since_ = t;
+  }
+  longest_ = std::max(longest_, t - since_);
+}
+
 const char* toString(Outcome o) {
   switch (o) {
     case Outcome::ReachedGoal: return "reached_goal";
@@ -90,6 +107,7 @@ EpisodeSummary EpisodeRunner::run() {
   core::GuidanceController guidance(params_, options_.mode);
   guidance.setBrakingDeceleration(plant_.brakingDeceleration());
   DeterministicPlanSchedule schedule(params_, options_.seed, options_.skip_discarded_plans);
+  const core::SpeedSupervisor supervisor(params_);
   const core::Span<core::Circle> all(scenario_.obstacles);
 
   plant_.reset(scenario_.start);
@@ -103,13 +121,16 @@ EpisodeSummary EpisodeRunner::run() {
   sum.planner = planner_.name();
   sum.condition = options_.condition;
   sum.scenario = scenario_.source;
+  sum.protocol = scenario_.protocol;
   sum.min_obstacle_distance = std::numeric_limits<double>::infinity();
   sum.min_clearance = std::numeric_limits<double>::infinity();
 
   StepRecord rec;
+  StandstillTracker standstill;
   std::int64_t step = 0;
   for (;; ++step) {
     const core::PlantState& s = plant_.state();
+    standstill.add(s.t, s.pose.position());
     const double lambda_all = core::nearestObstacle(s.pose.position(), all).distance;
     sum.min_obstacle_distance = std::min(sum.min_obstacle_distance, lambda_all);
     sum.min_clearance = std::min(sum.min_clearance, s.clearance);
@@ -148,16 +169,21 @@ EpisodeSummary EpisodeRunner::run() {
     const core::OperatorOutput u = operator_.act({s.t, dt, s.pose, s.velocity, g.f});
     sum.max_force = std::max(sum.max_force, g.f.norm());
 
-    rec = makeStepRecord(step, s, u, g, lambda_all);
+    // The supervisory speed limit (off unless configured) sees the obstacles the guidance sees.
+    const core::SupervisedCommand sent = supervisor.filter(u.command, s.pose, guidance.activeObstacles());
+    sum.supervised_steps += sent.acted ? 1 : 0;
+
+    rec = makeStepRecord(step, s, u, g, lambda_all, sent);
     for (auto* o : observers_) o->onStep(rec, guidance);
 
-    plant_.step(u.command, dt);
+    plant_.step(sent.command, dt);
   }
   const core::PlantState& s = plant_.state();
   sum.reached_goal = sum.outcome == Outcome::ReachedGoal;
   sum.collided = sum.outcome == Outcome::Collided;
   sum.duration_s = s.t;
   sum.steps = step;
+  sum.longest_standstill_s = standstill.longest();
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   for (auto* o : observers_) o->onEnd(sum);
   return sum;

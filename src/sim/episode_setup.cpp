@@ -72,7 +72,7 @@ std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec) {
 std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
   if (spec.op == "pilot") return std::make_unique<core::ReasonableHumanOperator>(spec.params.pilot);
 #ifdef CONAV_WITH_MUJOCO
-  if (spec.op == "stylus") return std::make_unique<StylusOperator>(spec.params);
+  if (spec.op == "stylus") return std::make_unique<StylusOperator>(spec.params, spec.seed);
 #endif
   unknown("operator", spec.op, operatorNames());
 }

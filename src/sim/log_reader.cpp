@@ -111,6 +111,7 @@ LogRow quantizeRecord(const StepRecord& r) {
   o.clearance = q9(r.clearance);
   o.lambda_c = q9(r.lambda_c);
   o.has_path = r.has_path;
+  o.supervised = r.supervised;
   return o;
 }
 
@@ -118,15 +119,17 @@ LogRow parseLogLine(const std::string& line, std::int64_t step, const std::strin
   static const char* const kNames[] = {"t",        "x",        "y",      "theta",  "v_user", "w_user",
                                        "v_cmd",    "w_cmd",    "fc_v",   "fc_w",   "fo_v",   "fo_w",
                                        "f_v",      "f_w",      "lambda_o", "lambda_p", "goal_x", "goal_y",
-                                       "goal_theta", "path_len", "clearance", "lambda_c", "has_path"};
+                                       "goal_theta", "path_len", "clearance", "lambda_c", "has_path",
+                                       "supervised"};
   constexpr std::size_t kColumns = sizeof kNames / sizeof kNames[0];
   const std::vector<std::string> f = splitCommas(line);
   if (f.size() != kColumns)
     throw LogError(where(source, line_no) + ": " + std::to_string(f.size()) + " columns, expected " +
                    std::to_string(kColumns) + " (" + logCsvHeader() + ")");
   double v[kColumns];
-  for (std::size_t i = 0; i + 1 < kColumns; ++i) v[i] = number(f[i], kNames[i], source, line_no);
-  const std::int64_t has = integer(f[kColumns - 1], "has_path", source, line_no);
+  for (std::size_t i = 0; i + 2 < kColumns; ++i) v[i] = number(f[i], kNames[i], source, line_no);
+  const std::int64_t has = integer(f[kColumns - 2], "has_path", source, line_no);
+  const std::int64_t supervised = integer(f[kColumns - 1], "supervised", source, line_no);
   LogRow r;
   r.step = step;
   r.t = v[0];
@@ -143,6 +146,7 @@ LogRow parseLogLine(const std::string& line, std::int64_t step, const std::strin
   r.clearance = v[20];
   r.lambda_c = v[21];
   r.has_path = has != 0;
+  r.supervised = supervised != 0;
   return r;
 }
 

@@ -52,7 +52,7 @@ void writeFileAtomic(const fs::path& path, const std::string& text) {
 
 const char* logCsvHeader() {
   return "t,x,y,theta,v_user,w_user,v_cmd,w_cmd,fc_v,fc_w,fo_v,fo_w,f_v,f_w,lambda_o,lambda_p,"
-         "goal_x,goal_y,goal_theta,path_len,clearance,lambda_c,has_path";
+         "goal_x,goal_y,goal_theta,path_len,clearance,lambda_c,has_path,supervised";
 }
 
 CsvLogWriter::CsvLogWriter(fs::path path) : out_(std::move(path)) {
@@ -65,10 +65,10 @@ void CsvLogWriter::onStep(const StepRecord& r, const core::GuidanceController& /
   // %.9g: enough digits to replay, and the same text for the same doubles everywhere.
   std::fprintf(out_.get(),
                "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-               "%.9g,%.9g,%.9g,%d\n",
+               "%.9g,%.9g,%.9g,%d,%d\n",
                r.t, r.pose.x, r.pose.y, r.pose.theta, r.user.v, r.user.w, r.command.v, r.command.w, r.fc.v, r.fc.w,
                r.fo.v, r.fo.w, r.f.v, r.f.w, r.lambda_o, r.lambda_p, r.goal.x, r.goal.y, r.goal.theta, r.path_length,
-               r.clearance, r.lambda_c, r.has_path ? 1 : 0);
+               r.clearance, r.lambda_c, r.has_path ? 1 : 0, r.supervised ? 1 : 0);
 }
 
 void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) { out_.commit(); }
@@ -90,12 +90,16 @@ std::string summaryJson(const EpisodeSummary& s) {
   j["plan_time_median_s"] = percentile(s.plan_times_s, 50);
   j["plan_time_p99_s"] = percentile(s.plan_times_s, 99);
   j["max_force"] = s.max_force;
+  j["longest_standstill_s"] = s.longest_standstill_s;
+  j["supervised_steps"] = s.supervised_steps;
+  j["supervised_fraction"] = s.steps > 0 ? static_cast<double>(s.supervised_steps) / static_cast<double>(s.steps) : 0.0;
   j["seed"] = s.seed;
   j["plant"] = s.plant;
   j["operator"] = s.operator_name;
   j["planner"] = s.planner;
   j["condition"] = s.condition;
   j["scenario"] = s.scenario;
+  j["protocol"] = s.protocol.empty() ? nlohmann::json() : nlohmann::json(s.protocol);
   return j.dump(2) + "\n";
 }
 

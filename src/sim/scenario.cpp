@@ -214,16 +214,22 @@ std::string dumpScenario(const Scenario& s) {
   return os.str();
 }
 
-Scenario randomScenario(std::uint64_t seed, const core::Params& params, const RandomScenarioOptions& opt) {
+Arena protocolArena(const core::ProtocolParams& p) {
+  return {-0.5 * p.arena_width, 0.5 * p.arena_width, -0.5 * p.arena_height, 0.5 * p.arena_height};
+}
+
+Scenario randomScenario(std::uint64_t seed, const core::Params& params) {
   core::Random rng(seed);
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
-  const Arena& a = opt.arena;
+  const core::ProtocolParams& opt = params.protocol;
+  const Arena a = protocolArena(opt);
   const double R = params.robot.radius;
   const double clearance = params.guidance.lambda_a;  // paper: start and goal at least λ_a from any obstacle
   for (int attempt = 0; attempt < 100000; ++attempt) {
     Scenario s;
     s.arena = a;
     s.source = "random seed " + std::to_string(seed);
+    s.protocol = core::protocolName(opt);
     // Start and goal first, inside the arena by the robot radius and far enough apart.
     s.start = {u(a.xmin + R, a.xmax - R), u(a.ymin + R, a.ymax - R), 0.0};
     s.goal = {u(a.xmin + R, a.xmax - R), u(a.ymin + R, a.ymax - R), u(-core::kPi, core::kPi)};
@@ -242,7 +248,10 @@ Scenario randomScenario(std::uint64_t seed, const core::Params& params, const Ra
     }
     if (static_cast<int>(s.obstacles.size()) == opt.obstacles) return s;
   }
-  throw ScenarioError("random seed " + std::to_string(seed), {"could not place the obstacles; enlarge the arena"});
+  throw ScenarioError("random seed " + std::to_string(seed),
+                      {"could not place " + std::to_string(opt.obstacles) + " obstacles with radii up to " +
+                       num(opt.max_radius) + " m in the " + num(opt.arena_width) + " m x " + num(opt.arena_height) +
+                       " m arena; enlarge protocol.arena_width/arena_height or lower protocol.obstacles"});
 }
 
 }  // namespace conav::sim

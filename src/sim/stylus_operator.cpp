@@ -16,8 +16,8 @@ int require(const mjModel* m, mjtObj type, const char* name) {
 
 }  // namespace
 
-StylusOperator::StylusOperator(const core::Params& params, const std::string& models_dir)
-    : params_(params), pilot_(params.pilot) {
+StylusOperator::StylusOperator(const core::Params& params, std::uint64_t seed, const std::string& models_dir)
+    : params_(params), pilot_(params.pilot), seed_(seed), noise_rng_(seed) {
   auto m = loadModelFile((std::filesystem::path(models_dir) / "stylus.xml").string());
   model_ = m.release();
   model_->opt.timestep = params.sim.dt;  // one stylus step per force-loop tick
@@ -59,12 +59,23 @@ void StylusOperator::reset(const core::Pose2& /*start*/, const core::Pose2& goal
   mj_forward(model_, data_);
   delay_line_.clear();
   stylus_ = {};
+  noise_rng_ = core::Random(core::mixSeed(seed_ ^ 0x57u));
+  noise_v_ = noise_w_ = 0.0;
 }
 
 core::OperatorOutput StylusOperator::act(const core::OperatorInput& in) {
   const auto& sp = params_.stylus;
   core::OperatorOutput out;
   out.user = pilot_.intent(in.pose, in.dt);
+  if (!pilot_.arrived() && (sp.intent_noise_v > 0.0 || sp.intent_noise_w > 0.0)) {
+    // Ornstein-Uhlenbeck: x += (e^{-dt/tau} - 1) x + sigma sqrt(1 - e^{-2 dt/tau}) N(0, 1), stationary std sigma.
+    const double decay = std::exp(-params_.sim.dt / sp.intent_noise_tau);
+    const double spread = std::sqrt(1.0 - decay * decay);
+    noise_v_ = decay * noise_v_ + sp.intent_noise_v * spread * noise_rng_.gaussian();
+    noise_w_ = decay * noise_w_ + sp.intent_noise_w * spread * noise_rng_.gaussian();
+    out.user.v += noise_v_;
+    out.user.w += noise_w_;
+  }
 
   // 2. The device renders f.
   const double fx = std::isfinite(in.force.v) ? sp.force_scale * in.force.v / sp.v_at_limit : 0.0;
@@ -79,8 +90,8 @@ core::OperatorOutput StylusOperator::act(const core::OperatorInput& in) {
   const Felt& felt = delay_line_.front();
   double tx = 0.0, ty = 0.0;
   if (!pilot_.arrived()) {
-    const core::Twist wanted{felt.intent.v + felt.fx / sp.force_scale * sp.v_at_limit,
-                             felt.intent.w + felt.fy / sp.force_scale * sp.w_at_limit};
+    const core::Twist wanted{felt.intent.v + sp.force_gain * felt.fx / sp.force_scale * sp.v_at_limit,
+                             felt.intent.w + sp.force_gain * felt.fy / sp.force_scale * sp.w_at_limit};
     travelOf(wanted, tx, ty);
     tx = std::clamp(tx, -range_x_, range_x_);
     ty = std::clamp(ty, -range_y_, range_y_);

@@ -237,6 +237,7 @@ void Session::resetEpisode() {
   schedule_ = std::make_unique<sim::DeterministicPlanSchedule>(config_.params, seed_);
   makeRealtimePlanner();
   summary_ = sim::EpisodeSummary{};
+  standstill_.reset();
   summary_.min_obstacle_distance = std::numeric_limits<double>::infinity();
   summary_.min_clearance = std::numeric_limits<double>::infinity();
   summary_.plan_times_s.reserve(8192);
@@ -359,6 +360,8 @@ void Session::tick() {
   summary_.min_clearance = std::min(summary_.min_clearance, s.clearance);
   const double goal_distance = (s.pose.position() - scenario_.goal.position()).norm();
   summary_.final_goal_distance = goal_distance;
+  standstill_.add(s.t, s.pose.position());
+  summary_.longest_standstill_s = standstill_.longest();
   const auto max_steps = config_.timeout > 0.0 ? static_cast<std::int64_t>(std::ceil(config_.timeout / dt))
                                                : std::numeric_limits<std::int64_t>::max();
   if (s.collided) return endEpisode(sim::Outcome::Collided);
@@ -392,9 +395,11 @@ void Session::tick() {
   const core::OperatorOutput u = op_->act({s.t, dt, s.pose, s.velocity, g.f});
   summary_.max_force = std::max(summary_.max_force, g.f.norm());
   out_ = g;
-  rec_ = sim::makeStepRecord(step_, s, u, g, lambda_all);
+  const core::SupervisedCommand sent = core::SpeedSupervisor(p).filter(u.command, s.pose, guidance_->activeObstacles());
+  summary_.supervised_steps += sent.acted ? 1 : 0;
+  rec_ = sim::makeStepRecord(step_, s, u, g, lambda_all, sent);
   if (recorder_) recorder_->onStep(rec_, *guidance_);
-  plant_->step(u.command, dt);
+  plant_->step(sent.command, dt);
   ++step_;
   ++ticks_;
   sim_time_ += dt;

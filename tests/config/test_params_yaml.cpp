@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "conav/config/params_yaml.hpp"
@@ -35,15 +37,19 @@ TEST(ParamsYaml, PaperConfigLoadsWithPaperValues) {
 }
 
 TEST(ParamsYaml, PaperConfigSetsEveryParameter) {
-  // Every key of the table appears in configs/paper.yaml, so each choice is documented there.
+  // Every key of the table appears in configs/paper.yaml, so each choice is documented there: read on top
+  // of a base where every value breaks a rule, a key the file leaves out stays broken and fails validation.
   core::Params poisoned;
-  for (const auto& info : core::paramTable()) {
-    if (info.real) *info.real(poisoned) = -12345.0;
-    else *info.integer(poisoned) = -12345;
+  for (const auto& info : core::paramTable()) info.set(poisoned, -12345.0);
+  std::ifstream in(CONAV_SOURCE_DIR "/configs/paper.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    config::parseParams(text.str(), "paper.yaml", poisoned);
+  } catch (const config::ConfigError& e) {
+    FAIL() << e.what();
   }
-  const core::Params p = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
-  for (const auto& info : core::paramTable())
-    EXPECT_NE(core::paramValue(p, info), -12345.0) << info.key;
+  EXPECT_THROW(config::parseParams("guidance:\n  k: 3.0\n", "one key", poisoned), config::ConfigError);
 }
 
 TEST(ParamsYaml, DumpRoundTrips) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -24,6 +25,13 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
+
+Params stoppingPoint(double lead = 0.0) {
+  Params p;
+  p.guidance.fc_reference = FcReference::StoppingPoint;
+  p.guidance.fc_lead_time = lead;
+  return p;
+}
 
 Path straightPath(double x0, double x1, double y, int n) {
   std::vector<Pose2> poses;
@@ -99,11 +107,11 @@ TEST(Guidance, WithoutABrakingLimitFcIsThePapersNearestObstacleForce) {
   EXPECT_NEAR(out.fc_world.x(), 0.0, 1e-12);
 }
 
-TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
+TEST(Guidance, StoppingPointActsFromWhereTheRobotWouldStop) {
   // Driving at 1 m/s at the obstacle 0.25 ahead with a = 2.5: it would stop
   // 0.25 − 1/(2·2.5) = 0.05 from it, closer than the 0.2 of the one beside
   // (approached at 0). f_c acts against the one ahead with λ_c = 0.05.
-  GuidanceController c(Params{}, GuidanceMode::CollisionOnly);
+  GuidanceController c(stoppingPoint(), GuidanceMode::CollisionOnly);
   c.setBrakingDeceleration(2.5);
   const std::vector<Circle> obstacles{{Vec2(0.0, 0.5), 0.3}, {Vec2(0.55, 0.0), 0.3}};
   const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, obstacles, nullptr});
@@ -134,6 +142,127 @@ TEST(Guidance, WithABrakingLimitFcActsFromWhereTheRobotWouldStop) {
   const GuidanceOutput& late = c.update({{0.2, 0, 0}, {1, 0, 0}, ahead, nullptr});
   EXPECT_LT(late.lambda_c, 0.0);
   EXPECT_NEAR(late.fc.v, -3.0 * (std::exp(0.4) - 1.0), 1e-12);
+}
+
+TEST(Guidance, NearestIgnoresTheBrakingLimit) {
+  // guidance.fc_reference: nearest is eq. 6 on the nearest obstacle whatever the plant reports.
+  GuidanceController c(Params{}, GuidanceMode::CollisionOnly);
+  c.setBrakingDeceleration(2.5);
+  const std::vector<Circle> obstacles{{Vec2(0.0, 0.5), 0.3}, {Vec2(0.55, 0.0), 0.3}};
+  const GuidanceOutput& out = c.update({{0, 0, 0}, {1, 0, 0}, obstacles, nullptr});
+  EXPECT_EQ(out.fc_obstacle, 0);
+  EXPECT_NEAR(out.lambda_c, 0.2, 1e-12);
+}
+
+TEST(Guidance, LeadTimeAddsTheDistanceCoveredWhileThePersonReacts) {
+  // λ_c = λ_o − v_n t_lead − v_n²/2a: 0.25 − 0.2·1 − 1/5 < 0 ahead; on eq. 8's plant (a = ∞) 0.25 − 0.2.
+  GuidanceController kinematic(stoppingPoint(0.2), GuidanceMode::CollisionOnly);
+  const std::vector<Circle> ahead{{Vec2(0.55, 0.0), 0.3}};
+  EXPECT_NEAR(kinematic.update({{0, 0, 0}, {1, 0, 0}, ahead, nullptr}).lambda_c, 0.05, 1e-12);
+  GuidanceController braking(stoppingPoint(0.2), GuidanceMode::CollisionOnly);
+  braking.setBrakingDeceleration(2.5);
+  EXPECT_NEAR(braking.update({{0, 0, 0}, {1, 0, 0}, ahead, nullptr}).lambda_c, 0.25 - 0.2 - 0.2, 1e-12);
+  // Standing still: the paper's λ_o.
+  EXPECT_NEAR(braking.update({{0, 0, 0}, {0, 0, 0}, ahead, nullptr}).lambda_c, 0.25, 1e-12);
+}
+
+TEST(Guidance, MergedGapPushesStraightOutOfIt) {
+  // Heading into a 0.16 m gap (narrower than the robot) between two discs, 0.15 m short of its mouth. The
+  // paper's f_c pushes from the nearer disc, sideways into the other; the merged hull pushes straight back.
+  const std::vector<Circle> pair{{Vec2(0.3, 0.38), 0.3}, {Vec2(0.3, -0.385), 0.3}};
+  GuidanceController paper(Params{}, GuidanceMode::CollisionOnly);
+  const GuidanceOutput& p = paper.update({{0, 0, 0}, {1, 0, 0}, pair, nullptr});
+  EXPECT_GT(std::abs(p.fc_world.y()), 0.5 * std::abs(p.fc_world.x()));
+  Params merged;
+  merged.guidance.fc_merge_gap = 0.25;
+  GuidanceController hull(merged, GuidanceMode::CollisionOnly);
+  const GuidanceOutput& h = hull.update({{0, 0, 0}, {1, 0, 0}, pair, nullptr});
+  EXPECT_LT(h.fc_world.x(), 0.0);
+  EXPECT_LT(std::abs(h.fc_world.y()), 0.02 * std::abs(h.fc_world.x()));
+  EXPECT_LT(h.lambda_c, p.lambda_c);  // the bridge is nearer than either disc
+  // A gap wider than fc_merge_gap stays open.
+  const std::vector<Circle> wide{{Vec2(0.3, 0.5), 0.3}, {Vec2(0.3, -0.5), 0.3}};
+  EXPECT_NEAR(hull.update({{0, 0, 0}, {1, 0, 0}, wide, nullptr}).lambda_c,
+              paper.update({{0, 0, 0}, {1, 0, 0}, wide, nullptr}).lambda_c, 1e-12);
+}
+
+TEST(Guidance, SumPushesOutOfAConcaveCorner) {
+  // Two obstacles either side of the heading, equally near: one at a time, f_c turns the robot toward the
+  // other; the sum's sideways parts cancel and it pushes straight back.
+  const std::vector<Circle> corner{{Vec2(0.35, 0.3), 0.2}, {Vec2(0.35, -0.3), 0.2}};
+  Params single;
+  GuidanceController one(single, GuidanceMode::CollisionOnly);
+  const GuidanceOutput& a = one.update({{0, 0, 0}, {1, 0, 0}, corner, nullptr});
+  EXPECT_GT(std::abs(a.fc_world.y()), 0.1);
+  Params sum;
+  sum.guidance.fc_combine = FcCombine::Sum;
+  GuidanceController both(sum, GuidanceMode::CollisionOnly);
+  const GuidanceOutput& b = both.update({{0, 0, 0}, {1, 0, 0}, corner, nullptr});
+  EXPECT_NEAR(b.fc_world.y(), 0.0, 1e-12);
+  EXPECT_NEAR(b.fc_world.x(), 2.0 * a.fc_world.x(), 1e-12);
+  // The sum is clipped to eq. 6's largest magnitude: a ring of obstacles cannot exceed Lemma 1's share.
+  std::vector<Circle> ring;
+  for (int i = 0; i < 6; ++i) ring.push_back({Vec2(0.3 * std::cos(i), 0.3 * std::sin(i) + 0.05), 0.2});
+  EXPECT_LE(both.update({{0, 0, 0}, {0, 0, 0}, ring, nullptr}).fc_world.norm(),
+            sum.guidance.k * (std::exp(sum.guidance.lambda_a) - 1.0) + 1e-12);
+}
+
+TEST(Guidance, LookaheadMeasuresFromThePointTheMappingMovesHolonomically) {
+  // angular gain 4: f_c measures from 0.25 m ahead of the axle.
+  Params ahead;
+  ahead.guidance.angular_gain = 4.0;
+  ahead.guidance.fc_point = FcPoint::Lookahead;
+  GuidanceController c(ahead, GuidanceMode::CollisionOnly);
+  const std::vector<Circle> wall{{Vec2(1.0, 0.0), 0.3}};
+  const GuidanceOutput& facing = c.update({{0, 0, 0}, {0, 0, 0}, wall, nullptr});
+  EXPECT_NEAR(facing.lambda_o, 0.7, 1e-12);  // λ_o stays the centre's
+  EXPECT_NEAR(facing.lambda_c, 0.45, 1e-12);
+  EXPECT_NEAR(c.update({{0, 0, kPi}, {0, 0, 0}, wall, nullptr}).lambda_c, 0.95, 1e-12);  // facing away
+}
+
+TEST(Guidance, TangentialShareTurnsAStalledRobotAside) {
+  // Stalled in front of an obstacle, heading straight at its centre: the paper's f_c is radial and cannot
+  // turn the robot; with fc_tangential it has a sideways part, toward the left by convention, and none at v_max.
+  Params tangent;
+  tangent.guidance.fc_tangential = 0.1;
+  GuidanceController c(tangent, GuidanceMode::CollisionOnly);
+  const std::vector<Circle> wall{{Vec2(1.3, 0.0), 1.0}};
+  const GuidanceOutput& stalled = c.update({{0, 0, 0}, {0, 0, 0}, wall, nullptr});
+  EXPECT_NEAR(stalled.fc_world.y() / stalled.fc_world.x(), -0.1, 1e-12);  // pushed back (−x) and to +y
+  EXPECT_GT(stalled.fc.w, 0.0);
+  EXPECT_NEAR(stalled.fc_world.norm(), 3.0 * (std::exp(0.1) - 1.0), 1e-12);  // same magnitude: Lemma 1 holds
+  // Heading past it to the right (θ < 0), the sideways part points right.
+  EXPECT_LT(c.update({{0, 0, -0.3}, {0, 0, 0}, wall, nullptr}).fc_world.y(), 0.0);
+  const GuidanceOutput& moving = c.update({{0, 0, 0}, {1, 0, 0}, wall, nullptr});
+  EXPECT_NEAR(moving.fc_world.y(), 0.0, 1e-12);
+}
+
+// Lemma 1 with every f_c departure at once: |f| ≤ 2k(e^{λ_a} − 1) in the world frame.
+TEST(Guidance, LemmaOneHoldsForEveryDeparture) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Params p;
+  p.guidance.fc_reference = FcReference::StoppingPoint;
+  p.guidance.fc_lead_time = 0.3;
+  p.guidance.fc_merge_gap = 0.4;
+  p.guidance.fc_combine = FcCombine::Sum;
+  p.guidance.fc_point = FcPoint::Lookahead;
+  p.guidance.fc_tangential = 0.2;
+  p.guidance.angular_gain = 12.0;
+  GuidanceController c(p);
+  c.setBrakingDeceleration(2.5);
+  const double bound = totalForceBound(p.guidance);
+  double worst = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    std::vector<Circle> obstacles;
+    for (int k = 0; k < 6; ++k) obstacles.push_back({Vec2(0.8 * u(rng), 0.8 * u(rng)), 0.1 + 0.2 * (u(rng) + 1)});
+    const Path path = straightPath(0, 1, 0.5 * u(rng), 10);
+    const GuidanceOutput& out =
+        c.update({{0.3 * u(rng), 0.3 * u(rng), kPi * u(rng)}, {u(rng), u(rng), 3 * u(rng)}, obstacles, &path});
+    EXPECT_LE(out.f_world.norm(), bound * (1 + 1e-12));
+    worst = std::max(worst, out.f_world.norm() / bound);
+  }
+  EXPECT_GT(worst, 0.8);
 }
 
 TEST(Guidance, MayTakeNewPathOnlyWhenAlgorithm2CouldSwap) {
@@ -193,17 +322,26 @@ TEST(Guidance, NonFinitePoseGivesZeroForce) {
 }
 
 TEST(Guidance, UpdateDoesNotAllocate) {
-  GuidanceController c(Params{});
-  std::vector<Circle> obstacles;
-  for (int i = 0; i < 10; ++i) obstacles.push_back({Vec2(0.8 * std::cos(i), 0.8 * std::sin(i)), 0.1});
-  const Path p1 = straightPath(0, 2, 0.1, 200), p2 = straightPath(0, 1.5, -0.1, 300);
-  c.update({{0, 0, 0}, {1, 0, 0}, obstacles, &p1});  // warm up
-  g_allocations = 0;
-  g_counting = true;
-  for (int i = 0; i < 1000; ++i) {
-    const Path* offered = (i % 10 == 0) ? (i % 20 == 0 ? &p1 : &p2) : nullptr;
-    c.update({{0.001 * i, 0.0, 0.01 * i}, {1, 0, 0.1}, obstacles, offered});
+  Params departures;  // every f_c departure on: the same promise
+  departures.guidance.fc_reference = FcReference::StoppingPoint;
+  departures.guidance.fc_lead_time = 0.2;
+  departures.guidance.fc_merge_gap = 0.4;
+  departures.guidance.fc_combine = FcCombine::Sum;
+  departures.guidance.fc_point = FcPoint::Lookahead;
+  departures.guidance.fc_tangential = 0.1;
+  for (const Params& params : {Params{}, departures}) {
+    GuidanceController c(params);
+    std::vector<Circle> obstacles;
+    for (int i = 0; i < 10; ++i) obstacles.push_back({Vec2(0.8 * std::cos(i), 0.8 * std::sin(i)), 0.1});
+    const Path p1 = straightPath(0, 2, 0.1, 200), p2 = straightPath(0, 1.5, -0.1, 300);
+    c.update({{0, 0, 0}, {1, 0, 0}, obstacles, &p1});  // warm up
+    g_allocations = 0;
+    g_counting = true;
+    for (int i = 0; i < 1000; ++i) {
+      const Path* offered = (i % 10 == 0) ? (i % 20 == 0 ? &p1 : &p2) : nullptr;
+      c.update({{0.001 * i, 0.0, 0.01 * i}, {1, 0, 0.1}, obstacles, offered});
+    }
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
 }

@@ -33,7 +33,8 @@ TEST(Params, TableCoversEveryKeyOnce) {
   std::set<std::string> keys;
   for (const auto& info : paramTable()) {
     EXPECT_TRUE(keys.insert(info.key).second) << info.key;
-    EXPECT_TRUE((info.real == nullptr) != (info.integer == nullptr)) << info.key;
+    EXPECT_TRUE(info.get != nullptr && info.set != nullptr) << info.key;
+    EXPECT_EQ(info.kind == ParamKind::Choice, !info.choices.empty()) << info.key;
   }
   EXPECT_NE(findParam("guidance.k"), nullptr);
   EXPECT_EQ(findParam("guidance.kk"), nullptr);
@@ -77,20 +78,20 @@ TEST(Params, PositiveRadiiRatesAndGains) {
                           "guidance.detection_radius", "sim.dt", "sim.replan_period", "pilot.speed",
                           "control_law.k_phi", "planner.rollout_step"}) {
     Params p;
-    *findParam(key)->real(p) = 0.0;
+    findParam(key)->set(p, 0.0);
     EXPECT_TRUE(names(validate(p), key, "> 0")) << key;
-    *findParam(key)->real(p) = -1.0;
+    findParam(key)->set(p, -1.0);
     EXPECT_TRUE(names(validate(p), key, "> 0")) << key;
   }
 }
 
 TEST(Params, FiniteNumbers) {
   for (const auto& info : paramTable()) {
-    if (info.real == nullptr) continue;
+    if (info.kind != ParamKind::Real) continue;
     Params p;
-    *info.real(p) = std::nan("");
+    info.set(p, std::nan(""));
     EXPECT_TRUE(names(validate(p), info.key, "finite")) << info.key;
-    *info.real(p) = INFINITY;
+    info.set(p, INFINITY);
     EXPECT_TRUE(names(validate(p), info.key, "finite")) << info.key;
   }
 }

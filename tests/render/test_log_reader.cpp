@@ -39,6 +39,7 @@ void expectSameRow(const sim::LogRow& a, const sim::LogRow& b) {
                        b.goal.theta, b.path_length, b.clearance};
   for (std::size_t i = 0; i < sizeof va / sizeof va[0]; ++i) EXPECT_TRUE(sameBits(va[i], vb[i])) << "column " << i;
   EXPECT_EQ(a.has_path, b.has_path);
+  EXPECT_EQ(a.supervised, b.supervised);
   EXPECT_EQ(a.step, b.step);
 }
 
@@ -59,6 +60,7 @@ sim::StepRecord randomRecord(std::mt19937_64& rng, std::int64_t step) {
   r.goal = {u(rng), u(rng), u(rng)};
   r.path_length = std::abs(u(rng));
   r.has_path = step % 3 != 0;
+  r.supervised = step % 4 == 1;
   return r;
 }
 
@@ -130,8 +132,8 @@ TEST(LogReader, MalformedInputNamesFileLineAndColumn) {
     EXPECT_NE(std::string(e.what()).find("not a conav log.csv"), std::string::npos) << e.what();
   }
   std::ofstream(dir / "bad_number.csv") << sim::logCsvHeader() << "\n"
-                                         << "0.000000,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1\n"
-                                         << "0.001000,1,2,x3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1\n";
+                                         << "0.000000,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1,0\n"
+                                         << "0.001000,1,2,x3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1,0\n";
   try {
     sim::readLog(dir / "bad_number.csv");
     FAIL() << "no error for a bad number";

@@ -24,11 +24,23 @@ class ConfigError : public std::runtime_error {
   std::vector<std::string> problems_;
 };
 
-/// Parses YAML text; `source` names it in messages. Throws ConfigError.
-core::Params parseParams(const std::string& yaml_text, const std::string& source = "<string>");
+/// Parses YAML text; `source` names it in messages. Keys the text does not set
+/// keep their value in `base` (the built-in defaults unless given). Throws ConfigError.
+core::Params parseParams(const std::string& yaml_text, const std::string& source = "<string>",
+                         const core::Params& base = core::Params{});
+
+/// Sets one parameter from its text (a number, or a choice's name) without
+/// validating the set; false with `why` naming the key, the text and what it
+/// should be.
+bool setParamFromText(core::Params& params, const core::ParamInfo& info, const std::string& text, std::string& why);
 
 /// Reads and validates a YAML file. Throws ConfigError.
 core::Params loadParams(const std::string& path);
+
+/// Applies `--set KEY=VALUE` overrides in order, then validates the result.
+/// Throws ConfigError (source "--set") naming each bad key or value and every
+/// rule the result breaks.
+void applyOverrides(core::Params& params, const std::vector<std::string>& overrides);
 
 /// The parameter set as YAML that parseParams reads back to the same values.
 std::string dumpParams(const core::Params& params);

@@ -34,4 +34,11 @@ struct SearchArea {
 
 SearchArea searchArea(const Pose2& robot, const Pose2& goal, double epsilon, double psi);
 
+/// planner.search_area: cover. The box grown to hold every obstacle whose
+/// disc grown by `inflation` meets it, grown by `inflation + room` around the
+/// disc: a way around each of them, on either side, then lies inside (with
+/// room = 2R the robot passes between the grown disc and the box's edge). One
+/// pass: obstacles met only by the grown box do not grow it further.
+SearchArea coverObstacles(const SearchArea& area, Span<Circle> obstacles, double inflation, double room);
+
 }  // namespace conav::core

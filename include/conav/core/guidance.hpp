@@ -61,17 +61,32 @@ class GuidanceController {
   /// `active` as the next update selects it (selectActive, d).
   bool mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active, double end_tolerance) const;
 
-  /// How hard the plant can brake, a (m/s^2; Plant::brakingDeceleration). f_c
-  /// then measures from where the robot would stop: for each active obstacle
-  /// approached at v_n (q̇_r towards its centre), λ_c = λ_o − v_n² / 2a, and f_c
-  /// = f_c(λ_c) acts against the obstacle with the smallest λ_c. At a standstill
-  /// λ_c = λ_o, so Proposition 3's equilibrium is unchanged; with inertia, the
-  /// robot brakes before it reaches the bound instead of after. +inf (the
-  /// default; eq. 8's plant stops at once) is the paper's f_c exactly: the
-  /// nearest obstacle, λ_c = λ_o. Throws std::invalid_argument unless a > 0
-  /// (NaN included).
+  /// How hard the plant can brake, a (m/s^2; Plant::brakingDeceleration), for
+  /// guidance.fc_reference: stopping_point (see fcReference). +inf, the
+  /// default, for a plant that stops at once (eq. 8). Throws
+  /// std::invalid_argument unless a > 0 (NaN included).
   void setBrakingDeceleration(double a);
   double brakingDeceleration() const { return braking_deceleration_; }
+
+  /// f_c before the gain k (eq. 6, world frame), given the nearest active
+  /// obstacle; sets the output's λ_c (the distance f_c acts on) and
+  /// fc_obstacle. The paper's f_c is guidance.fc_reference: nearest,
+  /// fc_merge_gap: 0, fc_combine: single: u_c (e^{λ_a − λ_o} − 1) on the
+  /// nearest obstacle, λ_c = λ_o. The departures, each measured in docs/:
+  ///  - fc_reference: stopping_point: each obstacle approached at v_n (q̇_r
+  ///    toward it) is measured from where the robot would stop,
+  ///    λ_c = λ_o − v_n·t_lead − v_n²/2a, with t_lead = fc_lead_time (what it
+  ///    covers while the person reacts) and a = brakingDeceleration() (while
+  ///    it brakes). At a standstill λ_c = λ_o: Proposition 3's equilibrium
+  ///    is the paper's.
+  ///  - fc_merge_gap > 0: two active obstacles whose edges are closer than the
+  ///    gap act as their convex hull (hullNearest): the bridge across the gap
+  ///    is an edge of its own, and f_c pushes out of the gap along its normal.
+  ///  - fc_combine: single takes the edge with the smallest λ_c; sum adds eq. 6
+  ///    along every edge's own u_c (a concave corner pushes straight out) and
+  ///    clips the total to e^{λ_a} − 1.
+  /// |result| ≤ e^{λ_a} − 1 in every case, so Lemma 1's bound holds.
+  Vec2 collisionForceDirection(const Pose2& pose, const PoseRate& velocity, const NearestObstacle& nearest);
 
   void reset();
   const Path& path() const { return path_; }
@@ -85,6 +100,8 @@ class GuidanceController {
   double braking_deceleration_;
   Path path_;
   std::vector<Circle> active_;
+  std::vector<char> arc_;                 ///< collisionForceDirection: per active obstacle, whether its arc counts
+  std::vector<NearestObstacle> features_; ///< collisionForceDirection: the edges f_c sees this tick
   GuidanceOutput out_;
 };
 

@@ -18,6 +18,24 @@ struct RobotParams {
   double w_max = 10.0;    ///< maximum angular speed (rad/s), for the physical plants
 };
 
+/// What f_c (eq. 6) measures its distance from (guidance.fc_reference).
+enum class FcReference {
+  Nearest,        ///< the paper: λ_o of the nearest active obstacle, on any plant
+  StoppingPoint,  ///< λ_c = λ_o − v_n·t_lead − v_n²/2a, against the obstacle with the smallest λ_c
+};
+
+/// Where f_c (eq. 6) measures from on the robot (guidance.fc_point).
+enum class FcPoint {
+  Centre,     ///< the paper: the robot's centre (the wheels' axle)
+  Lookahead,  ///< the point l = 1/angular_gain ahead of the axle, which moves with q̇_u + F under the force mapping
+};
+
+/// How f_c combines the obstacles (guidance.fc_combine).
+enum class FcCombine {
+  Single,  ///< the paper: eq. 6 against one obstacle, the one with the smallest λ_c
+  Sum,     ///< eq. 6 along each obstacle's own u_c, summed, clipped to eq. 6's largest magnitude
+};
+
 struct GuidanceParams {
   double k = 3.0;                  ///< eq. 2 gain (paper: 3.0)
   double lambda_a = 0.4;           ///< f_c activation distance (paper: 0.4)
@@ -27,6 +45,18 @@ struct GuidanceParams {
   double detection_radius = 1.5;   ///< d: obstacles with edge within d are active
   double angular_gain = 1.0;       ///< f_ω = gain · F·n (design brief)
   double path_irrelevance = 0.5;   ///< Alg. 2 line 2: |end(P) − q_g| above this → P irrelevant
+  FcReference fc_reference = FcReference::Nearest;  ///< what f_c's distance is measured from (paper: nearest)
+  double fc_lead_time = 0.0;       ///< stopping_point: the operator's reaction allowance t_lead (s); 0: braking only
+  double fc_merge_gap = 0.0;       ///< f_c treats two obstacles closer than this as their convex hull (m); 0: off (paper)
+  FcCombine fc_combine = FcCombine::Single;  ///< one obstacle (paper) or the clipped sum over all of them
+  FcPoint fc_point = FcPoint::Centre;         ///< where on the robot f_c measures from (paper: the centre)
+  double fc_tangential = 0.0;      ///< at a standstill, f_c turned by atan(this) toward the side the robot heads past the obstacle (less with speed); 0: radial (paper)
+};
+
+/// Algorithm 1's search area (planner.search_area).
+enum class SearchAreaMode {
+  Box,    ///< the paper: the box around q_r and q_g grown by ε
+  Cover,  ///< that box, grown to hold every active obstacle it meets with room to pass it on either side
 };
 
 struct PlannerParams {
@@ -45,6 +75,7 @@ struct PlannerParams {
   double rollout_step = 0.02;       ///< integration/collision-check step along rollouts (m)
   double near_radius = 0.8;         ///< eq. 5 radius of the parent/rewire neighbour sets
   double max_curvature = 5.0;       ///< |κ| limit of every rollout (1/m)
+  SearchAreaMode search_area = SearchAreaMode::Box;  ///< Alg. 1 lines 6-7 (paper: box)
 };
 
 struct PilotParams {
@@ -64,7 +95,40 @@ struct StylusParams {
   double hand_stiffness = 2000.0; ///< the hand as a spring toward where the person wants the stylus (N/m)
   double hand_damping = 19.0;     ///< hand damping (N·s/m), ≈ critical with the 45 g tip
   double reaction_delay = 0.0;    ///< the hand acts on what it intended and felt this long ago (s)
+  double force_gain = 1.0;        ///< the hand goes along with this multiple of the felt force (1: Assumption 3)
+  double intent_noise_v = 0.0;    ///< std dev of the noise on the intended v (m/s), an Ornstein-Uhlenbeck process
+  double intent_noise_w = 0.0;    ///< std dev of the noise on the intended ω (rad/s)
+  double intent_noise_tau = 0.5;  ///< the noise's correlation time (s)
 };
+
+/// The supervisory speed limit (SpeedSupervisor): off in the paper.
+enum class SupervisorMode { Off, SpeedLimit };
+
+struct SupervisorParams {
+  SupervisorMode mode = SupervisorMode::Off;  ///< off (paper: the person's command is never limited) | speed_limit
+  double stop_distance = 0.1;  ///< the robot centre's distance to an obstacle edge the limit defends (m), > R
+  double rate = 2.0;           ///< how fast that distance may close per metre above it (1/s)
+};
+
+/// The random-scene generator (sim::randomScenario): the paper's Section VI-A
+/// protocol by default. Start and goal keep at least guidance.lambda_a from
+/// every obstacle (paper) and robot.radius from the arena's edge.
+struct ProtocolParams {
+  double arena_width = 5.0;          ///< x extent of the arena, centred on the origin (m)
+  double arena_height = 5.0;         ///< y extent (m)
+  int obstacles = 5;                 ///< paper: 5 non-overlapping circles
+  double min_radius = 0.2;           ///< obstacle radii ~ U[min_radius, max_radius] (m)
+  double max_radius = 0.5;
+  double min_start_goal = 3.0;       ///< start and goal at least this far apart (m)
+  double start_heading_spread = 0.7853981633974483;  ///< start heading = bearing to the goal ± U(spread) (rad)
+};
+
+/// The named protocols of `--protocol`: "paper" (the defaults above) and
+/// "wide" (a 6 m × 6 m arena, radii up to 1.0 m, the same start/goal rules).
+ProtocolParams protocolPreset(const std::string& name);
+const std::vector<std::string>& protocolNames();
+/// "paper", "wide", or "custom" when the values match neither preset.
+std::string protocolName(const ProtocolParams& protocol);
 
 struct SimParams {
   double dt = 0.001;           ///< Δt: physics and force-loop step (s), 1 kHz
@@ -81,18 +145,26 @@ struct Params {
   PilotParams pilot;
   StylusParams stylus;
   SimParams sim;
+  SupervisorParams supervisor;
+  ProtocolParams protocol;
 
   /// t_ahead = v_max / a_max (Table I).
   double tAhead() const { return robot.v_max / robot.a_max; }
 };
 
-/// One introspectable parameter: its dotted key, unit, meaning and a reference.
+/// A parameter's value type: a real number, an integer, or one of a few names.
+enum class ParamKind { Real, Integer, Choice };
+
+/// One introspectable parameter: its dotted key, unit, meaning, and how to get
+/// and set it as a double (an integer's value; a choice's index in `choices`).
 struct ParamInfo {
   const char* key;
   const char* unit;
   const char* description;
-  double* (*real)(Params&);  ///< non-null for real-valued parameters
-  int* (*integer)(Params&);  ///< non-null for integer parameters
+  ParamKind kind;
+  double (*get)(const Params&);
+  void (*set)(Params&, double);  ///< callers pass whole numbers for Integer, an index for Choice
+  std::vector<std::string> choices;  ///< Choice: the accepted names, by value
 };
 
 /// All parameters, in document order.
@@ -101,8 +173,10 @@ const std::vector<ParamInfo>& paramTable();
 /// Looks a parameter up by its dotted key; nullptr when there is none.
 const ParamInfo* findParam(const std::string& key);
 
-/// The value of a parameter as a double.
+/// The value of a parameter as a double (a choice's index).
 double paramValue(const Params& params, const ParamInfo& info);
+/// The value as the YAML files write it: a choice's name, a number with 17 digits.
+std::string paramText(const Params& params, const ParamInfo& info);
 
 /// One violated rule: which parameter, its value, and the rule in words.
 struct ParamError {

@@ -3,6 +3,7 @@
 // simulations and plans must not.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace conav::core {
@@ -25,6 +26,12 @@ class Random {
   /// Uniform in [0, 1) from 53 random bits.
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Standard normal (Box–Muller on two uniforms; one value per call).
+  double gaussian() {
+    const double u1 = 1.0 - uniform();  // (0, 1]: log is finite
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+  }
 
  private:
   std::uint64_t state_;

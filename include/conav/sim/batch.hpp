@@ -118,6 +118,8 @@ struct BatchMeta {
   std::string config_path;  ///< as given on the command line
   std::string config_hash;  ///< configHash(params)
   std::string plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
+  std::string protocol;     ///< core::protocolName of the parameters' protocol section (filled by runBatch)
+  std::string overrides;    ///< command-line options that changed the config file's parameters ("--protocol wide"), for replays
   std::uint64_t seed = 0;
   int trials = 100;  ///< N of the sweep (all shards)
   Shard shard;
@@ -171,6 +173,10 @@ struct BatchAggregate {
   double min_obstacle_distance_reached = 0.0;  ///< the same over trials that reached the goal (+inf: none)
   double min_clearance = 0.0;
   double max_final_goal_distance = 0.0;
+  double longest_standstill_s = 0.0;  ///< max over trials of EpisodeSummary::longest_standstill_s
+  int standstills_over_10s = 0;       ///< trials whose robot stayed within 5 cm of one spot for more than 10 s
+  double supervised_fraction = 0.0;   ///< share of all steps whose command the supervisory speed limit changed
+  int supervised_trials = 0;          ///< trials in which it acted at least once
   double mean_time_to_goal = -1.0;  ///< over trials that reached the goal; < 0 when none did
   double max_time_to_goal = -1.0;
   std::int64_t steps = 0, plans = 0, plan_failures = 0;

@@ -12,6 +12,7 @@
 #include "conav/core/local_planner.hpp"
 #include "conav/core/operator.hpp"
 #include "conav/core/plant.hpp"
+#include "conav/core/supervisor.hpp"
 #include "conav/sim/scenario.hpp"
 
 namespace conav::sim {
@@ -31,6 +32,7 @@ struct StepRecord {
   core::Pose2 goal;         ///< q_g
   double path_length = 0.0; ///< length(P) ahead of the robot, 0 without a path
   bool has_path = false;
+  bool supervised = false;  ///< the supervisory speed limit changed the command (SpeedSupervisor)
 };
 
 /// The row of one force-loop step from what the step computed (λ_o over all
@@ -38,6 +40,28 @@ struct StepRecord {
 /// viewer both fill their rows with it, so both write the same log.
 StepRecord makeStepRecord(std::int64_t step, const core::PlantState& state, const core::OperatorOutput& op,
                           const core::GuidanceOutput& guidance, double lambda_o);
+/// The same with the command as the supervisory speed limit passed it on.
+StepRecord makeStepRecord(std::int64_t step, const core::PlantState& state, const core::OperatorOutput& op,
+                          const core::GuidanceOutput& guidance, double lambda_o, const core::SupervisedCommand& sent);
+
+/// The deadlock detector: the longest time the robot stays within `radius` of
+/// the spot where it arrived (a new spot starts once it is farther than that).
+class StandstillTracker {
+ public:
+  explicit StandstillTracker(double radius = 0.05) : radius_(radius) {}
+  void reset() {
+    started_ = false;
+    longest_ = 0.0;
+  }
+  void add(double t, const core::Vec2& position);
+  double longest() const { return longest_; }
+
+ private:
+  double radius_;
+  bool started_ = false;
+  core::Vec2 anchor_ = core::Vec2::Zero();
+  double since_ = 0.0, longest_ = 0.0;
+};
 
 enum class Outcome { ReachedGoal, Collided, Timeout, OperatorStopped };
 const char* toString(Outcome outcome);
@@ -55,9 +79,12 @@ struct EpisodeSummary {
   int plans = 0;
   int plan_failures = 0;
   double max_force = 0.0;              ///< max |f|
+  double longest_standstill_s = 0.0;   ///< longest time the robot stayed within 5 cm of one spot (StandstillTracker)
+  std::int64_t supervised_steps = 0;   ///< steps whose command the supervisory speed limit changed
   std::vector<double> plan_times_s;    ///< wall time of every plan call
   std::uint64_t seed = 0;
   std::string plant, operator_name, planner, condition, scenario;
+  std::string protocol;  ///< Scenario::protocol: the random protocol that drew the scene, empty for a file
 };
 
 class EpisodeObserver {

@@ -52,6 +52,7 @@ struct LogRow {
   double clearance = 0.0;
   double lambda_c = 0.0;
   bool has_path = false;
+  bool supervised = false;
 };
 
 /// The row log.csv holds for a record: each field printed as CsvLogWriter prints

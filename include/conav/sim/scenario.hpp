@@ -30,7 +30,8 @@ struct Scenario {
   core::Pose2 goal;
   std::vector<core::Circle> obstacles;
   std::optional<Arena> arena;
-  std::string source;  ///< file name or "random seed N", for messages and logs
+  std::string source;    ///< file name or "random seed N", for messages and logs
+  std::string protocol;  ///< what drew a random scene: core::protocolName ("paper", "wide", "custom"); empty for a file
 };
 
 class ScenarioError : public std::runtime_error {
@@ -53,20 +54,16 @@ Scenario loadScenario(const std::string& path, const core::Params& params);
 /// YAML in the schema above; parseScenario reads it back exactly.
 std::string dumpScenario(const Scenario& scenario);
 
-/// The paper's protocol (Section VI-A), with our documented choices.
-struct RandomScenarioOptions {
-  Arena arena;                      ///< 5 m × 5 m, centred
-  int obstacles = 5;                ///< paper: 5
-  double min_radius = 0.2;          ///< obstacle radii ~ U[min, max]
-  double max_radius = 0.5;
-  double min_start_goal = 3.0;      ///< start and goal at least this far apart (m)
-  double start_heading_spread = 0.7853981633974483;  ///< start heading = bearing to goal ± U(spread)
-};
+/// A random scene drawn by `params.protocol` (the paper's Section VI-A
+/// protocol unless the config says otherwise), deterministic for a seed:
+/// protocol.obstacles non-overlapping circles inside the arena; start and
+/// goal at least λ_a from every obstacle edge (paper), inside the arena by the
+/// robot radius and protocol.min_start_goal apart. Platform-independent (own
+/// uniform sampler).
+Scenario randomScenario(std::uint64_t seed, const core::Params& params);
 
-/// Deterministic for a seed: 5 non-overlapping circles inside the arena;
-/// start and goal at least λ_a from every obstacle edge (paper) and inside the
-/// arena by the robot radius. Platform-independent (own uniform sampler).
-Scenario randomScenario(std::uint64_t seed, const core::Params& params, const RandomScenarioOptions& options = {});
+/// The arena of params.protocol (centred on the origin).
+Arena protocolArena(const core::ProtocolParams& protocol);
 
 /// splitmix64: the seed scrambler used for scenarios and per-plan seeds.
 std::uint64_t mixSeed(std::uint64_t x);

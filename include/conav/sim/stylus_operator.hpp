@@ -5,21 +5,26 @@
 //      F_x = force_scale · f_v / v_at_limit, F_y = force_scale · f_ω / w_at_limit
 //      (clipped to the device's ±3.3 N);
 //   3. the hand, a spring-damper of stiffness K_h, pulls the stylus toward where
-//      the person wants it: the position of the intent, moved by the force it
-//      feels (the "reasonable human" of Assumption 3 goes along with f), both as
-//      they were reaction_delay ago; it also holds against the centring spring;
+//      the person wants it: the position of the intent, moved by force_gain
+//      times the force it feels (the "reasonable human" of Assumption 3 goes
+//      along with f: gain 1), both as they were reaction_delay ago; it also
+//      holds against the centring spring. The intent carries seeded noise
+//      (stylus.intent_noise_v/w, an Ornstein-Uhlenbeck process of correlation
+//      time intent_noise_tau): a person's wandering aim;
 //   4. one physics step of the stylus; its travel maps back to the command:
 //      v = v_at_limit · x / x_range, ω = w_at_limit · y / y_range.
 // At equilibrium x = x(q̇_u + f) + F/(K_h + k_spring): with a stiff, delay-free
 // hand the command tends to eq. 9's q̇_u + f (tests/sim/test_stylus_operator.cpp).
 #pragma once
 
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <string>
 
 #include "conav/core/operator.hpp"
 #include "conav/core/pilot.hpp"
+#include "conav/core/random.hpp"
 #include "conav/sim/mujoco_scene.hpp"
 
 namespace conav::sim {
@@ -33,7 +38,8 @@ struct StylusState {
 
 class StylusOperator final : public core::Operator {
  public:
-  explicit StylusOperator(const core::Params& params, const std::string& models_dir = modelsDir());
+  /// `seed` draws the intent noise (the same seed, the same hand).
+  explicit StylusOperator(const core::Params& params, std::uint64_t seed = 1, const std::string& models_dir = modelsDir());
   ~StylusOperator() override;
   void reset(const core::Pose2& start, const core::Pose2& goal) override;
   core::OperatorOutput act(const core::OperatorInput& input) override;
@@ -61,6 +67,9 @@ class StylusOperator final : public core::Operator {
   double range_x_ = 0.0, range_y_ = 0.0, spring_x_ = 0.0, spring_y_ = 0.0, max_device_force_ = 0.0;
   std::deque<Felt> delay_line_;
   StylusState stylus_;
+  std::uint64_t seed_;
+  core::Random noise_rng_;
+  double noise_v_ = 0.0, noise_w_ = 0.0;
 };
 
 }  // namespace conav::sim

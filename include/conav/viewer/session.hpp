@@ -204,6 +204,7 @@ class Session {
   core::Operator* op_ = nullptr;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<sim::DeterministicPlanSchedule> schedule_;  // conav run's schedule, per episode
+  sim::StandstillTracker standstill_;
   core::GuidanceOutput out_;       // the last tick's Algorithm 2 output
   Requests pending_;               // taken from requests_ at the last publish
   int pending_steps_ = 0;
