@@ -26,7 +26,7 @@ robot:
 guidance:
   k: 3.0            # paper: k = 3.0 (eq. 2); > v_u/(e^0.4 - 1) = 2.03 (eq. 16)
   lambda_a: 0.4     # paper: lambda_a = 0.4 (eq. 6)
-  c_min: 0.05       # dead band: a pilot within 5 cm of the path feels nothing (about half R)
+  c_min: 0.1        # dead band: a pilot within 10 cm of the path feels nothing (about R)
   c_max: 0.30       # full f_o at 30 cm off the path, i.e. once the robot is clear of its own width twice
   c_act: 1.0        # paths more than 1 m away (a second of the pilot's travel) are ignored, as eq. 7 intends
   detection_radius: 1.5   # d: covers q_g (0.4 m ahead, more once extended) plus the largest obstacle radius of the protocol
@@ -38,6 +38,12 @@ guidance:
                           # (with max_curvature 8 and a_max 1). Above ~12 the MuJoCo plant (|w| <= w_max, a_max on v)
                           # chatters: showcase_gap collided at 15 and 20
   path_irrelevance: 0.5   # Alg. 2 line 2: P whose end is > 0.5 m from q_g (five replans of travel at 1 m/s) is irrelevant
+  fc_reference: stopping_point  # f_c from where the robot would stop (paper: nearest)
+  fc_lead_time: 0.2       # ... if the person reacted 0.2 s late (paper: 0)
+  fc_merge_gap: 0.4       # gaps the planner cannot use (2 lambda_sf_obs) are closed for f_c too (paper: 0, off)
+  fc_combine: sum         # every obstacle pushes, clipped to eq. 6's largest magnitude (paper: single)
+  fc_point: lookahead     # f_c measured 1/angular_gain ahead of the axle (paper: centre)
+  fc_tangential: 0.1      # a stalled robot is turned aside (paper: 0)
 
 planner:
   lambda_sf_obs: 0.20     # > v_max dt + R = 0.091 (Section III); 0.2 leaves C_min and the Prop. 3 margin
@@ -58,6 +64,7 @@ planner:
   max_edge_length: 0.6    # steering rollouts up to 0.6 m
   rollout_step: 0.02      # 2 cm collision-check step, well under lambda_sf_obs - R = 0.11
   near_radius: 0.8        # eq. 5 neighbourhood for choose-parent and rewire
+  search_area: cover      # the search box holds a way around every obstacle it meets (paper: box)
   max_curvature: 8.0      # 0.125 m turning radius: a robot heading straight at an obstacle still has a path around it
                           # from 0.32 m of the edge (0.38 m at 5), one replan (0.1 m at 1 m/s) later; seed 69 starts
                           # 0.41 m from an obstacle heading at it. The control law slows on such turns (v ~ 1/(1 + beta kappa^2))
@@ -84,3 +91,21 @@ stylus:               # the virtual Geomagic Touch (models/stylus.xml) held by t
   hand_stiffness: 2000.0  # a firm grip: 1.6 mm of yield at the Touch's 3.3 N, so the hand's own target dominates
   hand_damping: 19.0  # 2 sqrt(K m) with the 45 g tip: critically damped, settles in ~10 ms
   reaction_delay: 0.0 # 0 reproduces eq. 9; a person's 0.1-0.2 s is an experiment to run, not the default
+  force_gain: 1.0     # the hand goes along with the felt force exactly (Assumption 3)
+  intent_noise_v: 0.0 # no noise in the intent (eq. 9's pilot)
+  intent_noise_w: 0.0
+  intent_noise_tau: 0.5  # a person's aim wanders over about half a second, when noise is on
+
+supervisor:           # the speed limit near obstacles, for operators who react late (paper: off)
+  mode: speed_limit
+  stop_distance: 0.1  # defends 1 cm of clearance (R = 0.09)
+  rate: 2.0           # closing speed 2 m/s per metre of margin, within the MuJoCo Jetbot's 2.5 m/s^2 braking
+
+protocol:             # the random scenes of conav run --seed and conav batch (--protocol paper|wide)
+  arena_width: 5.0    # paper protocol: a 5 m x 5 m arena
+  arena_height: 5.0
+  obstacles: 5        # paper: 5 random non-overlapping circles
+  min_radius: 0.2
+  max_radius: 0.5
+  min_start_goal: 3.0
+  start_heading_spread: 0.7853981633974483
