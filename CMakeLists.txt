@@ -11,8 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(CONAV_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CONAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
+# Tests and benchmarks by default only when conav is the top-level project, not a subproject.
+option(CONAV_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(CONAV_BUILD_BENCH "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 option(CONAV_WITH_MUJOCO "Build the MuJoCo plant (sim layer physics)" ON)
 option(CONAV_WITH_ROS "Build the ROS 1 hardware backend (needs roscpp)" OFF)
 set(CONAV_SANITIZE "" CACHE STRING "Sanitizers, e.g. 'address,undefined' or 'thread'")
@@ -45,6 +46,11 @@ if(NOT TARGET conav_ompl)
   target_include_directories(conav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(conav_ompl INTERFACE ${OMPL_LIBRARIES})
 endif()
+
+# The one version string: project() above, for every program's --version and the package's version file.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/conav/version.hpp @ONLY)
+add_library(conav_version INTERFACE)
+target_include_directories(conav_version INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 
 add_subdirectory(src)
 

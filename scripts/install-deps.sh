@@ -12,7 +12,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libmujoco-dev libqhull-dev \
   libosmesa6-dev libglfw3-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev liblodepng-dev \
-  ffmpeg xvfb \
+  ffmpeg xvfb python3 \
   libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev ros-geometry-msgs ros-std-msgs \
   python3-genmsg python3-gencpp python3-rosmaster >/dev/null
 echo "conav: Debian packages installed"

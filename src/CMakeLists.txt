@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(sim)
+add_subdirectory(rt)  # the real-time loop, ROS-free
 if(CONAV_WITH_MUJOCO)
   add_subdirectory(render)  # OSMesa off-screen renderer, video, overlays (needs MuJoCo)
 endif()

@@ -4,15 +4,26 @@ include(GoogleTest)
 function(conav_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # tests/support/*.hpp
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A GoogleTest executable run as one ctest (for sweeps: one label, one timeout, all cores to itself).
+function(conav_sweep_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  # The sanitizer builds skip them (-LE no-sanitizer); `ctest -L sweep` runs them alone.
+  set_tests_properties(${name} PROPERTIES LABELS "no-sanitizer;sweep" TIMEOUT 600 RUN_SERIAL TRUE)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(sim)
+add_subdirectory(rt)
 if(TARGET conav_render)
   add_subdirectory(render)  # off-screen renderer, video, golden keyframes
 endif()
@@ -22,6 +33,20 @@ endif()
 if(TARGET conav_viewer)
   add_subdirectory(viewer)  # conav-view: input devices, session, the window under Xvfb
 endif()
+
+# Every command README.md and docs/*.md show with a conav program parses: its subcommand and options exist.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(_conav_docs_programs --conav $<TARGET_FILE:conav>)
+if(TARGET conav-view)
+  list(APPEND _conav_docs_programs --conav-view $<TARGET_FILE:conav-view>)
+endif()
+if(TARGET conav-ros)
+  list(APPEND _conav_docs_programs --conav-ros $<TARGET_FILE:conav-ros>)
+endif()
+add_test(NAME docs.commands_parse
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_commands.py --root ${PROJECT_SOURCE_DIR}
+          ${_conav_docs_programs})
+set_tests_properties(docs.commands_parse PROPERTIES LABELS "no-sanitizer;docs")
 
 # find_package(conav) from an installed tree (needs the libraries built first).
 add_test(NAME install.consumer_builds_against_package

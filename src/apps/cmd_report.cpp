@@ -444,7 +444,7 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
          " |\n";
   }
   r += "\nThe paper's figures are over its 100 trials, all of which reached the goal.\n\n";
-  r += "Acceptance (the checks of issue 6, meant for `proposed`): every trial reaches the goal, no collision, "
+  r += "Acceptance (the paper's Section VI-A checks, meant for `proposed`): every trial reaches the goal, no collision, "
        "minimum obstacle distance (robot centre to the nearest obstacle edge) at least the Proposition 3 bound "
        "lambda_a - ln((v_u + k)/k), maximum final goal distance at most pilot.stop_distance. \\|f\\| is the force "
        "in command space over every force-loop step (percentiles within ±3 %, log-binned).\n\n";

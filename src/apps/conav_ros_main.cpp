@@ -5,7 +5,7 @@
 // obstacles come from the scenario file (and optionally a topic). Writes the
 // same DIR/log.csv, DIR/summary.json and DIR/scenario.yaml as `conav run`, plus
 // DIR/ros_stats.json (force-loop rate and jitter, pose → command latency,
-// watchdog events). README "Hardware (ROS)" documents the lab set-up.
+// watchdog events). docs/ros.md documents the lab set-up.
 //
 // Exit codes: 0 an episode ran (whatever its outcome), 2 bad input, 3 the
 // streams never became healthy (--wait-timeout), 1 anything else.
@@ -28,8 +28,9 @@
 #include <vector>
 
 #include "conav/config/params_yaml.hpp"
+#include "conav/version.hpp"
 #include "conav/core/nh_rrt_star.hpp"
-#include "conav/ros/realtime_runner.hpp"
+#include "conav/rt/realtime_runner.hpp"
 #include "conav/ros/ros_haptic_operator.hpp"
 #include "conav/ros/ros_obstacles.hpp"
 #include "conav/ros/ros_plant.hpp"
@@ -38,7 +39,7 @@
 #include "conav/sim/scenario.hpp"
 
 namespace fs = std::filesystem;
-using conav::ros::Clock;
+using conav::rt::Clock;
 
 namespace {
 
@@ -58,7 +59,7 @@ void installSignalHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-nlohmann::json histogramJson(const conav::ros::Histogram& h) {
+nlohmann::json histogramJson(const conav::rt::Histogram& h) {
   nlohmann::json j;
   j["count"] = h.count();
   j["p50"] = h.percentile(50);
@@ -68,9 +69,9 @@ nlohmann::json histogramJson(const conav::ros::Histogram& h) {
   return j;
 }
 
-conav::ros::Vec3 parseCenter(const std::string& text, bool& capture) {
+conav::rt::Vec3 parseCenter(const std::string& text, bool& capture) {
   capture = text == "capture";
-  if (capture) return conav::ros::Vec3::Zero();
+  if (capture) return conav::rt::Vec3::Zero();
   std::stringstream in(text);
   std::string item;
   std::vector<double> v;
@@ -96,9 +97,10 @@ int main(int argc, char** argv) {
   bool quiet = false, arrival_times = false;
   conav::ros::RosPlantOptions plant_opts;
   conav::ros::RosHapticOptions haptic_opts;
-  conav::ros::HapticMapping& map = haptic_opts.mapping;
+  conav::rt::HapticMapping& map = haptic_opts.mapping;
   std::string force_msg = "omni", center = "0,0,0", forward_axis = "+y", left_axis = "-x", obstacles_topic;
 
+  app.set_version_flag("--version", "conav-ros " CONAV_VERSION);
   app.add_option("--config", config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
   app.add_option("--scenario", scenario_file, "scenario file (YAML): start, goal, obstacles (mocap frame, m)")
       ->required();
@@ -173,14 +175,14 @@ int main(int argc, char** argv) {
 
   conav::core::Params params;
   conav::sim::Scenario scenario;
-  conav::ros::RealtimeRunnerOptions run_opts;
+  conav::rt::RealtimeRunnerOptions run_opts;
   try {
     params = conav::config::loadParams(config);
     scenario = conav::sim::loadScenario(scenario_file, params);
     run_opts.mode = conav::sim::parseCondition(condition);
     map.center = parseCenter(center, haptic_opts.capture_center);
-    map.forward = conav::ros::parseAxis(forward_axis);
-    map.left = conav::ros::parseAxis(left_axis);
+    map.forward = conav::rt::parseAxis(forward_axis);
+    map.left = conav::rt::parseAxis(left_axis);
     haptic_opts.force_message = conav::ros::parseForceMessage(force_msg);
     const auto problems = map.problems();
     if (!problems.empty()) {
@@ -234,7 +236,7 @@ int main(int argc, char** argv) {
   // With --rt-priority N, roscpp's own I/O threads (started with the first
   // NodeHandle) and the spinner run SCHED_FIFO at N-1, the force loop at N; the
   // planner and the log writer stay at normal priority.
-  if (rt_priority > 1) conav::ros::setRealtimePriority(rt_priority - 1);
+  if (rt_priority > 1) conav::rt::setRealtimePriority(rt_priority - 1);
   int rc = 0;
   {
     // Each stream has its own callback queue and spinner thread: a late
@@ -244,7 +246,7 @@ int main(int argc, char** argv) {
     ::ros::NodeHandle pose_nh, stylus_nh;
     pose_nh.setCallbackQueue(&pose_queue);
     stylus_nh.setCallbackQueue(&stylus_queue);
-    conav::ros::ObstacleBoard board(scenario.obstacles);
+    conav::rt::ObstacleBoard board(scenario.obstacles);
     conav::ros::RosPlant plant(pose_nh, plant_opts, board);
     conav::ros::RosHapticOperator op(stylus_nh, haptic_opts);
     std::unique_ptr<conav::ros::RosObstacleSubscriber> obstacles_sub;
@@ -255,7 +257,7 @@ int main(int argc, char** argv) {
     pose_spinner.start();
     stylus_spinner.start();
     spinner.start();
-    if (rt_priority > 1) conav::ros::setNormalPriority();
+    if (rt_priority > 1) conav::rt::setNormalPriority();
 
     auto halt = [&] {  // zero command and zero force, a few times so that they get through
       for (int i = 0; i < 5; ++i) {
@@ -269,7 +271,7 @@ int main(int argc, char** argv) {
     try {
       conav::sim::CsvLogWriter log(fs::path(out) / "log.csv");
       conav::sim::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::sim::dumpScenario(scenario));
-      conav::ros::RealtimeRunner runner(params, plant, op, planner, scenario, board, {&plant, &op}, run_opts);
+      conav::rt::RealtimeRunner runner(params, plant, op, planner, scenario, board, {&plant, &op}, run_opts);
       runner.addObserver(&log);
       if (!quiet)
         std::fprintf(stderr,
@@ -281,7 +283,7 @@ int main(int argc, char** argv) {
                      max_age * 1e3, scenario.source.c_str());
       const conav::sim::EpisodeSummary s = runner.run(g_stop);
       halt();
-      const conav::ros::LoopStats& st = runner.stats();
+      const conav::rt::LoopStats& st = runner.stats();
       conav::sim::writeFileAtomic(fs::path(out) / "summary.json", conav::sim::summaryJson(s));
 
       nlohmann::json j;
@@ -304,11 +306,11 @@ int main(int argc, char** argv) {
         j["watchdog"]["events"].push_back({{"t", e.t},
                                            {"tripped", e.tripped},
                                            {"stream", e.stream >= 0 ? (e.stream == 0 ? "pose" : "stylus") : ""},
-                                           {"fault", conav::ros::toString(e.fault)},
+                                           {"fault", conav::rt::toString(e.fault)},
                                            {"age_s", std::isfinite(e.age_s) ? nlohmann::json(e.age_s) : nlohmann::json()},
                                            {"text", e.text}});
-      const conav::ros::StreamHealth& ph = plant.poll();
-      const conav::ros::StreamHealth& sh = op.poll();
+      const conav::rt::StreamHealth& ph = plant.poll();
+      const conav::rt::StreamHealth& sh = op.poll();
       j["streams"]["pose"] = {{"topic", plant_opts.pose_topic}, {"messages", ph.messages}, {"invalid", ph.invalid_messages}};
       j["streams"]["stylus"] = {{"topic", haptic_opts.stylus_topic}, {"messages", sh.messages}, {"invalid", sh.invalid_messages}};
       j["commands_sent"] = plant.commandsSent();

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "conav/version.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/viewer/live_input.hpp"
 #include "conav/viewer/viewer_app.hpp"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
       "Guidance\", IROS 2023). Physics and the force loop run at sim.dt paced to the wall clock, the NH-RRT* in its "
       "own thread, the window at the display's rate. Press H in the window for the keys.\n"
       "Example: conav-view --config configs/paper.yaml --scenario configs/scenarios/showcase_gap.yaml --input mouse"};
-  app.set_version_flag("--version", "conav-view 0.1.0");
+  app.set_version_flag("--version", "conav-view " CONAV_VERSION);
   app.add_option("--config", o.config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
   app.add_option("--scenario", o.scenario, "scenario file (YAML); ] and [ step through the other files of its folder");
   app.add_option("--seed", o.seed,

@@ -3,12 +3,13 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "conav/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"conav: haptic-guided co-navigation testbed (after \"Reactive and Safe Co-Navigation with "
                "Haptic Guidance\", IROS 2023).\nExample: conav run --config configs/paper.yaml --seed 7 --out out/"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "conav 0.1.0");
+  app.set_version_flag("--version", "conav " CONAV_VERSION);
   conav::app::Registry registry;
   conav::app::addValidateCommand(app, registry);
   conav::app::addRunCommand(app, registry);

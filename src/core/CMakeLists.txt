@@ -22,6 +22,7 @@ target_include_directories(conav_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(conav_core PUBLIC Eigen3::Eigen conav_ompl Threads::Threads)
+target_compile_features(conav_core PUBLIC cxx_std_17)  # consumers of the package compile its headers as C++17
 conav_warnings(conav_core)
 # The NH-RRT*'s nearest-neighbour bound pass vectorises only when GCC may
 # evaluate both sides of a floating-point select; nothing here reads the

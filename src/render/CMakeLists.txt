@@ -26,7 +26,6 @@ target_link_libraries(conav_render
   PUBLIC conav_render_overlays
   PRIVATE PkgConfig::CONAV_OSMESA PkgConfig::CONAV_FFMPEG ${LODEPNG_LIBRARY} nlohmann_json::nlohmann_json
           Threads::Threads)
-target_compile_definitions(conav_render PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 conav_warnings(conav_render)
 
 # Exported as conav::render_overlays and conav::render; the package config

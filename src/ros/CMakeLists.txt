@@ -1,8 +1,8 @@
-# conav::ros — the hardware backend over ROS 1 (roscpp, Debian 12 packages):
-# RosPlant (Twist out, motion-capture PoseStamped in), RosHapticOperator
-# (Geomagic Touch stylus PoseStamped in, OmniFeedback or WrenchStamped out), the
-# real-time runner (1 kHz force loop, planner thread, watchdog) and conav-ros.
-# Built only with -DCONAV_WITH_ROS=ON; nothing else in the tree needs ROS.
+# conav::ros — what includes ROS headers (roscpp, Debian 12 packages): RosPlant
+# (Twist out, motion-capture PoseStamped in), RosHapticOperator (Geomagic Touch
+# stylus PoseStamped in, OmniFeedback or WrenchStamped out), the obstacle topic,
+# and conav-ros. The real-time loop itself is conav::rt. Built only with
+# -DCONAV_WITH_ROS=ON; nothing else in the tree needs ROS.
 
 find_package(roscpp REQUIRED)
 find_package(geometry_msgs REQUIRED)
@@ -54,13 +54,6 @@ target_include_directories(conav_roscpp SYSTEM INTERFACE ${roscpp_INCLUDE_DIRS}
 target_link_libraries(conav_roscpp INTERFACE ${roscpp_LIBRARIES})
 
 add_library(conav_ros STATIC
-  pose_conversion.cpp
-  velocity_estimator.cpp
-  haptic_mapping.cpp
-  watchdog.cpp
-  timing.cpp
-  obstacle_board.cpp
-  realtime_runner.cpp
   ros_plant.cpp
   ros_haptic_operator.cpp
   ros_obstacles.cpp
@@ -68,10 +61,10 @@ add_library(conav_ros STATIC
 add_library(conav::ros ALIAS conav_ros)
 # Everything that links conav_ros is ordered after the header generation.
 add_dependencies(conav_ros conav_ros_msgs_gen)
-target_link_libraries(conav_ros PUBLIC conav_core conav_config conav_sim conav_roscpp Threads::Threads)
+target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp)
 conav_warnings(conav_ros)
 
 add_executable(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp)
-target_link_libraries(conav-ros PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(conav-ros PRIVATE conav_ros conav_version CLI11::CLI11 nlohmann_json::nlohmann_json)
 conav_warnings(conav-ros)
 install(TARGETS conav-ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -30,9 +30,9 @@ RosHapticOperator::RosHapticOperator(::ros::NodeHandle& nh, const RosHapticOptio
 
 void RosHapticOperator::onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   Sample& s = samples_.back();
-  s.receipt = Clock::now();
+  s.receipt = rt::Clock::now();
   const auto& p = msg->pose.position;
-  s.position = Vec3(p.x, p.y, p.z);
+  s.position = rt::Vec3(p.x, p.y, p.z);
   s.valid = s.position.allFinite();
   ++cb_messages_;
   if (!s.valid) {
@@ -47,10 +47,10 @@ void RosHapticOperator::onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg
   samples_.publish();
 }
 
-const StreamHealth& RosHapticOperator::poll() {
+const rt::StreamHealth& RosHapticOperator::poll() {
   if (samples_.update()) {
     const Sample& s = samples_.front();
-    if (foldSample(s, seen_sequence_, health_)) {
+    if (rt::foldSample(s, seen_sequence_, health_)) {
       if (s.valid) {
         position_ = s.position;
         if (options_.capture_center && !center_captured_) {
@@ -68,7 +68,7 @@ const StreamHealth& RosHapticOperator::poll() {
 
 void RosHapticOperator::reset(const core::Pose2& /*start*/, const core::Pose2& /*goal*/) {}
 
-void RosHapticOperator::publishForce(const Vec3& F) {
+void RosHapticOperator::publishForce(const rt::Vec3& F) {
   if (options_.force_message == ForceMessage::OmniFeedback) {
     omni_msgs::OmniFeedback msg;
     msg.force.x = F.x();
@@ -101,6 +101,6 @@ core::OperatorOutput RosHapticOperator::act(const core::OperatorInput& in) {
   return out;
 }
 
-void RosHapticOperator::halt() { publishForce(Vec3::Zero()); }
+void RosHapticOperator::halt() { publishForce(rt::Vec3::Zero()); }
 
 }  // namespace conav::ros

@@ -23,7 +23,7 @@ std::vector<core::Circle> circlesFromPolygon(const geometry_msgs::PolygonStamped
   return out;
 }
 
-RosObstacleSubscriber::RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, ObstacleBoard& board)
+RosObstacleSubscriber::RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, rt::ObstacleBoard& board)
     : board_(board), topic_(topic) {
   sub_ = nh.subscribe(topic_, 1, &RosObstacleSubscriber::onObstacles, this);
 }

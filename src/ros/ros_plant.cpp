@@ -11,7 +11,7 @@
 
 namespace conav::ros {
 
-RosPlant::RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const ObstacleBoard& obstacles)
+RosPlant::RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const rt::ObstacleBoard& obstacles)
     : options_(options),
       obstacles_(obstacles),
       stream_name_("pose '" + options.pose_topic + "'"),
@@ -20,24 +20,24 @@ RosPlant::RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const 
   // A queue of 10, not 1: every message reaches onPose (a NaN one too, even
   // when the spinner is late); the loop still takes only the newest. No Nagle delay.
   pose_sub_ = nh.subscribe(options_.pose_topic, 10, &RosPlant::onPose, this, ::ros::TransportHints().tcpNoDelay());
-  t0_ = Clock::now();
+  t0_ = rt::Clock::now();
   state_.clearance = std::numeric_limits<double>::infinity();
 }
 
 void RosPlant::onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
-  const Clock::time_point receipt = Clock::now();
+  const rt::Clock::time_point receipt = rt::Clock::now();
   const bool stamped = !msg->header.stamp.isZero();
   Sample& s = samples_.back();
   s.receipt = receipt;
   s.stamp_age_s = stamped ? (::ros::Time::now() - msg->header.stamp).toSec() : 0.0;
   const auto& p = msg->pose.position;
   const auto& q = msg->pose.orientation;
-  const RigidBodyPose body{p.x, p.y, p.z, q.x, q.y, q.z, q.w};
+  const rt::RigidBodyPose body{p.x, p.y, p.z, q.x, q.y, q.z, q.w};
   ++cb_messages_;
-  s.valid = planarPose(body, options_.calibration, s.pose, last_detail_, sizeof last_detail_);
+  s.valid = rt::planarPose(body, options_.calibration, s.pose, last_detail_, sizeof last_detail_);
   if (estimator_reset_.exchange(false, std::memory_order_acq_rel)) estimator_.reset();
   if (s.valid) {
-    const double t = options_.header_stamps && stamped ? msg->header.stamp.toSec() : seconds(receipt - t0_);
+    const double t = options_.header_stamps && stamped ? msg->header.stamp.toSec() : rt::seconds(receipt - t0_);
     s.velocity = estimator_.update(t, s.pose);
   } else {
     ++cb_invalid_;  // skipped: the next valid pose differentiates against the last valid one
@@ -49,10 +49,10 @@ void RosPlant::onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   samples_.publish();
 }
 
-const StreamHealth& RosPlant::poll() {
+const rt::StreamHealth& RosPlant::poll() {
   if (samples_.update()) {
     const Sample& s = samples_.front();
-    if (foldSample(s, seen_sequence_, health_)) {
+    if (rt::foldSample(s, seen_sequence_, health_)) {
       if (s.valid) {
         state_.pose = s.pose;
         state_.velocity = s.velocity.rate;
@@ -71,12 +71,12 @@ const StreamHealth& RosPlant::poll() {
   }
   state_.clearance = clearance;
   state_.collided = clearance < 0.0;
-  state_.t = seconds(Clock::now() - t0_);
+  state_.t = rt::seconds(rt::Clock::now() - t0_);
   return health_;
 }
 
 void RosPlant::reset(const core::Pose2& /*start*/) {
-  t0_ = Clock::now();
+  t0_ = rt::Clock::now();
   steps_since_publish_ = 1 << 30;  // the first step publishes
   estimator_reset_.store(true, std::memory_order_release);
   state_.t = 0.0;
@@ -104,8 +104,8 @@ void RosPlant::step(const core::Twist& command, double dt) {
     last_sent_zero_ = zero;
     steps_since_publish_ = 0;
     if (pending_latency_) {
-      const Clock::time_point sent = Clock::now();
-      const double r = seconds(sent - pending_receipt_);
+      const rt::Clock::time_point sent = rt::Clock::now();
+      const double r = rt::seconds(sent - pending_receipt_);
       latency_.receipt_to_command.add(r);
       if (pending_stamp_age_ != 0.0) {
         latency_.stamp_to_command.add(r + pending_stamp_age_);

@@ -3,9 +3,11 @@
 add_library(conav_sim
   scenario.cpp
   episode.cpp
+  episode_step.cpp
   logs.cpp
   log_reader.cpp
   episode_setup.cpp
+  velocity_estimator.cpp
   batch.cpp
 )
 if(CONAV_WITH_MUJOCO)
@@ -13,8 +15,10 @@ if(CONAV_WITH_MUJOCO)
   target_sources(conav_sim PRIVATE mujoco_scene.cpp mujoco_plant.cpp stylus_operator.cpp)
   target_link_libraries(conav_sim PUBLIC mujoco::mujoco)
   target_compile_definitions(conav_sim PUBLIC CONAV_WITH_MUJOCO=1)
+  # sim::modelsDir: programs of this build tree read the source tree's models, installed ones the prefix's.
   target_compile_definitions(conav_sim PRIVATE
     CONAV_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    CONAV_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}"
     CONAV_INSTALL_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/conav/models")
 endif()
 add_library(conav::sim ALIAS conav_sim)

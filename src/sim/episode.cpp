@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "conav/core/obstacles.hpp"
+#include "conav/sim/episode_step.hpp"
 
 namespace conav::sim {
 
@@ -101,90 +102,34 @@ EpisodeRunner::EpisodeRunner(const core::Params& params, core::Plant& plant, cor
 EpisodeSummary EpisodeRunner::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   const double dt = params_.sim.dt;
-  const auto max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
-  const double goal_radius = params_.pilot.stop_distance;  // paper: the pilot stops 0.25 from the goal
+  StepLimits limits;
+  limits.max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
+  EpisodeStep step(params_, plant_, operator_, scenario_, options_.mode, limits);
+  DeterministicPlans plans(params_, planner_, options_.seed, options_.skip_discarded_plans);
 
-  core::GuidanceController guidance(params_, options_.mode);
-  guidance.setBrakingDeceleration(plant_.brakingDeceleration());
-  DeterministicPlanSchedule schedule(params_, options_.seed, options_.skip_discarded_plans);
-  const core::SpeedSupervisor supervisor(params_);
-  const core::Span<core::Circle> all(scenario_.obstacles);
-
-  plant_.reset(scenario_.start);
-  operator_.reset(scenario_.start, scenario_.goal);
+  EpisodeSummary identity;
+  identity.seed = options_.seed;
+  identity.plant = plant_.name();
+  identity.operator_name = operator_.name();
+  identity.planner = planner_.name();
+  identity.condition = options_.condition;
+  identity.scenario = scenario_.source;
+  identity.protocol = scenario_.protocol;
+  step.reset(identity);
   for (auto* o : observers_) o->onStart(scenario_, params_);
 
-  EpisodeSummary sum;
-  sum.seed = options_.seed;
-  sum.plant = plant_.name();
-  sum.operator_name = operator_.name();
-  sum.planner = planner_.name();
-  sum.condition = options_.condition;
-  sum.scenario = scenario_.source;
-  sum.protocol = scenario_.protocol;
-  sum.min_obstacle_distance = std::numeric_limits<double>::infinity();
-  sum.min_clearance = std::numeric_limits<double>::infinity();
-
-  StepRecord rec;
-  StandstillTracker standstill;
-  std::int64_t step = 0;
-  for (;; ++step) {
-    const core::PlantState& s = plant_.state();
-    standstill.add(s.t, s.pose.position());
-    const double lambda_all = core::nearestObstacle(s.pose.position(), all).distance;
-    sum.min_obstacle_distance = std::min(sum.min_obstacle_distance, lambda_all);
-    sum.min_clearance = std::min(sum.min_clearance, s.clearance);
-    const double goal_distance = (s.pose.position() - scenario_.goal.position()).norm();
-    sum.final_goal_distance = goal_distance;
-    if (s.collided) {
-      sum.outcome = Outcome::Collided;
-      break;
-    }
-    if (goal_distance <= goal_radius) {
-      sum.outcome = Outcome::ReachedGoal;
-      break;
-    }
-    if (operator_.finished()) {
-      sum.outcome = Outcome::OperatorStopped;
-      break;
-    }
-    if (step >= max_steps || !s.pose.isFinite()) {
-      sum.outcome = Outcome::Timeout;
-      break;
-    }
-
-    // Algorithm 1 on the deterministic schedule; guidance never waits longer than one plan.
-    const core::Path* new_path = nullptr;
-    const core::PlanResult* plan =
-        options_.mode == core::GuidanceMode::Proposed ? schedule.plan(step, s, all, guidance, planner_) : nullptr;
-    if (plan != nullptr) {
-      ++sum.plans;
-      sum.plan_times_s.push_back(plan->total_s);
-      if (!plan->found()) ++sum.plan_failures;
-      else new_path = &plan->path;
-      for (auto* o : observers_) o->onPlan(*plan, s.t);
-    }
-
-    const core::GuidanceOutput& g = guidance.update({s.pose, s.velocity, all, new_path});
-    const core::OperatorOutput u = operator_.act({s.t, dt, s.pose, s.velocity, g.f});
-    sum.max_force = std::max(sum.max_force, g.f.norm());
-
-    // The supervisory speed limit (off unless configured) sees the obstacles the guidance sees.
-    const core::SupervisedCommand sent = supervisor.filter(u.command, s.pose, guidance.activeObstacles());
-    sum.supervised_steps += sent.acted ? 1 : 0;
-
-    rec = makeStepRecord(step, s, u, g, lambda_all, sent);
-    for (auto* o : observers_) o->onStep(rec, guidance);
-
-    plant_.step(sent.command, dt);
+  StepInput in;
+  in.dt = dt;
+  in.obstacles = core::Span<core::Circle>(scenario_.obstacles);
+  for (;;) {
+    in.t = plant_.state().t;
+    if (!step.tick(in, &plans)) break;
+    if (const core::PlanResult* plan = step.plan())
+      for (auto* o : observers_) o->onPlan(*plan, in.t);
+    for (auto* o : observers_) o->onStep(step.record(), step.guidance());
   }
-  const core::PlantState& s = plant_.state();
-  sum.reached_goal = sum.outcome == Outcome::ReachedGoal;
-  sum.collided = sum.outcome == Outcome::Collided;
-  sum.duration_s = s.t;
-  sum.steps = step;
-  sum.longest_standstill_s = standstill.longest();
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const EpisodeSummary sum =
+      step.finish(plant_.state().t, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
   for (auto* o : observers_) o->onEnd(sum);
   return sum;
 }

@@ -55,8 +55,27 @@ int requireId(const mjModel* m, mjtObj type, const char* name) {
 
 std::string modelsDir() {
   if (const char* env = std::getenv("CONAV_MODELS_DIR"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  // An installed program: PREFIX/bin/conav next to PREFIX/share/conav/models, wherever PREFIX was moved.
+  if (!ec && !exe.empty()) {
+    const fs::path beside = exe.parent_path().parent_path() / "share" / "conav" / "models";
+    if (fs::exists(beside / "jetbot_robot.xml", ec)) return beside.string();
+  }
+#if defined(CONAV_BUILD_TREE_DIR) && defined(CONAV_SOURCE_MODELS_DIR)
+  // A program of the build tree uses the models of the source tree it was configured from.
+  if (!exe.empty()) {
+    const std::string tree = fs::weakly_canonical(CONAV_BUILD_TREE_DIR, ec).string() + "/";
+    if (!ec && exe.string().rfind(tree, 0) == 0) return CONAV_SOURCE_MODELS_DIR;
+  }
+#endif
+#ifdef CONAV_INSTALL_MODELS_DIR
+  // A program of the package's consumer: the prefix conav was installed to.
+  if (fs::exists(fs::path(CONAV_INSTALL_MODELS_DIR) / "jetbot_robot.xml", ec)) return CONAV_INSTALL_MODELS_DIR;
+#endif
 #ifdef CONAV_SOURCE_MODELS_DIR
-  if (fs::exists(fs::path(CONAV_SOURCE_MODELS_DIR) / "jetbot_robot.xml")) return CONAV_SOURCE_MODELS_DIR;
+  // A build-tree program copied elsewhere, with nothing installed: the source tree is all there is.
+  if (fs::exists(fs::path(CONAV_SOURCE_MODELS_DIR) / "jetbot_robot.xml", ec)) return CONAV_SOURCE_MODELS_DIR;
 #endif
 #ifdef CONAV_INSTALL_MODELS_DIR
   return CONAV_INSTALL_MODELS_DIR;

@@ -1,8 +1,5 @@
 #include "conav/viewer/session.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -49,7 +46,6 @@ Session::Session(SessionConfig config)
       mode_(config_.mode),
       input_(config_.input) {
   ui_paused_.store(paused_);
-  lag_samples_.reserve(1u << 20);
 }
 
 Session::~Session() { stop(); }
@@ -71,9 +67,13 @@ void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
   plant_ = sim::makePlant(spec);
   planner_ = sim::makePlanner(spec);
   mujoco_ = dynamic_cast<sim::MujocoPlant*>(plant_.get());
-  makeGuidance();
   live_.setName(toString(input_));
   op_ = input_ == InputKind::Pilot ? static_cast<core::Operator*>(&pilot_) : &live_;
+  sim::StepLimits limits;
+  if (config_.timeout > 0.0)
+    limits.max_steps = static_cast<std::int64_t>(std::ceil(config_.timeout / config_.params.sim.dt));
+  plans_.reset();
+  step_ = std::make_unique<sim::EpisodeStep>(config_.params, *plant_, *op_, scenario_, mode_, limits);
   ended_ = false;
   resetEpisode();
   {
@@ -192,12 +192,7 @@ LoopStats Session::stats() const {
     std::lock_guard<std::mutex> lock(mutex_);
     s = shared_.stats;
   }
-  if (!thread_.joinable() && !lag_samples_.empty()) {  // stopped: the samples are ours to read
-    std::vector<float> v = lag_samples_;
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())));
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
-    s.lag_p99_s = v[i];
-  }
+  if (!thread_.joinable() && lag_.count() > 0) s.lag_p99_s = lag_.percentile(99);  // stopped: the histogram is ours
   return s;
 }
 
@@ -208,11 +203,6 @@ void Session::notice(const std::string& text) {
   std::lock_guard<std::mutex> lock(mutex_);
   shared_.message = text;
   ++shared_.message_id;
-}
-
-void Session::makeGuidance() {
-  guidance_ = std::make_unique<core::GuidanceController>(config_.params, mode_);
-  guidance_->setBrakingDeceleration(plant_->brakingDeceleration());
 }
 
 void Session::makeRealtimePlanner() {
@@ -228,23 +218,30 @@ void Session::makeRealtimePlanner() {
   rt_->start();
 }
 
+void Session::makePlanSource() {
+  if (config_.schedule == Schedule::Deterministic)
+    plans_ = std::make_unique<sim::DeterministicPlans>(config_.params, *planner_, seed_);  // conav run's, per episode
+  else
+    plans_ = std::make_unique<sim::RealtimePlans>(*rt_);
+}
+
 void Session::resetEpisode() {
   if (recorder_) finishRecording(sim::Outcome::OperatorStopped);
-  plant_->reset(scenario_.start);
   pilot_.reset(scenario_.start, scenario_.goal);
   live_.reset(scenario_.start, scenario_.goal);
-  guidance_->reset();
-  schedule_ = std::make_unique<sim::DeterministicPlanSchedule>(config_.params, seed_);
   makeRealtimePlanner();
-  summary_ = sim::EpisodeSummary{};
-  standstill_.reset();
-  summary_.min_obstacle_distance = std::numeric_limits<double>::infinity();
-  summary_.min_clearance = std::numeric_limits<double>::infinity();
-  summary_.plan_times_s.reserve(8192);
-  rec_ = sim::StepRecord{};
-  out_ = core::GuidanceOutput{};
-  out_.lambda_o = out_.lambda_c = out_.lambda_p = std::numeric_limits<double>::infinity();  // nothing measured yet
-  step_ = 0;
+  makePlanSource();
+  sim::EpisodeSummary identity;
+  identity.seed = seed_;
+  identity.plant = plant_->name();
+  identity.operator_name = op_->name();
+  identity.planner = planner_->name();
+  identity.condition = conditionName(mode_);
+  identity.scenario = scenario_.source;
+  identity.protocol = scenario_.protocol;
+  identity.plan_times_s.reserve(8192);
+  step_->setOperator(*op_);
+  step_->reset(identity);
   ended_ = false;
   ended_flag_.store(false);
   mixed_mode_ = mixed_input_ = false;
@@ -261,11 +258,14 @@ void Session::applyRequests(Requests& r) {
   if (r.speed && *r.speed != speed_) {
     speed_ = *r.speed;
     reanchor_ = true;
-    if (rt_) makeRealtimePlanner();
+    if (rt_) {
+      makeRealtimePlanner();
+      makePlanSource();
+    }
   }
   if (r.mode && *r.mode != mode_) {
     mode_ = *r.mode;
-    makeGuidance();
+    step_->setMode(mode_);
     last_path_size_ = static_cast<std::size_t>(-1);
     if (recorder_) mixed_mode_ = true;
   }
@@ -274,6 +274,7 @@ void Session::applyRequests(Requests& r) {
     live_.setName(toString(input_));
     if (input_ == InputKind::Pilot) pilot_.reset(plant_->state().pose, scenario_.goal);
     op_ = input_ == InputKind::Pilot ? static_cast<core::Operator*>(&pilot_) : &live_;
+    step_->setOperator(*op_);
     if (recorder_) mixed_input_ = true;
   }
   if (r.stop_record && recorder_) finishRecording(sim::Outcome::OperatorStopped);
@@ -305,19 +306,13 @@ void Session::startRecorder(const std::filesystem::path& dir) {
 }
 
 sim::EpisodeSummary Session::currentSummary(sim::Outcome outcome) const {
-  sim::EpisodeSummary s = summary_;
+  sim::EpisodeSummary s =
+      step_->finish(plant_->state().t, std::chrono::duration<double>(Clock::now() - episode_wall0_).count());
   s.outcome = outcome;
   s.reached_goal = outcome == sim::Outcome::ReachedGoal;
   s.collided = outcome == sim::Outcome::Collided;
-  s.duration_s = plant_->state().t;
-  s.steps = step_;
-  s.wall_s = std::chrono::duration<double>(Clock::now() - episode_wall0_).count();
-  s.seed = seed_;
-  s.plant = plant_->name();
   s.operator_name = mixed_input_ ? "mixed" : op_->name();
-  s.planner = planner_->name();
   s.condition = mixed_mode_ ? "mixed" : conditionName(mode_);
-  s.scenario = scenario_.source;
   return s;
 }
 
@@ -333,8 +328,8 @@ void Session::finishRecording(sim::Outcome outcome) {
 
 void Session::endEpisode(sim::Outcome outcome) {
   ended_ = true;
+  step_->end(outcome);
   const sim::EpisodeSummary s = currentSummary(outcome);
-  summary_ = s;
   if (recorder_) finishRecording(outcome);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -349,58 +344,18 @@ void Session::endEpisode(sim::Outcome outcome) {
 }
 
 void Session::tick() {
-  const core::Params& p = config_.params;
-  const double dt = p.sim.dt;
-  const core::Span<core::Circle> all(scenario_.obstacles);
-  const core::PlantState& s = plant_->state();
-
-  // Termination, in sim::EpisodeRunner's order.
-  const double lambda_all = core::nearestObstacle(s.pose.position(), all).distance;
-  summary_.min_obstacle_distance = std::min(summary_.min_obstacle_distance, lambda_all);
-  summary_.min_clearance = std::min(summary_.min_clearance, s.clearance);
-  const double goal_distance = (s.pose.position() - scenario_.goal.position()).norm();
-  summary_.final_goal_distance = goal_distance;
-  standstill_.add(s.t, s.pose.position());
-  summary_.longest_standstill_s = standstill_.longest();
-  const auto max_steps = config_.timeout > 0.0 ? static_cast<std::int64_t>(std::ceil(config_.timeout / dt))
-                                               : std::numeric_limits<std::int64_t>::max();
-  if (s.collided) return endEpisode(sim::Outcome::Collided);
-  if (goal_distance <= p.pilot.stop_distance) return endEpisode(sim::Outcome::ReachedGoal);
-  if (op_->finished()) return endEpisode(sim::Outcome::OperatorStopped);
-  if (step_ >= max_steps || !s.pose.isFinite()) return endEpisode(sim::Outcome::Timeout);
-
-  // Algorithm 1 on its schedule.
-  const core::Path* new_path = nullptr;
-  const core::PlanResult* plan = nullptr;
-  if (mode_ == core::GuidanceMode::Proposed) {
-    if (config_.schedule == Schedule::Deterministic) {
-      plan = schedule_->plan(step_, s, all, *guidance_, *planner_);
-    } else {
-      rt_->publishState(s.pose, s.velocity);
-      plan = rt_->takeNewest();
-    }
-    if (plan != nullptr) {
-      ++summary_.plans;
-      ++plans_total_;
-      summary_.plan_times_s.push_back(plan->total_s);
-      last_plan_status_ = plan->status;
-      if (!plan->found()) ++summary_.plan_failures;
-      else new_path = &plan->path;
-      if (recorder_) recorder_->onPlan(*plan, s.t);
-    }
+  const double dt = config_.params.sim.dt;
+  sim::StepInput in;
+  in.t = plant_->state().t;
+  in.dt = dt;
+  in.obstacles = core::Span<core::Circle>(scenario_.obstacles);
+  if (!step_->tick(in, plans_.get())) return endEpisode(step_->summary().outcome);
+  if (const core::PlanResult* plan = step_->plan()) {
+    ++plans_total_;
+    last_plan_status_ = plan->status;
+    if (recorder_) recorder_->onPlan(*plan, in.t);
   }
-
-  // Algorithm 2, the operator (eq. 9), the plant.
-  const core::GuidanceOutput& g = guidance_->update({s.pose, s.velocity, all, new_path});
-  const core::OperatorOutput u = op_->act({s.t, dt, s.pose, s.velocity, g.f});
-  summary_.max_force = std::max(summary_.max_force, g.f.norm());
-  out_ = g;
-  const core::SupervisedCommand sent = core::SpeedSupervisor(p).filter(u.command, s.pose, guidance_->activeObstacles());
-  summary_.supervised_steps += sent.acted ? 1 : 0;
-  rec_ = sim::makeStepRecord(step_, s, u, g, lambda_all, sent);
-  if (recorder_) recorder_->onStep(rec_, *guidance_);
-  plant_->step(sent.command, dt);
-  ++step_;
+  if (recorder_) recorder_->onStep(step_->record(), step_->guidance());
   ++ticks_;
   sim_time_ += dt;
   session_time_.store(sim_time_, std::memory_order_relaxed);
@@ -411,17 +366,19 @@ void Session::publish(bool path_changed) {
   FrameState& f = shared_;
   f.plant = plant_->state();
   f.t = f.plant.t;
-  f.step = step_;
-  f.user = rec_.user;
-  f.command = rec_.command;
-  f.guidance = out_;
-  const core::Path& path = guidance_->path();
+  const sim::StepRecord& rec = step_->record();
+  const sim::EpisodeSummary& summary = step_->summary();
+  f.step = step_->steps();
+  f.user = rec.user;
+  f.command = rec.command;
+  f.guidance = step_->guidanceOutput();
+  const core::Path& path = step_->guidance().path();
   if (path_changed || path.size() != last_path_size_) {
     f.path = path.poses();
     f.path_version = ++path_version_;
     last_path_size_ = path.size();
   }
-  f.active = guidance_->activeObstacles();
+  f.active = step_->guidance().activeObstacles();
   if (mujoco_ != nullptr) {
     const mjModel* m = mujoco_->scene().model();
     const mjData* d = mujoco_->scene().data();
@@ -431,12 +388,12 @@ void Session::publish(bool path_changed) {
   }
   f.paused = paused_;
   f.ended = ended_;
-  f.outcome = summary_.outcome;
+  f.outcome = summary.outcome;
   f.mode = mode_;
   f.input = input_;
   f.speed = speed_;
   f.recording = recorder_ != nullptr;
-  f.plan_failures = summary_.plan_failures;
+  f.plan_failures = summary.plan_failures;
   f.stats.ticks = ticks_;
   f.stats.sim_s = sim_time_;
   f.stats.running_wall_s = running_wall_;
@@ -445,9 +402,9 @@ void Session::publish(bool path_changed) {
   f.stats.lag_max_s = lag_max_;
   f.stats.slips = slips_;
   f.stats.plans = plans_total_;
-  f.has_plan = summary_.plans > 0;
+  f.has_plan = summary.plans > 0;
   f.plan_status = last_plan_status_;
-  f.plans = summary_.plans;
+  f.plans = summary.plans;
   if (f.episode != episode_) {
     f.episode = episode_;
     f.trajectory.assign(1, scenario_.start.position());  // as the log's first row
@@ -460,10 +417,10 @@ void Session::publish(bool path_changed) {
       (f.trajectory.empty() || (p - f.trajectory.back()).norm() >= kTrajectorySpacing))
     f.trajectory.push_back(p);
   const auto plot_every = std::max<std::int64_t>(1, std::llround(kPlotPeriod / config_.params.sim.dt));
-  if (step_ > 0 && rec_.step != last_plot_step_ && rec_.step % plot_every == 0 && f.plot_t.size() < kMaxHistory) {
-    last_plot_step_ = rec_.step;
-    const double fn = rec_.f.norm();
-    f.plot_t.push_back(static_cast<float>(rec_.t));
+  if (step_->steps() > 0 && rec.step != last_plot_step_ && rec.step % plot_every == 0 && f.plot_t.size() < kMaxHistory) {
+    last_plot_step_ = rec.step;
+    const double fn = rec.f.norm();
+    f.plot_t.push_back(static_cast<float>(rec.t));
     f.plot_f.push_back(static_cast<float>(std::isfinite(fn) ? fn : 0.0));
   }
   if (requests_.any()) {
@@ -476,12 +433,10 @@ void Session::loop() {
   using Seconds = std::chrono::duration<double>;
   std::string scheduler = "SCHED_OTHER";
   if (config_.rt_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = config_.rt_priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (rc == 0) scheduler = "SCHED_FIFO " + std::to_string(config_.rt_priority);
-    else notice("cannot run the force loop as SCHED_FIFO " + std::to_string(config_.rt_priority) + " (" +
-                std::strerror(rc) + "): SCHED_OTHER");
+    const std::string why = rt::setRealtimePriority(config_.rt_priority);
+    if (why.empty()) scheduler = "SCHED_FIFO " + std::to_string(config_.rt_priority);
+    else notice("cannot run the force loop as SCHED_FIFO " + std::to_string(config_.rt_priority) + " (" + why +
+                "): SCHED_OTHER");
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -507,7 +462,7 @@ void Session::loop() {
         }
         was_running = false;
         loop_hz_ = sim_rate_ = 0.0;
-        publish(out_.path_swapped);
+        publish(step_->guidanceOutput().path_swapped);
         continue;
       }
       pending_steps_ = 0;
@@ -530,7 +485,7 @@ void Session::loop() {
           now = Clock::now();
         }
         const double lag = Seconds(now - due).count();
-        if (lag_samples_.size() < lag_samples_.capacity()) lag_samples_.push_back(static_cast<float>(lag));
+        lag_.add(lag);
         lag_max_ = std::max(lag_max_, lag);
         if (lag > kMaxBehind) {  // far behind (the machine stalled): drop the backlog
           anchor = now;
@@ -553,7 +508,7 @@ void Session::loop() {
         window_ticks_ = 0;
         window_sim_ = 0.0;
       }
-      publish(out_.path_swapped);
+      publish(step_->guidanceOutput().path_swapped);
     }
   } catch (const std::exception& e) {
     ended_ = true;

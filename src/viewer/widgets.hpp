@@ -11,7 +11,7 @@
 
 namespace conav::viewer {
 
-/// One key binding, as the help overlay and the README list it.
+/// One key binding, as the help overlay and docs/viewer.md list it.
 struct KeyHelp {
   const char* keys;
   const char* action;

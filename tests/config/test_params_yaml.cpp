@@ -103,3 +103,35 @@ TEST(ParamsYaml, MalformedYamlAndMissingFile) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/conav.yaml"), std::string::npos);
   }
 }
+
+TEST(ParamsYaml, ChoicesByName) {
+  const core::Params p = config::parseParams("guidance:\n  fc_combine: sum\nsupervisor:\n  mode: speed_limit\n");
+  EXPECT_EQ(p.guidance.fc_combine, core::FcCombine::Sum);
+  EXPECT_EQ(p.supervisor.mode, core::SupervisorMode::SpeedLimit);
+  EXPECT_EQ(config::parseParams(config::dumpParams(p)).guidance.fc_combine, core::FcCombine::Sum);
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  fc_combine: add\n"), "guidance.fc_combine",
+                       "expected one of single, sum, got 'add'"));
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  fc_combine: 1\n"), "guidance.fc_combine", "expected one of"));
+}
+
+TEST(ParamsYaml, OverridesAreValidatedLikeTheFile) {
+  core::Params p = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
+  config::applyOverrides(p, {"guidance.k=4", "planner.search_area=box", "guidance.k=5"});
+  EXPECT_DOUBLE_EQ(p.guidance.k, 5.0);  // in order: the last one wins
+  EXPECT_EQ(p.planner.search_area, core::SearchAreaMode::Box);
+  auto problems = [&](std::vector<std::string> sets) {
+    core::Params q = p;
+    try {
+      config::applyOverrides(q, sets);
+    } catch (const config::ConfigError& e) {
+      EXPECT_EQ(e.source(), "--set");
+      return e.problems();
+    }
+    return std::vector<std::string>{};
+  };
+  EXPECT_TRUE(mentions(problems({"guidance.kk=4"}), "unknown key 'guidance.kk'", "did you mean 'guidance.k'"));
+  EXPECT_TRUE(mentions(problems({"guidance.k"}), "'guidance.k'", "KEY=VALUE"));
+  EXPECT_TRUE(mentions(problems({"guidance.k=four"}), "guidance.k", "expected a number"));
+  EXPECT_TRUE(mentions(problems({"planner.iterations=1.5"}), "planner.iterations", "integer"));
+  EXPECT_TRUE(mentions(problems({"guidance.k=1"}), "guidance.k = 1", "Proposition 3"));
+}

@@ -63,3 +63,19 @@ TEST(ActiveObstacles, WithinDetectionRadiusOfTheEdge) {
   EXPECT_NEAR(n.distance, 0.8, 1e-12);
   EXPECT_NEAR(n.away.y(), 1.0, 1e-12);  // u_c points from the obstacle's centre to the robot
 }
+
+TEST(SearchArea, CoverHoldsAWayAroundEveryObstacleItMeets) {
+  // q_r (-2, 0) to q_g (2, 0) with ε = 1: the box spans y ∈ [-1, 1]; a 1 m disc at the origin, grown by
+  // λ_sf_obs 0.2, needs y up to ±1.2 and the robot's 2R = 0.18 beside it.
+  const SearchArea box = searchArea({-2, 0, 0}, {2, 0, 0}, 1.0, 1.0);
+  const std::vector<Circle> obstacles{{Vec2(0, 0), 1.0}, {Vec2(0, 5), 0.3}};
+  const SearchArea cover = coverObstacles(box, obstacles, 0.2, 0.18);
+  EXPECT_NEAR(cover.ymax, 1.38, 1e-12);
+  EXPECT_NEAR(cover.ymin, -1.38, 1e-12);
+  EXPECT_DOUBLE_EQ(cover.xmin, box.xmin);  // already wide enough along x
+  EXPECT_DOUBLE_EQ(cover.theta_max, box.theta_max);
+  // The far obstacle does not meet the box and does not grow it.
+  EXPECT_LT(cover.ymax, 4.0);
+  const SearchArea none = coverObstacles(box, {}, 0.2, 0.18);
+  EXPECT_DOUBLE_EQ(none.ymax, box.ymax);
+}

@@ -42,7 +42,7 @@ TEST(PreparePlan, RejectsBadInput) {
 }
 
 // A robot inside the λ_sf_obs band but above the hard floor R + v_max Δt is
-// planned for (issue 3: refusing it left f_c alone and the pilot grazed the
+// planned for (refusing it would leave f_c alone, and the pilot grazes the
 // obstacle); below the floor it is still "start in collision".
 TEST(PreparePlan, InsideTheBandAboveTheFloorStillPlans) {
   const Params params;

@@ -238,10 +238,10 @@ TEST(ReedsSheppBaseline, FindsPathsThatKeepTheSafeDistance) {
   EXPECT_GT(found, 5);
 }
 
-// Issue 3: a robot the pilot has pushed inside the λ_sf_obs band used to get
-// "start in collision", leaving f_c alone. Now the plan starts there, never
-// comes nearer to that obstacle than the robot already is, and has left the
-// band once it is nearStartRadius from q_r (Remark 1 everywhere else).
+// A robot the pilot has pushed inside the λ_sf_obs band gets a plan, not
+// "start in collision" (which would leave f_c alone): the plan starts there,
+// never comes nearer to that obstacle than the robot already is, and has left
+// the band once it is nearStartRadius from q_r (Remark 1 everywhere else).
 TEST(NhRrtStar, StartsInsideTheBandAndLeadsOut) {
   const Params params;
   NhRrtStarPlanner planner(params);
@@ -404,9 +404,9 @@ struct Scene {
   std::vector<Circle> obstacles;
 };
 
-// `conav run --config configs/paper.yaml --seed N` scenes (sim::randomScenario)
-// where the pilot collided before the fix (seeds 38, 69, 76, 91 of issue 3,
-// and 21 with the first planner-only fix).
+// Paper-protocol scenes (sim::randomScenario seeds 21, 38, 69, 76, 91) where
+// the pilot collides with f_ω = 5 F·n and a 0.2 m turning radius for the
+// rollouts, on the paper's f_c.
 const std::vector<Scene>& failingScenes() {
   static const std::vector<Scene> scenes{
       {21, {-0.44663903846710795, -2.3959883110011009, 1.7548163927323193},
@@ -448,7 +448,7 @@ const std::vector<Scene>& failingScenes() {
   return scenes;
 }
 
-// configs/paper.yaml: the defaults except guidance.angular_gain and planner.max_curvature.
+// The built-in defaults (the paper's f_c) with a given mapping gain and rollout curvature limit.
 Params paperParams(double angular_gain, double max_curvature) {
   Params p;
   p.guidance.angular_gain = angular_gain;
@@ -458,11 +458,11 @@ Params paperParams(double angular_gain, double max_curvature) {
 
 }  // namespace
 
-// Issue 3's regression: with the paper config (f_ω = 12 F·n, a 0.125 m
-// turning radius for the rollouts) the pilot reaches the goal in every scene
-// that collided, and the closest approach stays above the Proposition 3
-// bound λ_a − ln((v_u + k)/k).
-TEST(NhRrtStarClosedLoop, FormerlyCollidingScenesReachTheGoalAboveTheBound) {
+// With configs/paper.yaml's mapping (f_ω = 12 F·n, a 0.125 m turning radius
+// for the rollouts) the pilot reaches the goal in every one of these scenes,
+// and the closest approach stays above the Proposition 3 bound
+// λ_a − ln((v_u + k)/k).
+TEST(NhRrtStarClosedLoop, CollidingScenesOfTheWeakMappingReachTheGoalAboveTheBound) {
   const Params params = paperParams(12.0, 8.0);
   const double bound = proposition3Bound(params.guidance.lambda_a, params.guidance.k, params.pilot.speed);
   for (const Scene& sc : failingScenes()) {
@@ -473,10 +473,9 @@ TEST(NhRrtStarClosedLoop, FormerlyCollidingScenesReachTheGoalAboveTheBound) {
   }
 }
 
-// The same scenes with the previous values (f_ω = 5 F·n, 0.2 m turning
-// radius) undercut the bound (most of them collide): what the test above
-// guards against.
-TEST(NhRrtStarClosedLoop, ThePreviousConfigUndercutsTheBoundThere) {
+// The same scenes with f_ω = 5 F·n and a 0.2 m turning radius undercut the
+// bound (most of them collide): what the test above guards against.
+TEST(NhRrtStarClosedLoop, TheWeakMappingUndercutsTheBoundThere) {
   const Params params = paperParams(5.0, 5.0);
   const double bound = proposition3Bound(params.guidance.lambda_a, params.guidance.k, params.pilot.speed);
   int below = 0;

@@ -126,3 +126,57 @@ TEST(Params, LemmaOneBoundByHand) {
   EXPECT_NEAR(totalForceBound(g), 2 * 3.0 * (std::exp(0.4) - 1), 1e-12);
   EXPECT_NEAR(forceComponentBound(0.4), 0.4918246976412703, 1e-15);
 }
+
+TEST(Params, ChoicesAreNamedAndValidated) {
+  const ParamInfo* info = findParam("guidance.fc_reference");
+  ASSERT_NE(info, nullptr);
+  EXPECT_EQ(info->kind, ParamKind::Choice);
+  EXPECT_EQ(info->choices, (std::vector<std::string>{"nearest", "stopping_point"}));
+  Params p;
+  EXPECT_EQ(paramText(p, *info), "nearest");  // the paper's
+  info->set(p, 1.0);
+  EXPECT_EQ(p.guidance.fc_reference, FcReference::StoppingPoint);
+  EXPECT_EQ(paramText(p, *info), "stopping_point");
+  info->set(p, 7.0);
+  EXPECT_TRUE(names(validate(p), "guidance.fc_reference", "one of: nearest, stopping_point"));
+}
+
+TEST(Params, DepartureRules) {
+  // A lead time belongs to the stopping-point reference.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.fc_lead_time = 0.2; }), "guidance.fc_lead_time",
+                    "stopping_point"));
+  EXPECT_TRUE(errorsAfter([](Params& p) {
+                p.guidance.fc_reference = FcReference::StoppingPoint;
+                p.guidance.fc_lead_time = 0.2;
+                p.guidance.detection_radius = 1.5;
+              }).empty());
+  // ...and f_c's reach grows by v_max·t_lead: 0.4 + 0.5 + 1/2 = 1.4 > 1.3.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) {
+                      p.guidance.fc_reference = FcReference::StoppingPoint;
+                      p.guidance.fc_lead_time = 0.5;
+                      p.guidance.detection_radius = 1.3;
+                    }),
+                    "guidance.detection_radius", "fc_lead_time"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.fc_merge_gap = -0.1; }), "guidance.fc_merge_gap", ">= 0"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.guidance.fc_tangential = -1; }), "guidance.fc_tangential", ">= 0"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.supervisor.stop_distance = 0.05; }), "supervisor.stop_distance",
+                    "robot.radius"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.supervisor.rate = 2000; }), "supervisor.rate", "1 / sim.dt"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.stylus.force_gain = 9; }), "stylus.force_gain", "<= 5"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.stylus.intent_noise_tau = 0; }), "stylus.intent_noise_tau", "> 0"));
+}
+
+TEST(Params, ProtocolRules) {
+  EXPECT_TRUE(validate(Params{}).empty());
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.max_radius = 0.1; }), "protocol.max_radius",
+                    "protocol.min_radius"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.obstacles = -1; }), "protocol.obstacles", "[0, 1000]"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.min_start_goal = 7.0; }), "protocol.min_start_goal",
+                    "diagonal"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.arena_width = 0.3; }), "protocol.min_radius",
+                    "room in the arena"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.start_heading_spread = 4; }),
+                    "protocol.start_heading_spread", "[0, pi]"));
+  EXPECT_EQ(protocolName(Params{}.protocol), "paper");
+  EXPECT_EQ(protocolName(protocolPreset("wide")), "wide");
+}

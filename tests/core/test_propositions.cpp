@@ -58,10 +58,10 @@ TEST(Proposition3, ClosestApproachRespectsBound) {
 }
 
 // Outside the proposition's assumption the bound does not hold: approaching
-// obliquely, the design brief's mapping f_v = F·h only opposes the velocity
-// by |f_c| cos δ, so the robot creeps closer while f_ω = F·n turns it away.
-// This pins that behaviour down (see the closing note of issue 2): an oblique
-// straight-driving pilot at v_u = 1, k = 3 undercuts the bound.
+// obliquely, the unit mapping f_v = F·h only opposes the velocity by
+// |f_c| cos δ, so the robot creeps closer while f_ω = F·n turns it away. This
+// pins that behaviour down: an oblique straight-driving pilot at v_u = 1,
+// k = 3 undercuts the bound.
 TEST(Proposition3, ObliqueApproachUndercutsTheBound) {
   Params params;
   const double bound = proposition3Bound(0.4, 3.0, 1.0);

@@ -1,7 +1,8 @@
 # Tests of the ROS backend (only with -DCONAV_WITH_ROS=ON), all labelled "ros":
-# unit tests of its ROS-free parts (no master needed), the simulated robot and
-# stylus nodes, and the loopback integration test (run_ros_tests.sh: a real
-# rosmaster on 127.0.0.1, conav-ros against the simulated nodes).
+# the obstacle topic's conversion, the simulated robot and stylus nodes, and the
+# loopback integration test (run_ros_tests.sh: a real rosmaster on 127.0.0.1,
+# conav-ros against the simulated nodes). The real-time loop's own tests are in
+# tests/rt (default build).
 #   cmake --build build-ros --target conav_ros_tests && ctest --test-dir build-ros -L ros
 
 function(conav_ros_test name)
@@ -12,13 +13,6 @@ function(conav_ros_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)
 endfunction()
 
-conav_ros_test(test_ros_watchdog test_watchdog.cpp)
-conav_ros_test(test_ros_pose_conversion test_pose_conversion.cpp)
-conav_ros_test(test_ros_velocity_estimator test_velocity_estimator.cpp)
-conav_ros_test(test_ros_haptic_mapping test_haptic_mapping.cpp)
-conav_ros_test(test_ros_timing test_timing.cpp)
-conav_ros_test(test_ros_obstacle_board test_obstacle_board.cpp)
-conav_ros_test(test_ros_realtime_runner test_realtime_runner.cpp)
 conav_ros_test(test_ros_obstacles test_ros_obstacles.cpp)
 
 # The simulated lab: a unicycle robot behind a motion-capture stream, and the
@@ -30,9 +24,7 @@ add_executable(conav_ros_sim_stylus sim_stylus_node.cpp)
 target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros CLI11::CLI11)
 conav_warnings(conav_ros_sim_stylus)
 
-add_custom_target(conav_ros_tests DEPENDS conav-ros conav_ros_sim_robot conav_ros_sim_stylus
-  test_ros_watchdog test_ros_pose_conversion test_ros_velocity_estimator test_ros_haptic_mapping
-  test_ros_timing test_ros_obstacle_board test_ros_realtime_runner test_ros_obstacles)
+add_custom_target(conav_ros_tests DEPENDS conav-ros conav_ros_sim_robot conav_ros_sim_stylus test_ros_obstacles)
 
 add_test(NAME ros.loopback_integration
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_ros_tests.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/ros-test-out)

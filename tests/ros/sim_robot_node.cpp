@@ -30,11 +30,11 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/obstacles.hpp"
-#include "conav/ros/timing.hpp"
+#include "conav/rt/timing.hpp"
 #include "conav/sim/scenario.hpp"
 
 namespace fs = std::filesystem;
-using conav::ros::Clock;
+using conav::rt::Clock;
 
 namespace {
 
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   // Before the first NodeHandle: roscpp's threads inherit it.
   if (rt_priority > 0) {
-    const std::string why = conav::ros::setRealtimePriority(rt_priority);
+    const std::string why = conav::rt::setRealtimePriority(rt_priority);
     if (!why.empty()) std::fprintf(stderr, "%s: no SCHED_FIFO (%s)\n", argv[0], why.c_str());
   }
 
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
 
   while (!g_stop.load()) {
     deadline += tick;
-    conav::ros::sleepUntil(deadline);
+    conav::rt::sleepUntil(deadline);
     conav::core::Twist u;
     {
       std::lock_guard<std::mutex> lock(mutex);

@@ -35,13 +35,13 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/pilot.hpp"
-#include "conav/ros/haptic_mapping.hpp"
-#include "conav/ros/timing.hpp"
+#include "conav/rt/haptic_mapping.hpp"
+#include "conav/rt/timing.hpp"
 #include "conav/sim/scenario.hpp"
 
 namespace fs = std::filesystem;
-using conav::ros::Clock;
-using conav::ros::Vec3;
+using conav::rt::Clock;
+using conav::rt::Vec3;
 
 namespace {
 
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
                                           pose_topic = "robot/pose", force_msg = "omni", frame = "stylus";
   std::string center = "0,0,0", forward_axis = "+y", left_axis = "-x";
   double rate = 1000.0, hand_tau = 0.0;
-  conav::ros::HapticMapping map;
+  conav::rt::HapticMapping map;
   app.add_option("--config", config, "parameter file (pilot)")->required();
   app.add_option("--scenario", scenario_file, "scenario (goal)")->required();
   app.add_option("--out", out, "directory for stylus_forces.csv, stylus_events.csv")->required();
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   // Before the first NodeHandle: roscpp's threads inherit it.
   if (rt_priority > 0) {
-    const std::string why = conav::ros::setRealtimePriority(rt_priority);
+    const std::string why = conav::rt::setRealtimePriority(rt_priority);
     if (!why.empty()) std::fprintf(stderr, "%s: no SCHED_FIFO (%s)\n", argv[0], why.c_str());
   }
 
@@ -120,8 +120,8 @@ int main(int argc, char** argv) {
     params = conav::config::loadParams(config);
     scenario = conav::sim::loadScenario(scenario_file, params);
     map.center = parseVec3(center);
-    map.forward = conav::ros::parseAxis(forward_axis);
-    map.left = conav::ros::parseAxis(left_axis);
+    map.forward = conav::rt::parseAxis(forward_axis);
+    map.left = conav::rt::parseAxis(left_axis);
     fs::create_directories(out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav_ros_sim_stylus: %s\n", e.what());
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
 
   while (!g_stop.load()) {
     deadline += tick;
-    conav::ros::sleepUntil(deadline);
+    conav::rt::sleepUntil(deadline);
     Vec3 F;
     conav::core::Pose2 p;
     std::uint64_t n;

@@ -11,3 +11,7 @@ conav_test(test_sim_batch test_batch.cpp)
 target_compile_definitions(test_sim_batch PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
 target_link_libraries(test_sim_batch PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_sim_batch conav)
+conav_test(test_sim_safety test_safety.cpp)
+# Seconds in a Release build, minutes under the sanitizers.
+conav_sweep_test(test_sim_safety_sweep test_safety_sweep.cpp)
+conav_test(test_sim_velocity_estimator test_velocity_estimator.cpp)

@@ -221,6 +221,35 @@ TEST(BatchLibrary, WriteReadRoundTripsExactly) {
   EXPECT_THROW(sim::readBatch(dir), sim::BatchError);
 }
 
+TEST(BatchLibrary, ProtocolIsRecordedAndMergeRefusesToMixIt) {
+  auto shard = [](const std::string& protocol, int index) {
+    sim::BatchSpec spec;
+    spec.params = config::loadParams(testConfig().string());
+    spec.params.protocol = core::protocolPreset(protocol);
+    spec.config_text = config::dumpParams(spec.params);
+    spec.meta.config_path = testConfig().string();
+    spec.meta.overrides = "--protocol " + protocol;
+    spec.meta.trials = 2;
+    spec.meta.shard = {index, 2};
+    spec.meta.planner = "direct";
+    return sim::runBatch(spec);
+  };
+  const sim::BatchResult paper = shard("paper", 0), wide = shard("wide", 1);
+  EXPECT_EQ(paper.meta.protocol, "paper");
+  EXPECT_EQ(wide.meta.protocol, "wide");
+  EXPECT_NE(sim::replayCommand(wide.meta, wide.trials[0]).find("--protocol wide --seed 1"), std::string::npos);
+  const fs::path dir = tmp("wide");
+  fs::remove_all(dir);
+  sim::writeBatch(dir, wide);
+  EXPECT_EQ(sim::readBatch(dir).meta.protocol, "wide");
+  try {
+    sim::mergeBatches({paper, wide}, {"paper-0", "wide-1"});
+    FAIL() << "merged two protocols";
+  } catch (const sim::BatchError& e) {
+    EXPECT_NE(std::string(e.what()).find("protocol wide"), std::string::npos) << e.what();
+  }
+}
+
 #ifdef CONAV_WITH_MUJOCO
 TEST(BatchLibrary, MujocoTrialsDoNotDependOnJobs) {
   // One MuJoCo model and data per plant: trials on two threads give the single-thread results.
@@ -440,4 +469,39 @@ TEST(BatchCli, BadInputExits2WithAClearMessage) {
 
   r = run("report " + out.string() + "-missing");
   EXPECT_EQ(r.code, 2) << r.output;
+
+  r = run(base + "--trials 2 --protocol narrow --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown protocol 'narrow'"), std::string::npos) << r.output;
+  r = run(base + "--trials 2 --set guidance.k=1 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("guidance.k = 1"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(BatchCli, ProtocolAndSetGoIntoTheRecordAndTheReplays) {
+  const fs::path out = tmp("overrides");
+  fs::remove_all(out);
+  const Result r = run("batch --config " + testConfig().string() +
+                       " -q --trials 2 --planner direct --protocol wide --set guidance.k=4 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json j = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j["run"]["protocol"], "wide");
+  EXPECT_EQ(j["run"]["overrides"], "--protocol wide --set guidance.k=4");
+  // config.yaml is the parameters as run.
+  const core::Params p = config::parseParams(slurp(out / "config.yaml"));
+  EXPECT_DOUBLE_EQ(p.guidance.k, 4.0);
+  EXPECT_DOUBLE_EQ(p.protocol.max_radius, 1.0);
+  EXPECT_EQ(j["run"]["config_hash"], sim::configHash(p));
+  // A trial replays with conav run from the line the batch gives.
+  const sim::BatchResult b = sim::readBatch(out);
+  std::string replay = sim::replayCommand(b.meta, b.trials[1]);
+  replay = replay.substr(replay.find(' ') + 1);  // without the program name
+  replay = replay.substr(0, replay.find(" --out ")) + " --out " + tmp("overrides-replay").string();
+  const Result again = run(replay);
+  ASSERT_EQ(again.code, 0) << again.output;
+  const json s = json::parse(slurp(tmp("overrides-replay") / "summary.json"));
+  EXPECT_EQ(s["protocol"], "wide");
+  EXPECT_EQ(s["steps"].get<long long>(), b.trials[1].summary.steps);
+  EXPECT_DOUBLE_EQ(s["min_obstacle_distance"].get<double>(), b.trials[1].summary.min_obstacle_distance);
 }

@@ -150,3 +150,13 @@ TEST(Logs, UnwritableOutputIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/proc/conav-cannot-write-here"), std::string::npos);
   }
 }
+
+TEST(Standstill, LongestStayWithinFiveCentimetres) {
+  sim::StandstillTracker s;
+  for (int i = 0; i <= 100; ++i) s.add(0.01 * i, core::Vec2(0.01 * i, 0.0));  // 1 m in 1 s: moving
+  EXPECT_LT(s.longest(), 0.06);
+  for (int i = 0; i <= 300; ++i) s.add(1.0 + 0.01 * i, core::Vec2(1.0 + 0.0001 * i, 0.0));  // 3 cm in 3 s
+  EXPECT_NEAR(s.longest(), 3.0, 0.02);
+  s.reset();
+  EXPECT_DOUBLE_EQ(s.longest(), 0.0);
+}

@@ -89,7 +89,7 @@ TEST(MujocoScene, ComposesTheScenariosObstaclesWithoutFiles) {
     }
     EXPECT_LT(mj_name2id(m, mjOBJ_GEOM, "obstacle_2"), 0);
     for (const char* cam : {"top", "jetbot_chase", "stylus_view"}) EXPECT_GE(mj_name2id(m, mjOBJ_CAMERA, cam), 0) << cam;
-    // Jetbot drive geometry from the model (design brief: r ≈ 0.03 m, track ≈ 0.1125 m).
+    // Jetbot drive geometry from the model (public figures: r ≈ 0.03 m, track ≈ 0.1125 m).
     EXPECT_NEAR(scene.jetbot().wheel_radius, 0.03, 1e-9);
     EXPECT_NEAR(scene.jetbot().track, 0.1125, 1e-9);
     EXPECT_FALSE(scene.robotCollisionGeoms().empty());

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/scenario.hpp"
@@ -97,4 +100,53 @@ TEST(Scenario, RandomIsDeterministicPerSeed) {
                       c = sim::randomScenario(100, core::Params{});
   EXPECT_EQ(sim::dumpScenario(a), sim::dumpScenario(b));
   EXPECT_NE(sim::dumpScenario(a), sim::dumpScenario(c));
+}
+
+TEST(Scenario, PaperProtocolDrawsTheScenesItAlwaysDrew) {
+  // Seed 3042 as the generator drew it before the protocol became a config section (its failure in the
+  // 10,000-trial sweep is docs/safety.md's first case): the paper preset must not move it.
+  const sim::Scenario s = sim::randomScenario(3042, core::Params{});
+  EXPECT_EQ(s.protocol, "paper");
+  EXPECT_DOUBLE_EQ(s.start.x, 2.192942464871293);
+  EXPECT_DOUBLE_EQ(s.start.theta, 1.5282190057433271);
+  EXPECT_DOUBLE_EQ(s.goal.y, 2.3992880859942316);
+  ASSERT_EQ(s.obstacles.size(), 5u);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].center.x(), 0.21172945611469141);
+  EXPECT_DOUBLE_EQ(s.obstacles[4].radius, 0.3236028987020827);
+  EXPECT_DOUBLE_EQ(s.arena->xmax, 2.5);
+}
+
+TEST(Scenario, WideProtocolDrawsLargerObstaclesInALargerArena) {
+  core::Params params;
+  params.protocol = core::protocolPreset("wide");
+  double largest = 0.0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const sim::Scenario s = sim::randomScenario(seed, params);
+    EXPECT_EQ(s.protocol, "wide");
+    EXPECT_DOUBLE_EQ(s.arena->xmin, -3.0);
+    EXPECT_DOUBLE_EQ(s.arena->ymax, 3.0);
+    for (const auto& c : s.obstacles) {
+      EXPECT_LE(c.radius, 1.0);
+      EXPECT_GE(core::distanceToEdge(s.start.position(), c), params.guidance.lambda_a);
+      largest = std::max(largest, c.radius);
+    }
+    EXPECT_TRUE(sim::checkScenario(s, params).empty());
+  }
+  EXPECT_GT(largest, 0.9);
+  params.protocol.obstacles = 3;
+  EXPECT_EQ(core::protocolName(params.protocol), "custom");
+  EXPECT_EQ(sim::randomScenario(1, params).obstacles.size(), 3u);
+  EXPECT_THROW(core::protocolPreset("narrow"), std::invalid_argument);
+}
+
+TEST(Scenario, AnArenaTooSmallForTheObstaclesSaysWhatToChange) {
+  core::Params params;
+  params.protocol.arena_width = params.protocol.arena_height = 1.0;
+  params.protocol.min_start_goal = 0.5;
+  try {
+    sim::randomScenario(1, params);
+    FAIL() << "no error";
+  } catch (const sim::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("protocol.arena_width"), std::string::npos) << e.what();
+  }
 }

@@ -1,10 +1,10 @@
-// Issue acceptance: both showcase scenarios need real guidance (the straight
+// Both showcase scenarios need real guidance (the straight
 // line from start to goal crosses an obstacle) and, on both plants with the
 // pilot, reach the goal without collision, for planner seeds 1-5, and never
 // come closer than Proposition 3's bound λ_a − ln((v_u + k)/k). The kinematic
 // plant (eq. 8) is the model the proposition is proved for; the MuJoCo Jetbot
-// brakes at a_max, and the guidance's f_c measures from where it would stop
-// (GuidanceController::setBrakingDeceleration), so it holds there as well.
+// brakes at a_max, and configs/paper.yaml's f_c measures from where it would
+// stop (guidance.fc_reference: stopping_point), so it holds there as well.
 #include <gtest/gtest.h>
 
 #include <cstdint>

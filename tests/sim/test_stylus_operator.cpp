@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "conav/sim/stylus_operator.hpp"
 
@@ -114,4 +116,43 @@ TEST(StylusOperator, MappingRoundTripsAndStopsAtTheGoal) {
   EXPECT_TRUE(op.finished());
   EXPECT_EQ(out.command.v, 0.0);
   EXPECT_EQ(out.command.w, 0.0);
+}
+
+TEST(StylusOperator, ForceGainScalesHowFarTheHandGoesAlong) {
+  // Under-responding (0.5) and over-responding (1.5) people: the command settles at q̇_u + gain·f.
+  const core::ForceCommand f{-0.4, 2.0};
+  for (const double gain : {0.0, 0.5, 1.5}) {
+    core::Params p;
+    p.stylus.force_gain = gain;
+    sim::StylusOperator op(p);
+    op.reset(kStart, kGoalAhead);
+    const auto out = hold(op, p, f, 0.3);
+    EXPECT_NEAR(out.command.v, out.user.v + gain * f.v, 0.02 * p.stylus.v_at_limit) << gain;
+    EXPECT_NEAR(out.command.w, out.user.w + gain * f.w, 0.02 * p.stylus.w_at_limit) << gain;
+  }
+}
+
+TEST(StylusOperator, IntentNoiseIsSeededAndHasItsStandardDeviation) {
+  core::Params p;
+  p.stylus.intent_noise_v = 0.2;
+  p.stylus.intent_noise_w = 0.5;
+  p.stylus.intent_noise_tau = 0.1;
+  auto trace = [&p](std::uint64_t seed) {
+    sim::StylusOperator op(p, seed);
+    op.reset(kStart, {100.0, 0.0, 0.0});  // far away: the pilot's own intent stays [1, 0]
+    std::vector<double> v;
+    for (int i = 0; i < 20000; ++i) v.push_back(op.act({i * p.sim.dt, p.sim.dt, kStart, {}, {}}).user.v);
+    return v;
+  };
+  const std::vector<double> a = trace(7), b = trace(7), c = trace(8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  double sum = 0.0, sum2 = 0.0;
+  for (const double v : a) {
+    sum += v - p.pilot.speed;
+    sum2 += (v - p.pilot.speed) * (v - p.pilot.speed);
+  }
+  const double mean = sum / a.size(), sd = std::sqrt(sum2 / a.size() - mean * mean);
+  EXPECT_NEAR(sd, 0.2, 0.05);  // 20 s of a 0.1 s process: ~200 correlation times
+  EXPECT_NEAR(mean, 0.0, 0.05);
 }

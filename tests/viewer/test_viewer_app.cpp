@@ -346,7 +346,7 @@ TEST(Pilot, ReachesTheGoalOfShowcaseGapWithoutCollisionInRealTime) {
 
 TEST(Pilot, DrivesTheMujocoPlantInRealTime) {
   // The outcome is not asserted: on showcase_gap the MuJoCo plant's a_max inertia makes the
-  // outcome depend on the plans (see README, "Interactive viewer").
+  // outcome depend on the plans (docs/viewer.md, "Pacing").
   const fs::path dir = tempDir("pilot-mujoco");
   const auto r = runProcess(view({"--scenario", kGap, "--plant", "mujoco", "--input", "pilot", "--record",
                                   (dir / "rec").string(), "--exit-after", "1.5"}),

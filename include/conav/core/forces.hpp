@@ -1,5 +1,5 @@
 // The collision force f_c (eq. 6), the obstacle force f_o (eq. 7), the total
-// force (eq. 2) and the world-to-command mapping of the design brief.
+// force (eq. 2) and the world-to-command mapping (ours: the paper leaves it open).
 #pragma once
 
 #include "conav/core/geometry.hpp"

@@ -113,7 +113,7 @@ class LocalPlanner {
 bool preparePlan(const Params& params, const PlanRequest& request, PlanResult& result);
 
 /// The simplest drivable path: one control-law rollout from q_r to q_g,
-/// "no path" if it meets an inflated obstacle. The README's stand-in and the
+/// "no path" if it meets an inflated obstacle. The simplest planner and the
 /// NH-RRT*'s first try.
 class DirectRolloutPlanner final : public LocalPlanner {
  public:

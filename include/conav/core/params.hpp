@@ -43,7 +43,7 @@ struct GuidanceParams {
   double c_max = 0.30;             ///< eq. 7 saturation distance
   double c_act = 1.0;              ///< eq. 7 cut-off: farther paths are ignored
   double detection_radius = 1.5;   ///< d: obstacles with edge within d are active
-  double angular_gain = 1.0;       ///< f_ω = gain · F·n (design brief)
+  double angular_gain = 1.0;       ///< f_ω = gain · F·n (the unit mapping by default)
   double path_irrelevance = 0.5;   ///< Alg. 2 line 2: |end(P) − q_g| above this → P irrelevant
   FcReference fc_reference = FcReference::Nearest;  ///< what f_c's distance is measured from (paper: nearest)
   double fc_lead_time = 0.0;       ///< stopping_point: the operator's reaction allowance t_lead (s); 0: braking only

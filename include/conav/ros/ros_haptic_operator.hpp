@@ -1,7 +1,7 @@
 // The real haptic device behind the Operator seam: a Geomagic Touch through its
 // ROS driver (omni_common's omni_state: `<omni_name>/pose`, PoseStamped in
 // metres; `<omni_name>/force_feedback`, omni_msgs/OmniFeedback in newtons).
-// act() renders the force f of eq. 2 on the stylus (HapticMapping) and returns
+// act() renders the force f of eq. 2 on the stylus (rt::HapticMapping) and returns
 // the command the stylus position encodes (forward/back → v, left/right → ω).
 // The person's intent q̇_u is not observable apart from the command, so
 // `user` = `command`.
@@ -19,8 +19,8 @@
 
 #include "conav/core/operator.hpp"
 #include "conav/core/triple_buffer.hpp"
-#include "conav/ros/haptic_mapping.hpp"
-#include "conav/ros/live_input.hpp"
+#include "conav/rt/haptic_mapping.hpp"
+#include "conav/rt/live_input.hpp"
 
 namespace conav::ros {
 
@@ -32,14 +32,14 @@ struct RosHapticOptions {
   std::string stylus_topic = "phantom/pose";
   std::string force_topic = "phantom/force_feedback";
   ForceMessage force_message = ForceMessage::OmniFeedback;
-  HapticMapping mapping;
+  rt::HapticMapping mapping;
   bool capture_center = false;  ///< take the first stylus position as the neutral one
   std::string wrench_frame;     ///< WrenchStamped frame_id (empty: the stylus pose's frame)
   double v_max = 1.0;           ///< |v| clamp of the returned command
   double w_max = 10.0;          ///< |ω| clamp
 };
 
-class RosHapticOperator final : public core::Operator, public LiveInput {
+class RosHapticOperator final : public core::Operator, public rt::LiveInput {
  public:
   RosHapticOperator(::ros::NodeHandle& nh, const RosHapticOptions& options);
 
@@ -49,29 +49,29 @@ class RosHapticOperator final : public core::Operator, public LiveInput {
   core::OperatorOutput act(const core::OperatorInput& input) override;
   const char* name() const override { return "ros-haptic"; }
 
-  // LiveInput
+  // rt::LiveInput
   const char* streamName() const override { return stream_name_.c_str(); }
-  const StreamHealth& poll() override;
+  const rt::StreamHealth& poll() override;
 
   /// Publishes a zero force now (clean stop); loop thread, or after the loop.
   void halt();
-  const HapticMapping& mapping() const { return mapping_; }
+  const rt::HapticMapping& mapping() const { return mapping_; }
   std::uint64_t forcesSent() const { return forces_sent_.load(std::memory_order_relaxed); }
 
  private:
   struct Sample {
-    Vec3 position = Vec3::Zero();
+    rt::Vec3 position = rt::Vec3::Zero();
     bool valid = false;
-    Clock::time_point receipt;
+    rt::Clock::time_point receipt;
     std::uint64_t sequence = 0, messages = 0, invalid = 0;
     char frame[64] = {};
     char detail[160] = {};
   };
   void onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg);
-  void publishForce(const Vec3& force);
+  void publishForce(const rt::Vec3& force);
 
   RosHapticOptions options_;
-  HapticMapping mapping_;
+  rt::HapticMapping mapping_;
   std::string stream_name_;
   ::ros::Publisher force_pub_;
   ::ros::Subscriber stylus_sub_;
@@ -82,9 +82,9 @@ class RosHapticOperator final : public core::Operator, public LiveInput {
   char last_detail_[160] = {};
 
   // loop side
-  StreamHealth health_;
+  rt::StreamHealth health_;
   std::uint64_t seen_sequence_ = 0;
-  Vec3 position_ = Vec3::Zero();
+  rt::Vec3 position_ = rt::Vec3::Zero();
   bool center_captured_ = false;
   std::string frame_;
   std::atomic<std::uint64_t> forces_sent_{0};

@@ -11,7 +11,7 @@
 #include <geometry_msgs/PolygonStamped.h>
 #include <ros/ros.h>
 
-#include "conav/ros/obstacle_board.hpp"
+#include "conav/rt/obstacle_board.hpp"
 
 namespace conav::ros {
 
@@ -20,11 +20,11 @@ std::vector<core::Circle> circlesFromPolygon(const geometry_msgs::PolygonStamped
 
 class RosObstacleSubscriber {
  public:
-  RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, ObstacleBoard& board);
+  RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, rt::ObstacleBoard& board);
 
  private:
   void onObstacles(const geometry_msgs::PolygonStamped::ConstPtr& msg);
-  ObstacleBoard& board_;
+  rt::ObstacleBoard& board_;
   std::string topic_;
   ::ros::Subscriber sub_;
 };

@@ -3,7 +3,7 @@
 // `cmd_topic`; the pose comes from motion capture as geometry_msgs/PoseStamped
 // on `pose_topic` (a VRPN/OptiTrack client, Z-up world frame), converted to
 // q_r = [x, y, θ], with q̇_r estimated from consecutive poses
-// (VelocityEstimator). Contact is derived from the pose against the known
+// (sim::VelocityEstimator). Contact is derived from the pose against the known
 // obstacles (the paper's obstacles were projected on the floor).
 //
 // Threads: the pose callback runs on a ROS spinner thread and hands each
@@ -19,11 +19,11 @@
 
 #include "conav/core/plant.hpp"
 #include "conav/core/triple_buffer.hpp"
-#include "conav/ros/live_input.hpp"
-#include "conav/ros/obstacle_board.hpp"
-#include "conav/ros/pose_conversion.hpp"
-#include "conav/ros/timing.hpp"
-#include "conav/ros/velocity_estimator.hpp"
+#include "conav/rt/live_input.hpp"
+#include "conav/rt/obstacle_board.hpp"
+#include "conav/rt/pose_conversion.hpp"
+#include "conav/rt/timing.hpp"
+#include "conav/sim/velocity_estimator.hpp"
 
 namespace conav::ros {
 
@@ -31,7 +31,7 @@ struct RosPlantOptions {
   std::string pose_topic = "robot/pose";
   std::string cmd_topic = "cmd_vel";
   double cmd_rate_hz = 1000.0;     ///< Twist rate (≤ the loop rate; a change to zero is sent at once)
-  BodyCalibration calibration;     ///< rigid body → robot reference point
+  rt::BodyCalibration calibration;     ///< rigid body → robot reference point
   double velocity_tau_s = 0.05;    ///< q̇_r low-pass time constant
   double velocity_gap_s = 0.1;     ///< a pose gap longer than this restarts the q̇_r estimate
   bool header_stamps = true;       ///< differentiate over header stamps (else over arrival times)
@@ -43,14 +43,14 @@ struct RosPlantOptions {
 
 /// Latency of the command path inside conav-ros, per pose message.
 struct CommandLatency {
-  Histogram receipt_to_command{1e-6, 0.2};  ///< pose message arrival → first Twist published after it
-  Histogram stamp_to_command{1e-6, 0.5};    ///< pose header stamp → that Twist (adds mocap + transport latency)
-  Histogram stamp_to_receipt{1e-6, 0.5};    ///< header stamp → arrival (clocks of both machines must agree)
+  rt::Histogram receipt_to_command{1e-6, 0.2};  ///< pose message arrival → first Twist published after it
+  rt::Histogram stamp_to_command{1e-6, 0.5};    ///< pose header stamp → that Twist (adds mocap + transport latency)
+  rt::Histogram stamp_to_receipt{1e-6, 0.5};    ///< header stamp → arrival (clocks of both machines must agree)
 };
 
-class RosPlant final : public core::Plant, public LiveInput {
+class RosPlant final : public core::Plant, public rt::LiveInput {
  public:
-  RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const ObstacleBoard& obstacles);
+  RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const rt::ObstacleBoard& obstacles);
 
   // core::Plant
   /// Hardware cannot be placed: restarts the plant clock and the q̇_r estimate.
@@ -61,9 +61,9 @@ class RosPlant final : public core::Plant, public LiveInput {
   const char* name() const override { return "ros"; }
   double brakingDeceleration() const override { return options_.a_max; }
 
-  // LiveInput
+  // rt::LiveInput
   const char* streamName() const override { return stream_name_.c_str(); }
-  const StreamHealth& poll() override;
+  const rt::StreamHealth& poll() override;
 
   /// Publishes a zero Twist now (clean stop).
   void halt();
@@ -74,9 +74,9 @@ class RosPlant final : public core::Plant, public LiveInput {
  private:
   struct Sample {
     core::Pose2 pose;
-    VelocityEstimate velocity;
+    sim::VelocityEstimate velocity;
     bool valid = false;
-    Clock::time_point receipt;
+    rt::Clock::time_point receipt;
     double stamp_age_s = 0.0;     ///< ros::Time::now() − header.stamp at arrival
     std::uint64_t sequence = 0;
     std::uint64_t messages = 0, invalid = 0;
@@ -86,27 +86,27 @@ class RosPlant final : public core::Plant, public LiveInput {
   void publish(double v, double w);
 
   RosPlantOptions options_;
-  const ObstacleBoard& obstacles_;
+  const rt::ObstacleBoard& obstacles_;
   std::string stream_name_;
   ::ros::Publisher cmd_pub_;
   ::ros::Subscriber pose_sub_;
 
   // callback side
   core::TripleBuffer<Sample> samples_;
-  VelocityEstimator estimator_;
+  sim::VelocityEstimator estimator_;
   std::uint64_t cb_sequence_ = 0, cb_messages_ = 0, cb_invalid_ = 0;
   char last_detail_[160] = {};
   std::atomic<bool> estimator_reset_{false};
 
   // loop side
   core::PlantState state_;
-  StreamHealth health_;
+  rt::StreamHealth health_;
   std::uint64_t seen_sequence_ = 0;
-  Clock::time_point t0_;
+  rt::Clock::time_point t0_;
   long steps_since_publish_ = 1 << 30;
   bool last_sent_zero_ = false;
   bool pending_latency_ = false;
-  Clock::time_point pending_receipt_;
+  rt::Clock::time_point pending_receipt_;
   double pending_stamp_age_ = 0.0;
   CommandLatency latency_;
   std::atomic<std::uint64_t> commands_sent_{0};

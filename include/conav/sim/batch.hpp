@@ -192,7 +192,7 @@ struct BatchAggregate {
     bool passed = false;
     std::string detail;
   };
-  std::vector<Check> checks;  ///< the issue's acceptance checks (paper Section VI-A)
+  std::vector<Check> checks;  ///< the paper's Section VI-A acceptance checks
   bool passed = false;        ///< all checks
   std::vector<int> failures;  ///< indices into BatchResult::trials that did not reach the goal
 };

@@ -26,8 +26,11 @@ class MujocoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Folder with conav's MJCF files: $CONAV_MODELS_DIR if set, else the source
-/// tree's models/ (builds), else the installed share/conav/models.
+/// Folder with conav's MJCF files: $CONAV_MODELS_DIR if set; for an installed
+/// program PREFIX/share/conav/models beside its PREFIX/bin (wherever PREFIX
+/// is); for a program of the build tree the source tree's models/; otherwise
+/// the prefix conav was installed to, and the source tree when nothing is
+/// installed there.
 std::string modelsDir();
 
 /// Loads an MJCF file from disk (includes resolve from its folder). Throws

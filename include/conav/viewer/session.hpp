@@ -1,10 +1,9 @@
 // The live episode behind the window: the force loop on its own thread, paced
 // to the wall clock, the planner in its real-time schedule, the window only
-// watching. Per tick (one sim.dt, 1 kHz), as sim::EpisodeRunner does it:
-// termination checks → (proposed guidance) publish q_r, q̇_r to the planner
-// thread and take its newest path → GuidanceController::update (Algorithm 2) →
-// operator.act with f (eq. 9) → plant.step → hand the record to the recorder
-// and a copy of what the window draws to FrameState (a lock held for
+// watching. Per tick (one sim.dt, 1 kHz) the episode loop's one step
+// (sim::EpisodeStep: termination → the newest plan of the planner thread →
+// Algorithm 2 → operator.act with f → plant.step), then the record to the
+// recorder and a copy of what the window draws to FrameState (a lock held for
 // microseconds). Ticks are due every sim.dt / speed of wall time; a tick that
 // wakes late is followed by back-to-back catch-up ticks, so sim time keeps up
 // with the wall clock (it re-anchors, counting a slip, only when more than
@@ -27,7 +26,9 @@
 #include "conav/core/pilot.hpp"
 #include "conav/core/plant.hpp"
 #include "conav/core/realtime_planner.hpp"
+#include "conav/rt/timing.hpp"
 #include "conav/sim/episode.hpp"
+#include "conav/sim/episode_step.hpp"
 #include "conav/sim/scenario.hpp"
 #include "conav/viewer/live_input.hpp"
 #include "conav/viewer/recorder.hpp"
@@ -185,8 +186,8 @@ class Session {
   void finishRecording(sim::Outcome outcome);
   void startRecorder(const std::filesystem::path& dir);
   void publish(bool path_changed);
-  void makeGuidance();  // Algorithm 2 for mode_, with the plant's braking limit
   void makeRealtimePlanner();
+  void makePlanSource();  // plans_ for config_.schedule (after rt_ changed or a new episode)
   void notice(const std::string& text);
 
   SessionConfig config_;
@@ -198,14 +199,12 @@ class Session {
   sim::MujocoPlant* mujoco_ = nullptr;  // plant_ when it is the MuJoCo plant (its qpos is published)
   std::unique_ptr<core::LocalPlanner> planner_;
   std::unique_ptr<core::RealtimePlanner> rt_;
-  std::unique_ptr<core::GuidanceController> guidance_;
   core::ReasonableHumanOperator pilot_;
   LiveOperator live_;
   core::Operator* op_ = nullptr;
+  std::unique_ptr<sim::EpisodeStep> step_;         // the episode loop's tick, Algorithm 2 with it
+  std::unique_ptr<sim::PlanSource> plans_;         // the schedule: conav run's (per episode) or rt_'s
   std::unique_ptr<Recorder> recorder_;
-  std::unique_ptr<sim::DeterministicPlanSchedule> schedule_;  // conav run's schedule, per episode
-  sim::StandstillTracker standstill_;
-  core::GuidanceOutput out_;       // the last tick's Algorithm 2 output
   Requests pending_;               // taken from requests_ at the last publish
   int pending_steps_ = 0;
   bool reanchor_ = false;
@@ -214,9 +213,6 @@ class Session {
   core::PlanStatus last_plan_status_ = core::PlanStatus::NoPath;
   std::uint64_t episode_ = 0;
   double lag_max_ = 0.0;
-  sim::EpisodeSummary summary_;
-  sim::StepRecord rec_;
-  std::int64_t step_ = 0;
   bool ended_ = false;
   bool paused_ = false;
   double speed_ = 1.0;
@@ -226,7 +222,7 @@ class Session {
   Clock::time_point episode_wall0_;
   double sim_time_ = 0.0;           // session sim time
   std::uint64_t ticks_ = 0;
-  std::vector<float> lag_samples_;
+  rt::Histogram lag_{1e-5, 1.0};   // tick lag: 10 µs bins up to 1 s (allocated once)
   double running_wall_ = 0.0;
   std::uint64_t slips_ = 0;
   Clock::time_point window_start_;

@@ -1,8 +1,8 @@
-#include "conav/ros/velocity_estimator.hpp"
+#include "conav/sim/velocity_estimator.hpp"
 
 #include <cmath>
 
-namespace conav::ros {
+namespace conav::sim {
 
 VelocityEstimator::VelocityEstimator(double tau_s, double max_gap_s) : tau_s_(tau_s), max_gap_s_(max_gap_s) {}
 
@@ -35,4 +35,4 @@ const VelocityEstimate& VelocityEstimator::update(double t_s, const core::Pose2&
   return estimate_;
 }
 
-}  // namespace conav::ros
+}  // namespace conav::sim

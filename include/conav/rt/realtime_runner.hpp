@@ -27,13 +27,13 @@
 #include "conav/core/local_planner.hpp"
 #include "conav/core/operator.hpp"
 #include "conav/core/plant.hpp"
-#include "conav/ros/live_input.hpp"
-#include "conav/ros/obstacle_board.hpp"
-#include "conav/ros/timing.hpp"
-#include "conav/ros/watchdog.hpp"
+#include "conav/rt/live_input.hpp"
+#include "conav/rt/obstacle_board.hpp"
+#include "conav/rt/timing.hpp"
+#include "conav/rt/watchdog.hpp"
 #include "conav/sim/episode.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 struct RealtimeRunnerOptions {
   double rate_hz = 1000.0;          ///< force-loop rate
@@ -108,4 +108,4 @@ class RealtimeRunner {
   LoopStats stats_;
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -1,8 +1,8 @@
-#include "conav/ros/watchdog.hpp"
+#include "conav/rt/watchdog.hpp"
 
 #include <limits>
 
-namespace conav::ros {
+namespace conav::rt {
 
 const char* toString(StreamFault fault) {
   switch (fault) {
@@ -44,4 +44,4 @@ const WatchdogVerdict& Watchdog::check(Clock::time_point now, const StreamHealth
   return verdict_;
 }
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -1,7 +1,7 @@
 // The real-time runner on the kinematic plant and the virtual pilot, with fake
 // streams standing in for the ROS topics: the wall-clock schedule, the
 // watchdog's zero command, its resumption and the clean stop, without a master.
-#include "conav/ros/realtime_runner.hpp"
+#include "conav/rt/realtime_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include "conav/core/pilot.hpp"
 
 using namespace conav;
-using namespace conav::ros;
+using namespace conav::rt;
 
 namespace {
 

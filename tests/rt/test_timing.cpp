@@ -1,11 +1,11 @@
-#include "conav/ros/spsc_queue.hpp"
-#include "conav/ros/timing.hpp"
+#include "conav/rt/spsc_queue.hpp"
+#include "conav/rt/timing.hpp"
 
 #include <gtest/gtest.h>
 
 #include <thread>
 
-using namespace conav::ros;
+using namespace conav::rt;
 
 TEST(Histogram, PercentilesToWithinOneBin) {
   Histogram h(1e-6, 0.01);

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace conav::ros {
+namespace conav::rt {
 
 using Clock = std::chrono::steady_clock;
 
@@ -52,4 +52,4 @@ class LiveInput {
   virtual const StreamHealth& poll() = 0;
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -1,9 +1,9 @@
-#include "conav/ros/pose_conversion.hpp"
+#include "conav/rt/pose_conversion.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-namespace conav::ros {
+namespace conav::rt {
 
 double yawOf(double qx, double qy, double qz, double qw) {
   const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
@@ -35,4 +35,4 @@ bool planarPose(const RigidBodyPose& b, const BodyCalibration& c, core::Pose2& o
   return true;
 }
 
-}  // namespace conav::ros
+}  // namespace conav::rt

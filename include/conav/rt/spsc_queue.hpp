@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace conav::ros {
+namespace conav::rt {
 
 template <typename T>
 class SpscQueue {
@@ -52,4 +52,4 @@ class SpscQueue {
   std::atomic<std::size_t> dropped_{0};
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -1,11 +1,11 @@
-#include "conav/ros/velocity_estimator.hpp"
+#include "conav/sim/velocity_estimator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-using namespace conav::ros;
+using namespace conav::sim;
 using conav::core::Pose2;
 using conav::core::Twist;
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "conav/ros/live_input.hpp"
+#include "conav/rt/live_input.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 /// Sleeps until `deadline` (absolute, so periods do not drift); returns at once if it has passed.
 void sleepUntil(Clock::time_point deadline);
@@ -44,4 +44,4 @@ class Histogram {
   double sum_ = 0.0, max_ = 0.0, min_ = 0.0;
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -8,7 +8,7 @@
 
 #include "conav/core/geometry.hpp"
 
-namespace conav::ros {
+namespace conav::sim {
 
 struct VelocityEstimate {
   core::Twist twist;       ///< body frame [v, ω]
@@ -34,4 +34,4 @@ class VelocityEstimator {
   double last_t_ = 0.0;
 };
 
-}  // namespace conav::ros
+}  // namespace conav::sim

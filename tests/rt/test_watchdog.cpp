@@ -1,10 +1,10 @@
-#include "conav/ros/watchdog.hpp"
+#include "conav/rt/watchdog.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-using namespace conav::ros;
+using namespace conav::rt;
 using std::chrono::milliseconds;
 
 namespace {

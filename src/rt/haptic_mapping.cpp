@@ -1,10 +1,10 @@
-#include "conav/ros/haptic_mapping.hpp"
+#include "conav/rt/haptic_mapping.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace conav::ros {
+namespace conav::rt {
 
 Vec3 DeviceAxis::unit() const {
   Vec3 u = Vec3::Zero();
@@ -82,4 +82,4 @@ std::vector<std::string> HapticMapping::problems() const {
   return out;
 }
 
-}  // namespace conav::ros
+}  // namespace conav::rt

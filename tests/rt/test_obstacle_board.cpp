@@ -1,4 +1,4 @@
-#include "conav/ros/obstacle_board.hpp"
+#include "conav/rt/obstacle_board.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "conav/core/local_planner.hpp"
 
-using namespace conav::ros;
+using namespace conav::rt;
 using conav::core::Circle;
 
 namespace {

@@ -1,4 +1,4 @@
-#include "conav/ros/pose_conversion.hpp"
+#include "conav/rt/pose_conversion.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-using namespace conav::ros;
+using namespace conav::rt;
 using conav::core::kPi;
 using conav::core::Pose2;
 

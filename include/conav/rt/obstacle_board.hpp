@@ -12,7 +12,7 @@
 #include "conav/core/realtime_planner.hpp"
 #include "conav/core/triple_buffer.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 class ObstacleBoard {
  public:
@@ -40,4 +40,4 @@ class ObstacleBoard {
   std::atomic<std::uint64_t> updates_{0};
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

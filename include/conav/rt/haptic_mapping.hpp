@@ -1,5 +1,5 @@
 // The haptic device ↔ unicycle mapping, as in the paper with the Geomagic
-// Touch: stylus forward/back ↔ v, left/right ↔ ω (design brief), and the force
+// Touch: stylus forward/back ↔ v, left/right ↔ ω (docs/paper.md), and the force
 // f = [f_v, f_ω] of eq. 2 rendered along the same two axes. ROS-free.
 //
 // The Touch's omni_state driver publishes the tip position in metres with x to
@@ -19,7 +19,7 @@
 #include "conav/core/forces.hpp"
 #include "conav/core/geometry.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 using Vec3 = Eigen::Vector3d;
 
@@ -60,4 +60,4 @@ struct HapticMapping {
   std::vector<std::string> problems() const;
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

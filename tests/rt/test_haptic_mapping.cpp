@@ -1,4 +1,4 @@
-#include "conav/ros/haptic_mapping.hpp"
+#include "conav/rt/haptic_mapping.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 #include <stdexcept>
 
-using namespace conav::ros;
+using namespace conav::rt;
 using conav::core::ForceCommand;
 using conav::core::Twist;
 

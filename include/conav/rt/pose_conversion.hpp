@@ -9,7 +9,7 @@
 
 #include "conav/core/geometry.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 struct RigidBodyPose {
   double px = 0.0, py = 0.0, pz = 0.0;
@@ -31,4 +31,4 @@ double yawOf(double qx, double qy, double qz, double qw);
 bool planarPose(const RigidBodyPose& body, const BodyCalibration& calibration, core::Pose2& out,
                 char* why = nullptr, std::size_t why_size = 0);
 
-}  // namespace conav::ros
+}  // namespace conav::rt

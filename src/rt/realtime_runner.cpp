@@ -1,4 +1,4 @@
-#include "conav/ros/realtime_runner.hpp"
+#include "conav/rt/realtime_runner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +10,11 @@
 
 #include "conav/core/obstacles.hpp"
 #include "conav/core/realtime_planner.hpp"
-#include "conav/ros/spsc_queue.hpp"
+#include "conav/rt/spsc_queue.hpp"
+#include "conav/sim/episode_step.hpp"
 #include "conav/sim/logs.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 namespace {
 
@@ -115,7 +116,6 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   const auto wall0 = Clock::now();
   const double dt = 1.0 / options_.rate_hz;
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
-  const double goal_radius = params_.pilot.stop_distance;
   const bool plan = options_.mode == core::GuidanceMode::Proposed;
 
   stats_ = LoopStats{};
@@ -123,8 +123,9 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   Watchdog watchdog(options_.max_age_s);
   health_.assign(inputs_.size(), nullptr);
 
-  core::GuidanceController guidance(params_, options_.mode);
-  guidance.setBrakingDeceleration(plant_.brakingDeceleration());
+  sim::StepLimits limits;
+  limits.timeout_s = options_.timeout_s;  // the wall clock's episode time
+  sim::EpisodeStep step(params_, plant_, operator_, scenario_, options_.mode, limits);
   obstacles_.refresh();
   core::RealtimePlannerOptions popt;
   popt.budget_s = options_.planner_budget_s;
@@ -137,22 +138,19 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
     ~Detach() { board.attach(nullptr); }
   } detach{obstacles_};
 
-  plant_.reset(scenario_.start);
-  operator_.reset(scenario_.start, scenario_.goal);
-  for (auto* o : observers_) o->onStart(scenario_, params_);
-
-  sim::EpisodeSummary sum;
-  sum.seed = options_.seed;
-  sum.plant = plant_.name();
-  sum.operator_name = operator_.name();
-  sum.planner = planner_.name();
-  sum.condition = options_.condition;
-  sum.scenario = scenario_.source;
-  sum.outcome = sim::Outcome::Timeout;
-  sum.min_obstacle_distance = std::numeric_limits<double>::infinity();
-  sum.min_clearance = std::numeric_limits<double>::infinity();
+  sim::EpisodeSummary identity;
+  identity.seed = options_.seed;
+  identity.plant = plant_.name();
+  identity.operator_name = operator_.name();
+  identity.planner = planner_.name();
+  identity.condition = options_.condition;
+  identity.scenario = scenario_.source;
+  identity.protocol = scenario_.protocol;
   const double replan_floor = std::max({options_.planner_period_s, 0.5 * options_.planner_budget_s, 1e-3});
-  sum.plan_times_s.reserve(static_cast<std::size_t>(options_.timeout_s / replan_floor) + 64);
+  identity.plan_times_s.reserve(static_cast<std::size_t>(std::min(options_.timeout_s, 3600.0) / replan_floor) + 64);
+  step.reset(identity);  // the plant at the start (hardware: its clock restarts), the operator too
+  sim::RealtimePlans plans(rt);
+  for (auto* o : observers_) o->onStart(scenario_, params_);
 
   // Threads that must not inherit the loop's real-time priority start first.
   if (plan) rt.start();
@@ -177,7 +175,6 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
 
   const core::ForceCommand zero_force{};
   const core::Twist zero_command{};
-  sim::StepRecord rec;
   bool started = false;
   Clock::time_point t_start{};
   bool wait_noted = false;
@@ -185,7 +182,6 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   Clock::time_point first_wake{};
   Clock::time_point prev_wake{};
   Clock::time_point tripped_at{};
-  std::int64_t step = 0;
   double t = 0.0;
   auto deadline = Clock::now() + period;  // after the set-up, so that it counts as no overrun
 
@@ -209,7 +205,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
     const WatchdogVerdict& verdict = watchdog.check(wake, health_.data(), health_.size());
 
     if (stop.load(std::memory_order_relaxed)) {
-      sum.outcome = sim::Outcome::OperatorStopped;
+      step.end(sim::Outcome::OperatorStopped);
       if (options_.verbose) std::fprintf(stderr, "conav-ros: stop requested: commanding zero and ending the run\n");
       break;
     }
@@ -261,68 +257,16 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
         if (verdict.ok && options_.verbose)
           std::fprintf(stderr, "conav-ros:   (stopped for %.1f ms)\n", seconds(wake - tripped_at) * 1e3);
       }
-      const core::PlantState& s = plant_.state();
-      const core::Span<core::Circle> all(obstacles_.current());
-      const double lambda_all = core::nearestObstacle(s.pose.position(), all).distance;
-      sum.min_obstacle_distance = std::min(sum.min_obstacle_distance, lambda_all);
-      sum.min_clearance = std::min(sum.min_clearance, s.clearance);
-      const double goal_distance = (s.pose.position() - scenario_.goal.position()).norm();
-      sum.final_goal_distance = goal_distance;
-      if (s.collided) {
-        sum.outcome = sim::Outcome::Collided;
-        break;
-      }
-      if (goal_distance <= goal_radius) {
-        sum.outcome = sim::Outcome::ReachedGoal;
-        break;
-      }
-      if (operator_.finished()) {
-        sum.outcome = sim::Outcome::OperatorStopped;
-        break;
-      }
-      if (t >= options_.timeout_s) {
-        sum.outcome = sim::Outcome::Timeout;
-        break;
-      }
-
-      core::Twist command = zero_command;
-      core::Twist user = zero_command;
-      if (verdict.ok) {
-        // 3. Algorithm 1 in its thread (wait-free hand-over), Algorithm 2 here
-        const core::Path* new_path = nullptr;
-        if (plan) {
-          rt.publishState(s.pose, s.velocity);
-          if (const core::PlanResult* r = rt.takeNewest()) {
-            ++sum.plans;
-            sum.plan_times_s.push_back(r->total_s);
-            if (r->found()) new_path = &r->path;
-            else ++sum.plan_failures;
-          }
-        }
-        const core::GuidanceOutput& g = guidance.update({s.pose, s.velocity, all, new_path});
-        const core::OperatorOutput u = operator_.act({t, dt, s.pose, s.velocity, g.f});
-        command = u.command;
-        user = u.user;
-        sum.max_force = std::max(sum.max_force, g.f.norm());
-        rec = sim::makeStepRecord(step, s, u, g, lambda_all);  // t: the wall clock's, set below
-      } else {
-        // 4. watchdog tripped: zero force to the hand, zero velocity to the robot
-        user = operator_.act({t, dt, s.pose, s.velocity, zero_force}).user;
-        rec.fc = rec.fo = rec.f = zero_force;
-        rec.lambda_c = std::numeric_limits<double>::infinity();  // no f_c acts
-      }
-      plant_.step(command, dt);
-
-      rec.step = step++;
-      rec.t = t;
-      rec.pose = s.pose;
-      rec.user = user;
-      rec.command = command;
-      rec.lambda_o = lambda_all;
-      rec.clearance = s.clearance;
-      writer->push(rec);
+      // 3. the episode step on the wall clock: Algorithm 1's newest plan from its thread (wait-free hand-over),
+      //    Algorithm 2 here; with the watchdog tripped, zero force to the hand and zero velocity to the robot.
+      sim::StepInput in;
+      in.t = t;
+      in.dt = dt;
+      in.obstacles = core::Span<core::Circle>(obstacles_.current());
+      in.hold = !verdict.ok;
+      if (!step.tick(in, plan ? &plans : nullptr)) break;
+      writer->push(step.record());
     }
-
     const auto done = Clock::now();
     stats_.compute.add(seconds(done - wake));
     deadline += period;
@@ -347,11 +291,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   stats_.log_dropped = writer->dropped();
   stats_.plans = rt.plansCompleted();
 
-  sum.reached_goal = sum.outcome == sim::Outcome::ReachedGoal;
-  sum.collided = sum.outcome == sim::Outcome::Collided;
-  sum.duration_s = started ? t : 0.0;
-  sum.steps = step;
-  sum.wall_s = seconds(Clock::now() - wall0);
+  sim::EpisodeSummary sum = step.finish(started ? t : 0.0, seconds(Clock::now() - wall0));
   if (!started) {
     sum.min_obstacle_distance = sum.min_clearance = std::numeric_limits<double>::infinity();
     sum.final_goal_distance = std::numeric_limits<double>::quiet_NaN();
@@ -363,4 +303,4 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   return sum;
 }
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -1,6 +1,6 @@
-#include "conav/ros/obstacle_board.hpp"
+#include "conav/rt/obstacle_board.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 ObstacleBoard::ObstacleBoard(std::vector<core::Circle> fixed)
     : fixed_(std::move(fixed)), buffer_(fixed_), latest_(fixed_) {}
@@ -23,4 +23,4 @@ void ObstacleBoard::attach(core::RealtimePlanner* planner) {
 
 bool ObstacleBoard::refresh() { return buffer_.update(); }
 
-}  // namespace conav::ros
+}  // namespace conav::rt

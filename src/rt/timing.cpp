@@ -1,4 +1,4 @@
-#include "conav/ros/timing.hpp"
+#include "conav/rt/timing.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstring>
 
-namespace conav::ros {
+namespace conav::rt {
 
 void sleepUntil(Clock::time_point deadline) {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline.time_since_epoch()).count();
@@ -62,4 +62,4 @@ double Histogram::percentile(double p) const {
   return max_;
 }
 
-}  // namespace conav::ros
+}  // namespace conav::rt

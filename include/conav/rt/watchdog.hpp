@@ -8,9 +8,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "conav/ros/live_input.hpp"
+#include "conav/rt/live_input.hpp"
 
-namespace conav::ros {
+namespace conav::rt {
 
 enum class StreamFault {
   None,
@@ -50,4 +50,4 @@ class Watchdog {
   std::uint64_t trips_ = 0;
 };
 
-}  // namespace conav::ros
+}  // namespace conav::rt

@@ -1,0 +1,139 @@
+// The one episode step: a tick of the episode loop, the same for every
+// runner. `conav run` and `conav batch` (sim::EpisodeRunner, simulated clock),
+// `conav-view` (viewer::Session) and `conav-ros` (rt::RealtimeRunner, wall
+// clock) differ only in their clock, their planner schedule (a PlanSource) and
+// their I/O; this is where Algorithm 2 runs. Per tick:
+//   termination (collision, goal within pilot.stop_distance, operator done,
+//   timeout) → planner hand-over → GuidanceController::update (Algorithm 2) →
+//   Operator::act with f (eq. 9) → SpeedSupervisor::filter → the log row →
+//   Plant::step → the summary's running figures.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "conav/core/guidance.hpp"
+#include "conav/core/local_planner.hpp"
+#include "conav/core/operator.hpp"
+#include "conav/core/plant.hpp"
+#include "conav/core/realtime_planner.hpp"
+#include "conav/core/supervisor.hpp"
+#include "conav/sim/episode.hpp"
+#include "conav/sim/scenario.hpp"
+
+namespace conav::sim {
+
+/// Where a tick's plan comes from: one of the LocalPlanner seam's two schedules.
+class PlanSource {
+ public:
+  virtual ~PlanSource() = default;
+  /// The plan to hand to Algorithm 2 at this tick, or nullptr; called once per
+  /// tick, before the guidance updates. The result lives until the next call.
+  virtual const core::PlanResult* take(std::int64_t step, const core::PlantState& state,
+                                       core::Span<core::Circle> obstacles, const core::GuidanceController& guidance) = 0;
+};
+
+/// The deterministic schedule inside the loop (DeterministicPlanSchedule).
+class DeterministicPlans final : public PlanSource {
+ public:
+  DeterministicPlans(const core::Params& params, core::LocalPlanner& planner, std::uint64_t seed,
+                     bool skip_discarded = true)
+      : schedule_(params, seed, skip_discarded), planner_(planner) {}
+  const core::PlanResult* take(std::int64_t step, const core::PlantState& state, core::Span<core::Circle> obstacles,
+                               const core::GuidanceController& guidance) override {
+    return schedule_.plan(step, state, obstacles, guidance, planner_);
+  }
+
+ private:
+  DeterministicPlanSchedule schedule_;
+  core::LocalPlanner& planner_;
+};
+
+/// The real-time schedule: the newest plan of core::RealtimePlanner's thread,
+/// which is told q_r and q̇_r every tick.
+class RealtimePlans final : public PlanSource {
+ public:
+  explicit RealtimePlans(core::RealtimePlanner& planner) : planner_(planner) {}
+  const core::PlanResult* take(std::int64_t, const core::PlantState& state, core::Span<core::Circle>,
+                               const core::GuidanceController&) override {
+    planner_.publishState(state.pose, state.velocity);
+    return planner_.takeNewest();
+  }
+
+ private:
+  core::RealtimePlanner& planner_;
+};
+
+/// What a runner tells the step about this tick.
+struct StepInput {
+  double t = 0.0;                   ///< episode time: the plant's (simulated clock) or the wall clock's
+  double dt = 0.001;                ///< the tick's length, for the operator
+  core::Span<core::Circle> obstacles;  ///< every known obstacle now
+  /// The watchdog stopped guidance (a stale or invalid stream): zero force to
+  /// the operator and a zero command to the plant, no plan taken, the row
+  /// keeping the last guidance figures with zero forces.
+  bool hold = false;
+};
+
+/// Which limits end an episode: simulated runs count steps (exact), wall-clock
+/// runs compare the episode time.
+struct StepLimits {
+  std::int64_t max_steps = std::numeric_limits<std::int64_t>::max();
+  double timeout_s = std::numeric_limits<double>::infinity();
+};
+
+class EpisodeStep {
+ public:
+  /// `op` may be swapped between ticks (setOperator); plant and operator outlive the step.
+  EpisodeStep(const core::Params& params, core::Plant& plant, core::Operator& op, const Scenario& scenario,
+              core::GuidanceMode mode = core::GuidanceMode::Proposed, StepLimits limits = {});
+
+  /// A new episode: the plant at rest at the start, the operator reset, Algorithm 2's path cleared, the
+  /// summary's figures restarted. `identity` names the run in the summary (seed, plant, operator, ...).
+  void reset(const EpisodeSummary& identity);
+
+  /// One tick; false, with nothing stepped, once the episode has ended (summary().outcome says why).
+  bool tick(const StepInput& in, PlanSource* plans);
+
+  /// Guidance for another condition (the viewer's G key): a fresh Algorithm 2, P cleared.
+  void setMode(core::GuidanceMode mode);
+  void setOperator(core::Operator& op) { op_ = &op; }
+  void setLimits(StepLimits limits) { limits_ = limits; }
+
+  std::int64_t steps() const { return step_; }
+  bool ended() const { return ended_; }
+  /// This tick's row (valid after a tick that returned true) and its plan (nullptr: none this tick).
+  const StepRecord& record() const { return record_; }
+  const core::PlanResult* plan() const { return plan_; }
+  const core::GuidanceController& guidance() const { return *guidance_; }
+  const core::GuidanceOutput& guidanceOutput() const { return out_; }
+  core::GuidanceMode mode() const { return mode_; }
+  /// The running summary; outcome, reached_goal and collided are set once the episode ended.
+  const EpisodeSummary& summary() const { return summary_; }
+  /// The summary with the episode's duration and step count filled in.
+  EpisodeSummary finish(double duration_s, double wall_s) const;
+  /// Ends the episode from outside (a stop request, the viewer's reset): the outcome is recorded.
+  void end(Outcome outcome);
+
+ private:
+  core::Params params_;
+  core::Plant& plant_;
+  core::Operator* op_;
+  const Scenario& scenario_;
+  core::GuidanceMode mode_;
+  StepLimits limits_;
+  std::unique_ptr<core::GuidanceController> guidance_;
+  core::SpeedSupervisor supervisor_;
+  StandstillTracker standstill_;
+  EpisodeSummary summary_;
+  StepRecord record_;
+  core::GuidanceOutput out_;
+  const core::PlanResult* plan_ = nullptr;
+  std::int64_t step_ = 0;
+  bool ended_ = false;
+};
+
+}  // namespace conav::sim

@@ -1,0 +1,17 @@
+# conav::rt — the real-time loop without ROS: wall-clock pacing and SCHED_FIFO,
+# timing histograms, stream health and the watchdog, the SPSC queue, the
+# obstacle board, pose conversion and the haptic device mapping, and the
+# real-time runner (the episode step on the wall clock). conav-ros, conav-view
+# and the hardware-in-the-loop modes build on it; it is built and tested in
+# the default build.
+add_library(conav_rt
+  timing.cpp
+  watchdog.cpp
+  obstacle_board.cpp
+  haptic_mapping.cpp
+  pose_conversion.cpp
+  realtime_runner.cpp
+)
+add_library(conav::rt ALIAS conav_rt)
+target_link_libraries(conav_rt PUBLIC conav_core conav_config conav_sim Threads::Threads)
+conav_warnings(conav_rt)

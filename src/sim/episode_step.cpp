@@ -1,0 +1,136 @@
+#include "conav/sim/episode_step.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "conav/core/obstacles.hpp"
+
+namespace conav::sim {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
+EpisodeStep::EpisodeStep(const core::Params& params, core::Plant& plant, core::Operator& op, const Scenario& scenario,
+                         core::GuidanceMode mode, StepLimits limits)
+    : params_(params), plant_(plant), op_(&op), scenario_(scenario), mode_(mode), limits_(limits),
+      supervisor_(params) {
+  setMode(mode);
+}
+
+void EpisodeStep::setMode(core::GuidanceMode mode) {
+  mode_ = mode;
+  guidance_ = std::make_unique<core::GuidanceController>(params_, mode_);
+  guidance_->setBrakingDeceleration(plant_.brakingDeceleration());
+}
+
+void EpisodeStep::reset(const EpisodeSummary& identity) {
+  plant_.reset(scenario_.start);
+  op_->reset(scenario_.start, scenario_.goal);
+  guidance_->reset();
+  standstill_.reset();
+  summary_ = identity;
+  summary_.outcome = Outcome::Timeout;
+  summary_.reached_goal = summary_.collided = false;
+  summary_.min_obstacle_distance = summary_.min_clearance = kInfinity;
+  summary_.final_goal_distance = summary_.max_force = summary_.longest_standstill_s = 0.0;
+  summary_.plans = summary_.plan_failures = 0;
+  summary_.supervised_steps = 0;
+  summary_.plan_times_s.clear();
+  record_ = StepRecord{};
+  out_ = core::GuidanceOutput{};
+  out_.lambda_o = out_.lambda_c = out_.lambda_p = kInfinity;  // nothing measured yet
+  plan_ = nullptr;
+  step_ = 0;
+  ended_ = false;
+}
+
+void EpisodeStep::end(Outcome outcome) {
+  ended_ = true;
+  summary_.outcome = outcome;
+  summary_.reached_goal = outcome == Outcome::ReachedGoal;
+  summary_.collided = outcome == Outcome::Collided;
+}
+
+EpisodeSummary EpisodeStep::finish(double duration_s, double wall_s) const {
+  EpisodeSummary s = summary_;
+  s.duration_s = duration_s;
+  s.wall_s = wall_s;
+  s.steps = step_;
+  return s;
+}
+
+bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
+  plan_ = nullptr;
+  if (ended_) return false;
+  const core::PlantState& s = plant_.state();
+
+  // The summary's running figures, and termination in this order.
+  standstill_.add(s.t, s.pose.position());
+  summary_.longest_standstill_s = standstill_.longest();
+  const double lambda_all = core::nearestObstacle(s.pose.position(), in.obstacles).distance;
+  summary_.min_obstacle_distance = std::min(summary_.min_obstacle_distance, lambda_all);
+  summary_.min_clearance = std::min(summary_.min_clearance, s.clearance);
+  const double goal_distance = (s.pose.position() - scenario_.goal.position()).norm();
+  summary_.final_goal_distance = goal_distance;
+  if (s.collided) {
+    end(Outcome::Collided);
+    return false;
+  }
+  if (goal_distance <= params_.pilot.stop_distance) {  // paper: the pilot stops 0.25 from the goal
+    end(Outcome::ReachedGoal);
+    return false;
+  }
+  if (op_->finished()) {
+    end(Outcome::OperatorStopped);
+    return false;
+  }
+  if (step_ >= limits_.max_steps || in.t >= limits_.timeout_s || (!in.hold && !s.pose.isFinite())) {
+    end(Outcome::Timeout);
+    return false;
+  }
+
+  if (in.hold) {
+    // The watchdog holds the robot: zero force to the hand, zero velocity to the plant.
+    const core::OperatorOutput u = op_->act({in.t, in.dt, s.pose, s.velocity, {}});
+    record_.step = step_;
+    record_.t = in.t;
+    record_.pose = s.pose;
+    record_.user = u.user;
+    record_.command = {};
+    record_.fc = record_.fo = record_.f = {};
+    record_.lambda_o = lambda_all;
+    record_.clearance = s.clearance;
+    record_.lambda_c = kInfinity;  // no f_c acts
+    record_.supervised = false;
+    plant_.step({}, in.dt);
+    ++step_;
+    return true;
+  }
+
+  // Algorithm 1 on the runner's schedule; the guidance never waits for a plan.
+  const core::Path* new_path = nullptr;
+  if (mode_ == core::GuidanceMode::Proposed && plans != nullptr) {
+    plan_ = plans->take(step_, s, in.obstacles, *guidance_);
+    if (plan_ != nullptr) {
+      ++summary_.plans;
+      summary_.plan_times_s.push_back(plan_->total_s);
+      if (!plan_->found()) ++summary_.plan_failures;
+      else new_path = &plan_->path;
+    }
+  }
+
+  // Algorithm 2, the operator (eq. 9), the supervisory speed limit (off unless configured), the plant.
+  out_ = guidance_->update({s.pose, s.velocity, in.obstacles, new_path});
+  const core::OperatorOutput u = op_->act({in.t, in.dt, s.pose, s.velocity, out_.f});
+  summary_.max_force = std::max(summary_.max_force, out_.f.norm());
+  const core::SupervisedCommand sent = supervisor_.filter(u.command, s.pose, guidance_->activeObstacles());
+  summary_.supervised_steps += sent.acted ? 1 : 0;
+  record_ = makeStepRecord(step_, s, u, out_, lambda_all, sent);
+  record_.t = in.t;
+  plant_.step(sent.command, in.dt);
+  ++step_;
+  return true;
+}
+
+}  // namespace conav::sim
