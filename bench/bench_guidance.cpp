@@ -1,5 +1,5 @@
 // One GuidanceController::update with 10 active obstacles and a 200-point path
-// (issue target: < 2 µs median). Run:
+// (target: < 2 µs median). Run:
 //   build/bench/conav_bench_guidance --benchmark_repetitions=20 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -10,11 +10,21 @@
 
 using namespace conav::core;
 
-// state.range(0): 0 = eq. 8's plant (the paper's nearest-obstacle f_c), 1 =
-// a plant that brakes at robot.a_max (MuJoCo, the real Jetbot: f_c from λ_c,
-// a pass over the active obstacles).
+// state.range(0): 0 = the paper's f_c (the nearest obstacle); 1 = f_c from the
+// stopping point on a plant that brakes at robot.a_max (MuJoCo, the real
+// Jetbot); 2 = configs/paper.yaml's f_c (the stopping point with a lead,
+// merged gaps, the clipped sum at the look-ahead point, the tangential share).
 static void BM_GuidanceUpdate(benchmark::State& state) {
   Params params;
+  if (state.range(0) >= 1) params.guidance.fc_reference = FcReference::StoppingPoint;
+  if (state.range(0) == 2) {
+    params.guidance.fc_lead_time = 0.2;
+    params.guidance.fc_merge_gap = 0.4;
+    params.guidance.fc_combine = FcCombine::Sum;
+    params.guidance.fc_point = FcPoint::Lookahead;
+    params.guidance.fc_tangential = 0.1;
+    params.guidance.angular_gain = 12.0;
+  }
   std::vector<Circle> obstacles;
   for (int i = 0; i < 10; ++i) {  // 10 obstacles, all within the 1.5 m detection radius
     const double a = 2.0 * kPi * i / 10.0;
@@ -27,7 +37,7 @@ static void BM_GuidanceUpdate(benchmark::State& state) {
   }
   const Path path(poses);
   GuidanceController controller(params);
-  if (state.range(0) == 1) controller.setBrakingDeceleration(params.robot.a_max);
+  if (state.range(0) >= 1) controller.setBrakingDeceleration(params.robot.a_max);
   GuidanceInput in;
   in.pose = {0.5, 0.25, 0.2};
   in.velocity = {0.98, 0.2, 0.1};
@@ -43,7 +53,7 @@ static void BM_GuidanceUpdate(benchmark::State& state) {
   }
   state.counters["active"] = static_cast<double>(controller.activeObstacles().size());
 }
-BENCHMARK(BM_GuidanceUpdate)->ArgName("braking")->Arg(0)->Arg(1);
+BENCHMARK(BM_GuidanceUpdate)->ArgName("fc")->Arg(0)->Arg(1)->Arg(2);
 
 // The same tick when a new path arrives and is copied in (Algorithm 2, lines 1–4).
 static void BM_GuidanceUpdateWithNewPath(benchmark::State& state) {
