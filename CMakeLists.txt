@@ -47,7 +47,13 @@ if(NOT TARGET conav_ompl)
   target_link_libraries(conav_ompl INTERFACE ${OMPL_LIBRARIES})
 endif()
 
-# The one version string: project() above, for every program's --version and the package's version file.
+# The one version string: project() above, for every program's --version and the package's version file;
+# package.xml (the ROS workspace's view of conav) must say the same.
+file(READ ${PROJECT_SOURCE_DIR}/package.xml _conav_package_xml)
+string(REGEX MATCH "<version>([^<]*)</version>" _conav_package_version "${_conav_package_xml}")
+if(NOT CMAKE_MATCH_1 STREQUAL PROJECT_VERSION)
+  message(FATAL_ERROR "package.xml has version '${CMAKE_MATCH_1}', project() ${PROJECT_VERSION}: make them agree")
+endif()
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/conav/version.hpp @ONLY)
 add_library(conav_version INTERFACE)
 target_include_directories(conav_version INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

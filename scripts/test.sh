@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Builds conav and runs the whole test suite (docs/testing.md): a Release build,
-# then the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer,
-# then the real-time threads' hand-overs under ThreadSanitizer, then the ROS
-# hardware backend (-DCONAV_WITH_ROS=ON, its own build dir) against a loopback
-# ROS master, and conav-ros on a lab PC without MuJoCo.
+# Builds conav and runs the whole test suite (docs/testing.md): a Release build
+# with the ROS backend and MuJoCo (so the hardware-in-the-loop modes are
+# tested), then the unit tests again under AddressSanitizer +
+# UndefinedBehaviorSanitizer, then the real-time threads' hand-overs under
+# ThreadSanitizer, then the ROS loopback tests against a real ROS master, and
+# last conav-ros alone as a lab PC without MuJoCo builds it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONAV_WITH_ROS=ON >/dev/null
 cmake --build build -j"$JOBS"
-ctest --test-dir build -j"$JOBS" --output-on-failure
+ctest --test-dir build -j"$JOBS" --output-on-failure -LE ros
 
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONAV_SANITIZE=address,undefined \
   -DCONAV_BUILD_BENCH=OFF >/dev/null
@@ -27,10 +28,13 @@ for t in core/test_core_realtime_planner rt/test_rt_realtime_runner viewer/test_
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 "build-tsan/tests/$t"
 done
 
-# The ROS backend: unit tests and the loopback integration test (tests/ros/run_ros_tests.sh:
-# rosmaster on 127.0.0.1, simulated robot and stylus nodes, conav-ros between them).
-# MuJoCo off: the ROS layer does not need it, and the stage builds only its own targets.
-cmake -S . -B build-ros -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONAV_WITH_ROS=ON -DCONAV_BUILD_BENCH=OFF \
-  -DCONAV_WITH_MUJOCO=OFF >/dev/null
-cmake --build build-ros -j"$JOBS" --target conav_ros_tests
-ctest --test-dir build-ros --output-on-failure -L ros
+# The ROS backend (docs/ros.md): package.xml and the launch files, then the loopback integration test
+# (tests/ros/run_ros_tests.sh: rosmaster on 127.0.0.1, the simulated robot and stylus nodes, conav-ros
+# between them in every mode, hardware in the loop included).
+ctest --test-dir build --output-on-failure -L ros
+
+# A lab PC without MuJoCo: conav-ros still configures and builds (the kinematic plant only).
+cmake -S . -B build-ros-nomujoco -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONAV_WITH_ROS=ON -DCONAV_WITH_MUJOCO=OFF \
+  -DCONAV_BUILD_TESTS=OFF -DCONAV_BUILD_BENCH=OFF >/dev/null
+cmake --build build-ros-nomujoco -j"$JOBS" --target conav-ros
+build-ros-nomujoco/src/ros/conav-ros --version

@@ -1,11 +1,14 @@
-// conav-ros: the guidance of `conav run`, unchanged, on the real robot. The
-// Jetbot is driven over ROS 1 (geometry_msgs/Twist), its pose comes from motion
-// capture (geometry_msgs/PoseStamped), the person steers with a Geomagic Touch
-// (stylus PoseStamped in, omni_msgs/OmniFeedback or WrenchStamped out), and the
-// obstacles come from the scenario file (and optionally a topic). Writes the
-// same DIR/log.csv, DIR/summary.json and DIR/scenario.yaml as `conav run`, plus
+// conav-ros: the guidance of `conav run`, unchanged, on the wall clock over
+// ROS 1, with any plant and any operator: the real Jetbot (--plant ros:
+// geometry_msgs/Twist out, its pose from motion capture as PoseStamped) or a
+// simulated one (mujoco, kinematic), and a Geomagic Touch in a person's hand
+// (--operator ros-haptic: stylus PoseStamped in, omni_msgs/OmniFeedback or
+// WrenchStamped out) or the virtual pilot (pilot, stylus). The obstacles come
+// from the scenario file (and optionally a topic). Writes the same
+// DIR/log.csv, DIR/summary.json and DIR/scenario.yaml as `conav run`, plus
 // DIR/ros_stats.json (force-loop rate and jitter, pose → command latency,
-// watchdog events). docs/ros.md documents the lab set-up.
+// watchdog events, sim time against wall time). docs/ros.md documents the lab
+// set-up and the hardware-in-the-loop modes.
 //
 // Exit codes: 0 an episode ran (whatever its outcome), 2 bad input, 3 the
 // streams never became healthy (--wait-timeout), 1 anything else.
@@ -34,6 +37,8 @@
 #include "conav/ros/ros_haptic_operator.hpp"
 #include "conav/ros/ros_obstacles.hpp"
 #include "conav/ros/ros_plant.hpp"
+#include "conav/ros/ros_visualizer.hpp"
+#include "conav/sim/episode_setup.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/sim/scenario.hpp"
@@ -99,6 +104,12 @@ int main(int argc, char** argv) {
   conav::ros::RosHapticOptions haptic_opts;
   conav::rt::HapticMapping& map = haptic_opts.mapping;
   std::string force_msg = "omni", center = "0,0,0", forward_axis = "+y", left_axis = "-x", obstacles_topic;
+  std::string plant_name = "ros", op_name = "ros-haptic", obstacles_publisher;
+  conav::ros::RosVisualizerOptions vis;
+  vis.sim_pose_topic = "conav/sim_pose";
+  std::vector<std::string> plants{"ros"}, operators{"ros-haptic"};
+  for (const auto& n : conav::sim::plantNames()) plants.push_back(n);
+  for (const auto& n : conav::sim::operatorNames()) operators.push_back(n);
 
   app.set_version_flag("--version", "conav-ros " CONAV_VERSION);
   app.add_option("--config", config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
@@ -106,6 +117,16 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--out", out, "output directory: log.csv, summary.json, scenario.yaml, ros_stats.json")->required();
   app.add_option("--seed", seed, "seeds the planner")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--plant", plant_name,
+                 "what is driven: ros (the real Jetbot: Twist out, motion capture in), or a simulated robot in real "
+                 "time (hardware in the loop): mujoco (the Jetbot's physics), kinematic (eq. 8)")
+      ->check(CLI::IsMember(plants))
+      ->capture_default_str();
+  app.add_option("--operator", op_name,
+                 "who steers: ros-haptic (a Geomagic Touch on ROS: a person), pilot (eq. 9's virtual pilot), "
+                 "stylus (the virtual pilot's hand on the MuJoCo stylus)")
+      ->check(CLI::IsMember(operators))
+      ->capture_default_str();
   app.add_option("--condition", condition, "forces fed back: proposed (f_c + f_o), collision-only, none")
       ->check(CLI::IsMember(conav::sim::conditionNames()))
       ->capture_default_str();
@@ -162,6 +183,28 @@ int main(int argc, char** argv) {
   app.add_option("--force-scale", map.force_scale, "N rendered for a force worth a full-travel command")
       ->capture_default_str();
   app.add_option("--force-max", map.force_max, "stylus force clamp (N)")->capture_default_str();
+  app.add_option("--pose-publisher", plant_opts.publisher,
+                 "the only node whose poses drive the robot (e.g. /vrpn_client_node); default: the first one seen. "
+                 "Another publisher on the topic stops the robot until it is gone");
+  app.add_option("--stylus-publisher", haptic_opts.publisher,
+                 "the only node whose stylus poses steer (e.g. /omni_state); default: the first one seen");
+  app.add_option("--obstacles-publisher", obstacles_publisher,
+                 "the only node whose obstacle sets are used; default: the first one seen");
+  app.add_option("--sim-pose-topic", vis.sim_pose_topic,
+                 "a simulated plant's pose, published as PoseStamped for the lab's tooling (never the motion-capture "
+                 "topic unless given); empty: none")
+      ->capture_default_str();
+  app.add_option("--sim-pose-rate", vis.sim_pose_rate_hz, "its rate (Hz)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--markers-topic", vis.markers_topic,
+                 "RViz markers (visualization_msgs/MarkerArray): obstacles, path, goals, forces, detection radius, "
+                 "robot; empty: none")
+      ->capture_default_str();
+  app.add_option("--markers-rate", vis.rate_hz, "markers and TF rate (Hz), off the force loop")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--frame-id", vis.frame_id, "the world (motion-capture) frame of the markers and the TF")
+      ->capture_default_str();
+  app.add_option("--robot-frame", vis.robot_frame, "the robot's TF frame (empty: no TF)")->capture_default_str();
   app.add_option("--obstacles-topic", obstacles_topic,
                  "extra obstacles (geometry_msgs/PolygonStamped: x, y centre, z radius; each message replaces the "
                  "last); off by default");
@@ -206,6 +249,18 @@ int main(int argc, char** argv) {
   run_opts.verbose = !quiet;
   plant_opts.header_stamps = !arrival_times;
   plant_opts.velocity_gap_s = max_age;
+  plant_opts.intruder_hold_s = max_age;
+  haptic_opts.intruder_hold_s = max_age;
+  const bool real_plant = plant_name == "ros", real_operator = op_name == "ros-haptic";
+  run_opts.catch_up = !real_plant;  // a simulated plant keeps its sim time on the wall clock
+  run_opts.view_rate_hz = vis.markers_topic.empty() && vis.robot_frame.empty() ? 0.0 : vis.rate_hz;
+  if (real_plant) vis.sim_pose_topic.clear();  // the real robot's pose is the motion capture's
+  conav::sim::EpisodeSpec spec;  // the simulated plant and operator, as conav run builds them
+  spec.params = params;
+  spec.scenario = scenario;
+  spec.plant = real_plant ? "kinematic" : plant_name;
+  spec.op = real_operator ? "pilot" : op_name;
+  spec.seed = static_cast<std::uint64_t>(seed);
   plant_opts.robot_radius = params.robot.radius;
   plant_opts.v_max = params.robot.v_max;
   plant_opts.w_max = params.robot.w_max;
@@ -247,11 +302,38 @@ int main(int argc, char** argv) {
     pose_nh.setCallbackQueue(&pose_queue);
     stylus_nh.setCallbackQueue(&stylus_queue);
     conav::rt::ObstacleBoard board(scenario.obstacles);
-    conav::ros::RosPlant plant(pose_nh, plant_opts, board);
-    conav::ros::RosHapticOperator op(stylus_nh, haptic_opts);
+    // The plant and the operator: on ROS (watched by the watchdog) or simulated in real time.
+    std::unique_ptr<conav::ros::RosPlant> ros_plant;
+    std::unique_ptr<conav::ros::RosHapticOperator> ros_op;
+    std::unique_ptr<conav::core::Plant> sim_plant;
+    std::unique_ptr<conav::core::Operator> sim_op;
+    std::vector<conav::rt::LiveInput*> inputs;
+    std::vector<std::string> input_names;  // "pose", "stylus": the streams' names in ros_stats.json
+    try {
+      if (real_plant) {
+        ros_plant = std::make_unique<conav::ros::RosPlant>(pose_nh, plant_opts, board);
+        inputs.push_back(ros_plant.get());
+        input_names.push_back("pose");
+      } else {
+        sim_plant = conav::sim::makePlant(spec);
+      }
+      if (real_operator) {
+        ros_op = std::make_unique<conav::ros::RosHapticOperator>(stylus_nh, haptic_opts);
+        inputs.push_back(ros_op.get());
+        input_names.push_back("stylus");
+      } else {
+        sim_op = conav::sim::makeOperator(spec);
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-ros: %s\n", e.what());
+      return kExitBadInput;
+    }
+    conav::core::Plant& plant = real_plant ? static_cast<conav::core::Plant&>(*ros_plant) : *sim_plant;
+    conav::core::Operator& op = real_operator ? static_cast<conav::core::Operator&>(*ros_op) : *sim_op;
     std::unique_ptr<conav::ros::RosObstacleSubscriber> obstacles_sub;
     if (!obstacles_topic.empty())
-      obstacles_sub = std::make_unique<conav::ros::RosObstacleSubscriber>(nh, obstacles_topic, board);
+      obstacles_sub =
+          std::make_unique<conav::ros::RosObstacleSubscriber>(nh, obstacles_topic, board, obstacles_publisher);
     conav::core::NhRrtStarPlanner planner(params);
     ::ros::AsyncSpinner pose_spinner(1, &pose_queue), stylus_spinner(1, &stylus_queue), spinner(1);
     pose_spinner.start();
@@ -261,8 +343,8 @@ int main(int argc, char** argv) {
 
     auto halt = [&] {  // zero command and zero force, a few times so that they get through
       for (int i = 0; i < 5; ++i) {
-        plant.halt();
-        op.halt();
+        if (ros_plant) ros_plant->halt();
+        if (ros_op) ros_op->halt();
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -271,16 +353,22 @@ int main(int argc, char** argv) {
     try {
       conav::sim::CsvLogWriter log(fs::path(out) / "log.csv");
       conav::sim::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::sim::dumpScenario(scenario));
-      conav::rt::RealtimeRunner runner(params, plant, op, planner, scenario, board, {&plant, &op}, run_opts);
+      conav::rt::RealtimeRunner runner(params, plant, op, planner, scenario, board, inputs, run_opts);
+      conav::ros::RosVisualizer visualizer(nh, vis, params, runner);
       runner.addObserver(&log);
-      if (!quiet)
-        std::fprintf(stderr,
-                     "conav-ros: %.0f Hz force loop; pose '%s' -> Twist '%s' (%.0f Hz); stylus '%s' -> %s '%s'; "
-                     "watchdog %.0f ms; scenario %s\n",
-                     run_opts.rate_hz, plant_opts.pose_topic.c_str(), plant_opts.cmd_topic.c_str(),
-                     plant_opts.cmd_rate_hz, haptic_opts.stylus_topic.c_str(),
-                     force_msg == "omni" ? "OmniFeedback" : "WrenchStamped", haptic_opts.force_topic.c_str(),
-                     max_age * 1e3, scenario.source.c_str());
+      runner.addObserver(&visualizer);
+      if (!quiet) {
+        const std::string robot = real_plant ? "pose '" + plant_opts.pose_topic + "' -> Twist '" + plant_opts.cmd_topic +
+                                                   "' (" + std::to_string(static_cast<int>(plant_opts.cmd_rate_hz)) + " Hz)"
+                                             : "simulated " + plant_name + " robot" +
+                                                   (vis.sim_pose_topic.empty() ? "" : ", its pose on '" + vis.sim_pose_topic + "'");
+        const std::string hand = real_operator ? "stylus '" + haptic_opts.stylus_topic + "' -> " +
+                                                     (force_msg == "omni" ? "OmniFeedback" : "WrenchStamped") + " '" +
+                                                     haptic_opts.force_topic + "'"
+                                               : "the virtual " + op_name;
+        std::fprintf(stderr, "conav-ros: %.0f Hz force loop; %s; %s; watchdog %.0f ms; scenario %s\n", run_opts.rate_hz,
+                     robot.c_str(), hand.c_str(), max_age * 1e3, scenario.source.c_str());
+      }
       const conav::sim::EpisodeSummary s = runner.run(g_stop);
       halt();
       const conav::rt::LoopStats& st = runner.stats();
@@ -296,25 +384,40 @@ int main(int argc, char** argv) {
       j["force_loop"]["jitter_s"] = histogramJson(st.jitter);
       j["force_loop"]["wake_latency_s"] = histogramJson(st.wake_latency);
       j["force_loop"]["compute_s"] = histogramJson(st.compute);
-      j["latency"]["pose_receipt_to_command_s"] = histogramJson(plant.latency().receipt_to_command);
-      j["latency"]["pose_stamp_to_command_s"] = histogramJson(plant.latency().stamp_to_command);
-      j["latency"]["pose_stamp_to_receipt_s"] = histogramJson(plant.latency().stamp_to_receipt);
+      j["plant"] = plant_name;
+      j["operator"] = op_name;
+      // A simulated plant advances one dt per tick: its sim time against the episode's wall time shows
+      // whether it kept up with the wall clock (the missed ticks are run back to back).
+      j["sim_time_s"] = real_plant ? nlohmann::json() : nlohmann::json(static_cast<double>(s.steps) / run_opts.rate_hz);
+      j["wall_time_s"] = s.duration_s;
+      j["sim_pose_published"] = visualizer.posesPublished();
+      j["markers_published"] = visualizer.markersPublished();
+      if (ros_plant) {
+        j["latency"]["pose_receipt_to_command_s"] = histogramJson(ros_plant->latency().receipt_to_command);
+        j["latency"]["pose_stamp_to_command_s"] = histogramJson(ros_plant->latency().stamp_to_command);
+        j["latency"]["pose_stamp_to_receipt_s"] = histogramJson(ros_plant->latency().stamp_to_receipt);
+      }
       j["watchdog"]["limit_s"] = max_age;
       j["watchdog"]["trips"] = st.watchdog_trips;
       j["watchdog"]["events"] = nlohmann::json::array();
       for (const auto& e : st.events)
         j["watchdog"]["events"].push_back({{"t", e.t},
                                            {"tripped", e.tripped},
-                                           {"stream", e.stream >= 0 ? (e.stream == 0 ? "pose" : "stylus") : ""},
+                                           {"stream", e.stream >= 0 ? input_names[static_cast<std::size_t>(e.stream)] : ""},
                                            {"fault", conav::rt::toString(e.fault)},
                                            {"age_s", std::isfinite(e.age_s) ? nlohmann::json(e.age_s) : nlohmann::json()},
                                            {"text", e.text}});
-      const conav::rt::StreamHealth& ph = plant.poll();
-      const conav::rt::StreamHealth& sh = op.poll();
-      j["streams"]["pose"] = {{"topic", plant_opts.pose_topic}, {"messages", ph.messages}, {"invalid", ph.invalid_messages}};
-      j["streams"]["stylus"] = {{"topic", haptic_opts.stylus_topic}, {"messages", sh.messages}, {"invalid", sh.invalid_messages}};
-      j["commands_sent"] = plant.commandsSent();
-      j["forces_sent"] = op.forcesSent();
+      if (ros_plant) {
+        const conav::rt::StreamHealth& ph = ros_plant->poll();
+        j["streams"]["pose"] = {{"topic", plant_opts.pose_topic}, {"messages", ph.messages}, {"invalid", ph.invalid_messages}};
+        j["commands_sent"] = ros_plant->commandsSent();
+      }
+      if (ros_op) {
+        const conav::rt::StreamHealth& sh = ros_op->poll();
+        j["streams"]["stylus"] = {{"topic", haptic_opts.stylus_topic}, {"messages", sh.messages}, {"invalid", sh.invalid_messages}};
+        j["forces_sent"] = ros_op->forcesSent();
+      }
+      if (obstacles_sub) j["obstacles_refused"] = obstacles_sub->refused();
       j["plans_completed"] = st.plans;
       j["log_dropped"] = st.log_dropped;
       j["started"] = st.started;
@@ -325,13 +428,20 @@ int main(int argc, char** argv) {
                   "distance %.3f m, max |f| %.3f; wrote %s/{log.csv,summary.json,scenario.yaml,ros_stats.json}\n",
                   s.scenario.c_str(), conav::sim::toString(s.outcome), s.duration_s, static_cast<long long>(s.steps),
                   s.plans, s.plan_failures, s.min_obstacle_distance, s.final_goal_distance, s.max_force, out.c_str());
+      char link[160];  // the robot link: pose -> Twist over ROS, or the simulated plant's clock
+      if (ros_plant)
+        std::snprintf(link, sizeof link, "pose -> command latency p50 %.3f ms p99 %.3f ms",
+                      ros_plant->latency().receipt_to_command.percentile(50) * 1e3,
+                      ros_plant->latency().receipt_to_command.percentile(99) * 1e3);
+      else
+        std::snprintf(link, sizeof link, "simulated %s: %.3f s of sim time in %.3f s of wall time, pose published %llu times",
+                      plant_name.c_str(), static_cast<double>(s.steps) / run_opts.rate_hz, s.duration_s,
+                      static_cast<unsigned long long>(visualizer.posesPublished()));
       std::printf("force loop: %.1f Hz (nominal %.0f), period p50 %.3f ms p99 %.3f ms max %.3f ms, jitter p99 %.3f ms, "
-                  "%llu overruns, %s; pose -> command latency p50 %.3f ms p99 %.3f ms; watchdog trips %llu\n",
+                  "%llu overruns, %s; %s; watchdog trips %llu\n",
                   st.rate_hz, run_opts.rate_hz, st.period.percentile(50) * 1e3, st.period.percentile(99) * 1e3,
                   st.period.max() * 1e3, st.jitter.percentile(99) * 1e3, static_cast<unsigned long long>(st.overruns),
-                  st.scheduler.c_str(), plant.latency().receipt_to_command.percentile(50) * 1e3,
-                  plant.latency().receipt_to_command.percentile(99) * 1e3,
-                  static_cast<unsigned long long>(st.watchdog_trips));
+                  st.scheduler.c_str(), link, static_cast<unsigned long long>(st.watchdog_trips));
       std::fflush(stdout);
       if (!st.started) rc = kExitNoData;
     } catch (const conav::sim::OutputError& e) {

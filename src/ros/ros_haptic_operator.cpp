@@ -18,7 +18,10 @@ ForceMessage parseForceMessage(const std::string& name) {
 }
 
 RosHapticOperator::RosHapticOperator(::ros::NodeHandle& nh, const RosHapticOptions& options)
-    : options_(options), mapping_(options.mapping), stream_name_("stylus '" + options.stylus_topic + "'") {
+    : options_(options),
+      mapping_(options.mapping),
+      stream_name_("stylus '" + options.stylus_topic + "'"),
+      gate_(options.publisher, options.intruder_hold_s) {
   if (options_.force_message == ForceMessage::OmniFeedback)
     force_pub_ = nh.advertise<omni_msgs::OmniFeedback>(options_.force_topic, 10);
   else
@@ -28,16 +31,23 @@ RosHapticOperator::RosHapticOperator(::ros::NodeHandle& nh, const RosHapticOptio
                              ::ros::TransportHints().tcpNoDelay());
 }
 
-void RosHapticOperator::onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+void RosHapticOperator::onStylus(const ::ros::MessageEvent<const geometry_msgs::PoseStamped>& event) {
+  const geometry_msgs::PoseStamped::ConstPtr& msg = event.getMessage();
   Sample& s = samples_.back();
   s.receipt = rt::Clock::now();
   const auto& p = msg->pose.position;
   s.position = rt::Vec3(p.x, p.y, p.z);
-  s.valid = s.position.allFinite();
   ++cb_messages_;
-  if (!s.valid) {
+  if (gate_.admit(event.getPublisherName(), s.receipt, last_detail_, sizeof last_detail_) !=
+      rt::PublisherGate::Verdict::Admit) {
+    s.valid = false;
     ++cb_invalid_;
-    std::snprintf(last_detail_, sizeof last_detail_, "non-finite value: position [%g, %g, %g]", p.x, p.y, p.z);
+  } else {
+    s.valid = s.position.allFinite();
+    if (!s.valid) {
+      ++cb_invalid_;
+      std::snprintf(last_detail_, sizeof last_detail_, "non-finite value: position [%g, %g, %g]", p.x, p.y, p.z);
+    }
   }
   std::memcpy(s.detail, last_detail_, sizeof s.detail);
   std::snprintf(s.frame, sizeof s.frame, "%s", msg->header.frame_id.c_str());

@@ -23,12 +23,20 @@ std::vector<core::Circle> circlesFromPolygon(const geometry_msgs::PolygonStamped
   return out;
 }
 
-RosObstacleSubscriber::RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, rt::ObstacleBoard& board)
-    : board_(board), topic_(topic) {
+RosObstacleSubscriber::RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, rt::ObstacleBoard& board,
+                                             const std::string& publisher)
+    : board_(board), topic_(topic), gate_(publisher, 0.0) {
   sub_ = nh.subscribe(topic_, 1, &RosObstacleSubscriber::onObstacles, this);
 }
 
-void RosObstacleSubscriber::onObstacles(const geometry_msgs::PolygonStamped::ConstPtr& msg) {
+void RosObstacleSubscriber::onObstacles(const ::ros::MessageEvent<const geometry_msgs::PolygonStamped>& event) {
+  const geometry_msgs::PolygonStamped::ConstPtr& msg = event.getMessage();
+  char why[256] = {};
+  if (gate_.admit(event.getPublisherName(), rt::Clock::now(), why, sizeof why) != rt::PublisherGate::Verdict::Admit) {
+    if (refused_.fetch_add(1, std::memory_order_relaxed) == 0)
+      std::fprintf(stderr, "conav-ros: obstacles '%s': refused: %s\n", topic_.c_str(), why);
+    return;
+  }
   std::size_t dropped = 0;
   const std::vector<core::Circle> circles = circlesFromPolygon(*msg, &dropped);
   if (dropped > 0)

@@ -15,6 +15,7 @@ RosPlant::RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const 
     : options_(options),
       obstacles_(obstacles),
       stream_name_("pose '" + options.pose_topic + "'"),
+      gate_(options.publisher, options.intruder_hold_s),
       estimator_(options.velocity_tau_s, options.velocity_gap_s) {
   cmd_pub_ = nh.advertise<geometry_msgs::Twist>(options_.cmd_topic, 10);
   // A queue of 10, not 1: every message reaches onPose (a NaN one too, even
@@ -24,8 +25,9 @@ RosPlant::RosPlant(::ros::NodeHandle& nh, const RosPlantOptions& options, const 
   state_.clearance = std::numeric_limits<double>::infinity();
 }
 
-void RosPlant::onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+void RosPlant::onPose(const ::ros::MessageEvent<const geometry_msgs::PoseStamped>& event) {
   const rt::Clock::time_point receipt = rt::Clock::now();
+  const geometry_msgs::PoseStamped::ConstPtr& msg = event.getMessage();
   const bool stamped = !msg->header.stamp.isZero();
   Sample& s = samples_.back();
   s.receipt = receipt;
@@ -34,7 +36,9 @@ void RosPlant::onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   const auto& q = msg->pose.orientation;
   const rt::RigidBodyPose body{p.x, p.y, p.z, q.x, q.y, q.z, q.w};
   ++cb_messages_;
-  s.valid = rt::planarPose(body, options_.calibration, s.pose, last_detail_, sizeof last_detail_);
+  s.valid = gate_.admit(event.getPublisherName(), receipt, last_detail_, sizeof last_detail_) ==
+                rt::PublisherGate::Verdict::Admit &&
+            rt::planarPose(body, options_.calibration, s.pose, last_detail_, sizeof last_detail_);
   if (estimator_reset_.exchange(false, std::memory_order_acq_rel)) estimator_.reset();
   if (s.valid) {
     const double t = options_.header_stamps && stamped ? msg->header.stamp.toSec() : rt::seconds(receipt - t0_);

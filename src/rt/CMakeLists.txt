@@ -10,6 +10,7 @@ add_library(conav_rt
   obstacle_board.cpp
   haptic_mapping.cpp
   pose_conversion.cpp
+  publisher_gate.cpp
   realtime_runner.cpp
 )
 add_library(conav::rt ALIAS conav_rt)

@@ -84,7 +84,14 @@ RealtimeRunner::RealtimeRunner(const core::Params& params, core::Plant& plant, c
       options_(std::move(options)) {
   if (!(options_.rate_hz > 0.0) || !(options_.max_age_s > 0.0))
     throw std::invalid_argument("RealtimeRunner: rate and watchdog limit must be > 0");
+  view_.forEachSlot([](GuidanceView& v) {  // the view's storage, once: the loop copies into it without allocating
+    v.path.reserve(4096);
+    v.active.reserve(256);
+    v.all.reserve(256);
+  });
 }
+
+const GuidanceView* RealtimeRunner::newestView() { return view_.update() ? &view_.front() : nullptr; }
 
 void RealtimeRunner::event(double t, bool tripped, const WatchdogVerdict& v) {
   WatchdogEvent e;
@@ -150,6 +157,9 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   identity.plan_times_s.reserve(static_cast<std::size_t>(std::min(options_.timeout_s, 3600.0) / replan_floor) + 64);
   step.reset(identity);  // the plant at the start (hardware: its clock restarts), the operator too
   sim::RealtimePlans plans(rt);
+  std::uint64_t views = 0;
+  const std::int64_t view_every =
+      options_.view_rate_hz > 0.0 ? std::max<std::int64_t>(1, std::llround(options_.rate_hz / options_.view_rate_hz)) : 0;
   for (auto* o : observers_) o->onStart(scenario_, params_);
 
   // Threads that must not inherit the loop's real-time priority start first.
@@ -266,13 +276,37 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
       in.hold = !verdict.ok;
       if (!step.tick(in, plan ? &plans : nullptr)) break;
       writer->push(step.record());
+      if (view_every > 0 && step.steps() % view_every == 0) {
+        GuidanceView& v = view_.back();
+        const core::GuidanceOutput& g = step.guidanceOutput();
+        v.t = t;
+        v.pose = step.record().pose;
+        v.predicted_goal = g.goal.predicted;
+        v.goal = g.goal.goal;
+        v.fc = g.fc_world;
+        v.fo = g.fo_world;
+        v.f = g.f_world;
+        const auto& path = step.guidance().path().poses();
+        v.path.assign(path.begin(), path.end());
+        v.active.assign(step.guidance().activeObstacles().begin(), step.guidance().activeObstacles().end());
+        v.all.assign(in.obstacles.begin(), in.obstacles.end());
+        v.sequence = ++views;  // counted here: each of the buffer's three slots holds every third view
+        view_.publish();
+      }
     }
     const auto done = Clock::now();
     stats_.compute.add(seconds(done - wake));
     deadline += period;
-    while (deadline + period <= done) {  // late by more than a period: skip the missed ticks, keep the phase
-      deadline += period;
-      ++stats_.overruns;
+    if (options_.catch_up) {
+      // A simulated plant runs the missed ticks back to back (no sleep while the deadline is past), so its
+      // sim time keeps up with the wall clock; more than half a second behind, it gives up on the backlog.
+      if (deadline + period <= done) ++stats_.overruns;
+      if (seconds(done - deadline) > 0.5) deadline = done + period;
+    } else {
+      while (deadline + period <= done) {  // late by more than a period: skip the missed ticks, keep the phase
+        deadline += period;
+        ++stats_.overruns;
+      }
     }
   }
 

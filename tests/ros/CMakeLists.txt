@@ -15,17 +15,21 @@ endfunction()
 
 conav_ros_test(test_ros_obstacles test_ros_obstacles.cpp)
 
-# The simulated lab: a unicycle robot behind a motion-capture stream, and the
-# virtual pilot's hand on a Geomagic Touch driver's topics.
-add_executable(conav_ros_sim_robot sim_robot_node.cpp)
-target_link_libraries(conav_ros_sim_robot PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
-conav_warnings(conav_ros_sim_robot)
-add_executable(conav_ros_sim_stylus sim_stylus_node.cpp)
-target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros CLI11::CLI11)
-conav_warnings(conav_ros_sim_stylus)
+# A second publisher on a trusted topic, and a listener of the markers, the TF and the simulated pose.
+add_executable(conav_ros_intruder intruder_node.cpp)
+target_link_libraries(conav_ros_intruder PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(conav_ros_listen listen_node.cpp)
+target_link_libraries(conav_ros_listen PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-add_custom_target(conav_ros_tests DEPENDS conav-ros conav_ros_sim_robot conav_ros_sim_stylus test_ros_obstacles)
+add_custom_target(conav_ros_tests DEPENDS conav-ros conav_ros_sim_robot conav_ros_sim_stylus conav_ros_intruder
+  conav_ros_listen test_ros_obstacles)
 
 add_test(NAME ros.loopback_integration
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_ros_tests.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/ros-test-out)
 set_tests_properties(ros.loopback_integration PROPERTIES LABELS "ros;no-sanitizer" TIMEOUT 300 RUN_SERIAL TRUE)
+
+# package.xml (catkin_pkg), the launch files (roslaunch's parser, against the programs' --help) and conav.rviz.
+add_test(NAME ros.package_and_launch_files
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_package.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${PROJECT_VERSION})
+set_tests_properties(ros.package_and_launch_files PROPERTIES LABELS "ros")

@@ -2,16 +2,17 @@
 """Checks one loopback run of conav-ros (tests/ros/run_ros_tests.sh) and prints
 its measured figures. Standard library only.
 
-  check_ros_run.py nominal DIR CONAV_RC
-  check_ros_run.py faults  DIR CONAV_RC
+  check_ros_run.py nominal|faults|hil-haptic|hil-robot|intruder DIR CONAV_RC
 
 DIR holds conav/ (conav-ros --out), conav.err (its stderr), robot/ and stylus/
-(the simulated nodes' outputs). Times in the nodes' files are this machine's
+(the simulated nodes' outputs), and for some cases listen.json (what
+conav_ros_listen saw) or intruder.json (when the second publisher spoke). Times in the nodes' files are this machine's
 steady clock (CLOCK_MONOTONIC), shared by every process.
 """
 import csv
 import json
 import os
+import re
 import sys
 
 LOG_HEADER = ("t,x,y,theta,v_user,w_user,v_cmd,w_cmd,fc_v,fc_w,fo_v,fo_w,f_v,f_w,lambda_o,lambda_p,"
@@ -71,7 +72,7 @@ def common(d, rc):
 
 
 def report(stats):
-    fl, lat = stats["force_loop"], stats["latency"]
+    fl = stats["force_loop"]
     print("  force loop: %.1f Hz (nominal %.0f, %s), %d ticks, %d overruns"
           % (fl["rate_hz"], fl["rate_hz_nominal"], fl["scheduler"], fl["ticks"], fl["overruns"]))
     print("    period p50 %s p99 %s max %s; jitter |period - nominal| p50 %s p99 %s max %s"
@@ -79,6 +80,9 @@ def report(stats):
              ms(fl["jitter_s"]["p50"]), ms(fl["jitter_s"]["p99"]), ms(fl["jitter_s"]["max"])))
     print("    wake-up latency p99 %s; tick compute p50 %s p99 %s"
           % (ms(fl["wake_latency_s"]["p99"]), ms(fl["compute_s"]["p50"]), ms(fl["compute_s"]["p99"])))
+    if "latency" not in stats:
+        return
+    lat = stats["latency"]
     r, s, t = lat["pose_receipt_to_command_s"], lat["pose_stamp_to_command_s"], lat["pose_stamp_to_receipt_s"]
     print("  pose message -> Twist: arrival -> publish p50 %s p99 %s max %s (%d poses)"
           % (ms(r["p50"]), ms(r["p99"]), ms(r["max"]), r["count"]))
@@ -228,9 +232,128 @@ def faults(d, rc):
     report(stats)
 
 
+def documented_namespaces():
+    """The MarkerArray namespaces docs/ros.md lists in its RViz section's table."""
+    doc = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "ros.md")
+    with open(doc) as f:
+        text = f.read()
+    section = text.split("\n## RViz", 1)[1].split("\n## ", 1)[0]
+    return set(re.findall(r"^\| `([a-z_]+)` \|", section, re.M))
+
+
+def identity(summary, stats, plant, op):
+    check(summary["plant"] == plant and stats["plant"] == plant, "plant recorded as %s (summary %s, ros_stats %s)"
+          % (plant, summary["plant"], stats["plant"]))
+    check(summary["operator"] == op and stats["operator"] == op, "operator recorded as %s (summary %s, ros_stats %s)"
+          % (op, summary["operator"], stats["operator"]))
+
+
+def loop_rate(stats):
+    fl = stats["force_loop"]
+    check(abs(fl["rate_hz"] - fl["rate_hz_nominal"]) < 0.05 * fl["rate_hz_nominal"],
+          "force loop within 5%% of its rate (%.1f Hz)" % fl["rate_hz"])
+
+
+def hil_haptic(d, rc):
+    print("hardware in the loop, haptic device -> simulated MuJoCo Jetbot (%s):" % d)
+    summary, stats = common(d, rc)
+    identity(summary, stats, "mujoco", "ros-haptic")
+    check(summary["outcome"] in ("reached_goal", "timeout"), "the episode ran to its end (outcome %s after %.2f s)"
+          % (summary["outcome"], summary["duration_s"]))
+    check(not summary["collided"], "no collision of the simulated Jetbot (min clearance %.3f m, final goal distance "
+          "%.3f m)" % (summary["min_clearance"], summary["final_goal_distance"]))
+    loop_rate(stats)
+    sim, wall = stats["sim_time_s"], stats["wall_time_s"]
+    check(wall > 1.0 and abs(sim - wall) <= 0.01 * wall + 0.002,
+          "sim time tracks wall time (%.3f s simulated in %.3f s, %+.2f %%)" % (sim, wall, 100.0 * (sim - wall) / wall))
+    listen = load_json(os.path.join(d, "listen.json"))
+    check(stats["sim_pose_published"] > 0 and listen["sim_poses"] > 0.9 * stats["sim_pose_published"],
+          "the simulated pose reached the lab on conav/sim_pose (%d published, %d received)"
+          % (stats["sim_pose_published"], listen["sim_poses"]))
+    rate = listen["sim_pose_rate_hz"]
+    check(abs(rate - 120.0) < 12.0, "the simulated pose at its configured 120 Hz (%.1f Hz received)" % rate)
+    expected = documented_namespaces()
+    check(len(expected) >= 9, "docs/ros.md lists the MarkerArray namespaces (%s)" % ", ".join(sorted(expected)))
+    check(set(listen["namespaces"]) == expected, "the MarkerArray carries exactly the documented namespaces (got %s)"
+          % ", ".join(sorted(listen["namespaces"])))
+    check(listen["marker_frames"] == ["world"], "markers in the world frame (got %s)" % listen["marker_frames"])
+    check("world -> conav_robot" in listen["tf"] and listen["tf_messages"] > 0,
+          "TF world -> conav_robot published (%d messages, %s)" % (listen["tf_messages"], listen["tf"]))
+    expected_markers = 20.0 * wall  # --markers-rate 20
+    check(0.8 * expected_markers <= stats["markers_published"] <= expected_markers + 2
+          and listen["marker_messages"] >= 0.9 * stats["markers_published"],
+          "markers at their 20 Hz (%d published in %.2f s, %d received)"
+          % (stats["markers_published"], wall, listen["marker_messages"]))
+    forces = [float(r["force"]) for r in load_rows(os.path.join(d, "stylus", "stylus_forces.csv"))]
+    check(any(f > 0.0 for f in forces) and forces[-1] == 0.0,
+          "the stylus felt the guidance (max %.2f N) and zero force last" % max(forces + [0.0]))
+    print("  sim pose: %d published, %.1f Hz received; markers %d; sim %.3f s, wall %.3f s"
+          % (stats["sim_pose_published"], rate, stats["markers_published"], sim, wall))
+    report(stats)
+
+
+def hil_robot(d, rc):
+    print("hardware in the loop, virtual pilot -> robot over ROS (%s):" % d)
+    summary, stats = common(d, rc)
+    identity(summary, stats, "ros", "pilot")
+    robot = load_json(os.path.join(d, "robot", "robot_report.json"))
+    check(summary["outcome"] in ("reached_goal", "timeout"), "the episode ran to its end (outcome %s after %.2f s)"
+          % (summary["outcome"], summary["duration_s"]))
+    check(not summary["collided"] and not robot["collided"] and robot["min_clearance"] > 0.0,
+          "no collision (min clearance %.3f m at the robot, final goal distance %.3f m)"
+          % (robot["min_clearance"], robot["final_goal_distance"]))
+    trips = trips_with_resume(stats)
+    hiccups = [e for e, back in trips if is_hiccup(e, back)]
+    check(len(trips) == len(hiccups), "no watchdog trip but roscpp hiccups (%d trips, %d hiccups)"
+          % (len(trips), len(hiccups)))
+    check("stylus" not in stats.get("streams", {}), "no stylus stream watched (the operator is simulated)")
+    loop_rate(stats)
+    twists = load_rows(os.path.join(d, "robot", "robot_twists.csv"))
+    moving = [r for r in twists if float(r["v"]) != 0.0]
+    check(len(moving) > 0 and float(twists[-1]["v"]) == 0.0 and float(twists[-1]["w"]) == 0.0,
+          "the pilot drove the robot (%d non-zero Twists) and the last Twist is zero" % len(moving))
+    report(stats)
+
+
+def intruder(d, rc):
+    print("a second publisher on the pose topic (%s):" % d)
+    summary, stats = common(d, rc)
+    limit = stats["watchdog"]["limit_s"]
+    period = 1.0 / stats["force_loop"]["rate_hz_nominal"]
+    spoke = load_json(os.path.join(d, "intruder.json"))
+    t_first, t_last = spoke["first_publish_s"], spoke["last_publish_s"]
+    check(spoke["messages"] > 10 and t_first > 0.0, "the intruder published (%d messages)" % spoke["messages"])
+    twists = [(float(r["t"]), float(r["v"]), float(r["w"])) for r in load_rows(os.path.join(d, "robot", "robot_twists.csv"))]
+    with open(os.path.join(d, "conav.err")) as f:
+        err = f.read()
+    check(summary["outcome"] == "operator_stopped", "SIGINT ended the run (outcome %s)" % summary["outcome"])
+    moving = first_twist(twists, t_first - 0.05, False)
+    check(moving is not None and moving < t_first, "the robot was moving before the intruder spoke")
+    tz = first_twist(twists, t_first, True)
+    after = None if tz is None else tz - t_first
+    check(tz is not None and after <= 2 * period + TRANSPORT_SLACK_S,
+          "zero Twist %s after the intruder's first message (bound: 2 periods + loopback allowance)" % ms(after))
+    held = [t for t, v, w in twists if tz is not None and tz <= t < t_last + limit and (v != 0.0 or w != 0.0)]
+    check(tz is not None and not held, "zero while it publishes and for the %.0f ms hold after (%d non-zero Twists)"
+          % (limit * 1e3, len(held)))
+    tr = first_twist(twists, t_last + limit, False)
+    check(tr is not None and tr - (t_last + limit) < 0.05, "guidance resumes %s after the hold ends"
+          % ms(None if tr is None else tr - (t_last + limit)))
+    named = [l for l in err.splitlines() if "/conav_intruder" in l and "/conav_sim_robot" in l]
+    check(len(named) > 0, "a log line names both nodes (%s)" % (named[0].strip() if named else "none"))
+    t0 = stats["start_steady_s"]
+    trips = [e for e in stats["watchdog"]["events"] if e["tripped"] and e["stream"] == "pose"
+             and -0.002 <= t0 + e["t"] - t_first <= 2 * period + 0.02]
+    check(len(trips) == 1 and trips[0]["fault"] == "invalid value" and "/conav_intruder" in trips[0]["text"],
+          "the watchdog tripped on the pose stream as invalid, naming the intruder (%s)"
+          % (trips[0]["text"] if trips else "no trip"))
+    report(stats)
+
+
 def main():
     kind, d, rc = sys.argv[1], sys.argv[2], int(sys.argv[3])
-    {"nominal": nominal, "faults": faults}[kind](d, rc)
+    {"nominal": nominal, "faults": faults, "hil-haptic": hil_haptic, "hil-robot": hil_robot,
+     "intruder": intruder}[kind](d, rc)
     if failures:
         print("%d check(s) failed" % len(failures))
         return 1

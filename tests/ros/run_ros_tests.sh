@@ -10,26 +10,37 @@
 #      and resumed, a NaN pose, stylus stream stopped and resumed, a NaN stylus
 #      pose, then SIGINT: zero Twist within 2 control periods after the limit,
 #      resumption, clear log lines, clean stop.
+#   3. hil-haptic (--plant mujoco --operator ros-haptic): the simulated stylus
+#      drives the MuJoCo Jetbot inside conav-ros at 1 kHz of wall time; checks
+#      no collision, the loop's rate, sim time against wall time, the simulated
+#      pose published on conav/sim_pose at its rate, the RViz markers' namespaces
+#      (docs/ros.md) and the robot's TF.
+#   4. hil-robot (--plant ros --operator pilot): the virtual pilot drives the
+#      simulated robot node; no collision, the loop's rate, a zero Twist last.
+#   5. intruder: a second node publishes on the pose topic mid-episode; checks
+#      the zero Twist, the message naming both nodes, and the resumption.
 # Usage: tests/ros/run_ros_tests.sh BUILD_DIR [OUT_DIR]   (BUILD_DIR configured with -DCONAV_WITH_ROS=ON)
 # Environment: CONAV_ROS_RT_PRIORITY (SCHED_FIFO priority for the loops, default
 # 80; 0 for none), CONAV_ROS_SCENARIO (default configs/scenarios/showcase_gap.yaml),
 # CONAV_ROS_TRANSPORT_SLACK_S (loopback allowance of the end-to-end bounds, 0.003),
-# CONAV_ROS_CASES (which runs, default "nominal faults").
+# CONAV_ROS_CASES (which runs, default "nominal faults hil-haptic hil-robot intruder").
 set -euo pipefail
 
 BUILD=$(cd "${1:?usage: run_ros_tests.sh BUILD_DIR [OUT_DIR]}" && pwd)
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 OUT=${2:-$BUILD/ros-test-out}
 CONAV_ROS=$BUILD/src/ros/conav-ros
-ROBOT=$BUILD/tests/ros/conav_ros_sim_robot
-STYLUS=$BUILD/tests/ros/conav_ros_sim_stylus
+ROBOT=$BUILD/src/ros/conav_ros_sim_robot
+STYLUS=$BUILD/src/ros/conav_ros_sim_stylus
+INTRUDER=$BUILD/tests/ros/conav_ros_intruder
+LISTEN=$BUILD/tests/ros/conav_ros_listen
 CONFIG=$SRC/configs/paper.yaml
 SCENARIO=${CONAV_ROS_SCENARIO:-$SRC/configs/scenarios/showcase_gap.yaml}
 FAULT_SCENARIO=$SRC/tests/ros/scenarios/watchdog_straight.yaml
 RT=${CONAV_ROS_RT_PRIORITY:-80}
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
-for exe in "$CONAV_ROS" "$ROBOT" "$STYLUS"; do
+for exe in "$CONAV_ROS" "$ROBOT" "$STYLUS" "$INTRUDER" "$LISTEN"; do
   [ -x "$exe" ] || { echo "run_ros_tests: $exe missing (cmake --build $BUILD --target conav_ros_tests)" >&2; exit 2; }
 done
 command -v rosmaster >/dev/null || { echo "run_ros_tests: rosmaster missing (scripts/install-deps.sh)" >&2; exit 2; }
@@ -102,10 +113,12 @@ stop_nodes() {
   stop_pid "$ROBOT_PID"
   stop_pid "$STYLUS_PID"
 }
-start_conav() {  # DIR FORCE_MSG SCENARIO [SEED]: conav-ros in the background; sets CONAV_PID
+start_conav() {  # DIR FORCE_MSG SCENARIO [SEED [OPTIONS...]]: conav-ros in the background (episode limit
+  # $EPISODE_TIMEOUT s, default 30); sets CONAV_PID
   local dir=$1 force_msg=$2 scenario=$3 seed=${4:-1}
-  "$CONAV_ROS" --config "$CONFIG" --scenario "$scenario" --out "$dir/conav" --wait-timeout 20 --timeout 30 \
-    --rt-priority "$RT" --force-msg "$force_msg" --seed "$seed" >"$dir/conav.out" 2>"$dir/conav.err" &
+  shift $(($# < 4 ? $# : 4))
+  "$CONAV_ROS" --config "$CONFIG" --scenario "$scenario" --out "$dir/conav" --wait-timeout 20 --timeout "${EPISODE_TIMEOUT:-30}" \
+    --rt-priority "$RT" --force-msg "$force_msg" --seed "$seed" "$@" >"$dir/conav.out" 2>"$dir/conav.err" &
   CONAV_PID=$!
   PIDS+=("$CONAV_PID")
 }
@@ -115,9 +128,9 @@ wait_conav() {  # sets CONAV_RC
   forget "$CONAV_PID"
 }
 
-CASES=${CONAV_ROS_CASES:-nominal faults}
+CASES=${CONAV_ROS_CASES:-nominal faults hil-haptic hil-robot intruder}
 rm -rf "$OUT"
-mkdir -p "$OUT/nominal" "$OUT/faults"
+mkdir -p "$OUT/nominal" "$OUT/faults" "$OUT/hil-haptic" "$OUT/hil-robot" "$OUT/intruder"
 status=0
 
 if [[ " $CASES " == *" nominal "* ]]; then
@@ -167,6 +180,62 @@ stop_nodes
 cat "$D/conav.out"
 grep -E "WATCHDOG|watchdog|stop requested" "$D/conav.err" || true
 "$PY" "$SRC/tests/ros/check_ros_run.py" faults "$D" "$CONAV_RC" || { status=1; cat "$D/conav.err"; }
+fi
+
+if [[ " $CASES " == *" hil-haptic "* ]]; then
+# 3. the person's haptic device (here the simulated stylus node) drives the MuJoCo
+# Jetbot inside conav-ros; the stylus node's pilot watches the simulated pose.
+D=$OUT/hil-haptic
+"$LISTEN" --out "$D/listen.json" --seconds 120 >"$D/listen.log" 2>&1 &
+LISTEN_PID=$!
+PIDS+=("$LISTEN_PID")
+"$STYLUS" --config "$CONFIG" --scenario "$SCENARIO" --out "$D/stylus" --rt-priority "$RT" --force-msg omni \
+  --pose-topic conav/sim_pose >"$D/stylus.log" 2>&1 &
+STYLUS_PID=$!
+PIDS+=("$STYLUS_PID")
+EPISODE_TIMEOUT=12 start_conav "$D" omni "$SCENARIO" 1 --plant mujoco --operator ros-haptic
+wait_conav
+stop_pid "$STYLUS_PID"
+sig INT "$LISTEN_PID"
+wait "$LISTEN_PID" 2>/dev/null || true
+forget "$LISTEN_PID"
+cat "$D/conav.out"
+"$PY" "$SRC/tests/ros/check_ros_run.py" hil-haptic "$D" "$CONAV_RC" || { status=1; cat "$D/conav.err"; }
+fi
+
+if [[ " $CASES " == *" hil-robot "* ]]; then
+# 4. the virtual pilot (eq. 9) drives the robot (here the simulated robot node): no person at risk.
+D=$OUT/hil-robot
+"$ROBOT" --config "$CONFIG" --scenario "$SCENARIO" --out "$D/robot" --rt-priority "$RT" >"$D/robot.log" 2>&1 &
+ROBOT_PID=$!
+PIDS+=("$ROBOT_PID")
+EPISODE_TIMEOUT=12 start_conav "$D" omni "$SCENARIO" 1 --plant ros --operator pilot --pose-publisher /conav_sim_robot
+wait_conav
+stop_pid "$ROBOT_PID"
+cat "$D/conav.out"
+"$PY" "$SRC/tests/ros/check_ros_run.py" hil-robot "$D" "$CONAV_RC" || { status=1; cat "$D/conav.err"; }
+fi
+
+if [[ " $CASES " == *" intruder "* ]]; then
+# 5. a second publisher on the pose topic (a simulated robot left running, a stray
+# node) 1 s into the episode, for 0.5 s; then the operator stops the run.
+D=$OUT/intruder
+"$ROBOT" --config "$CONFIG" --scenario "$FAULT_SCENARIO" --out "$D/robot" --rt-priority "$RT" >"$D/robot.log" 2>&1 &
+ROBOT_PID=$!
+PIDS+=("$ROBOT_PID")
+start_conav "$D" omni "$FAULT_SCENARIO" 1 --plant ros --operator pilot --pose-publisher /conav_sim_robot
+if wait_for_line "$D/conav.err" "episode started" 20; then
+  sleep 1.0
+  "$INTRUDER" --topic robot/pose --seconds 0.5 --x 1.0 --y 1.0 --out "$D/intruder.json" >"$D/intruder.log" 2>&1 || true
+  sleep 1.0; sig INT "$CONAV_PID"
+else
+  echo "run_ros_tests: conav-ros never started its episode"
+fi
+wait_conav
+stop_pid "$ROBOT_PID"
+cat "$D/conav.out"
+grep -E "second publisher|stopped for" "$D/conav.err" || true
+"$PY" "$SRC/tests/ros/check_ros_run.py" intruder "$D" "$CONAV_RC" || { status=1; cat "$D/conav.err"; }
 fi
 
 [ "$status" -eq 0 ] && echo "run_ros_tests: all passed" || echo "run_ros_tests: FAILED (outputs in $OUT)"

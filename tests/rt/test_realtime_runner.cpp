@@ -266,3 +266,106 @@ TEST(RealtimeRunner, StreamsThatNeverBecomeHealthyEndTheWaitWithoutAnEpisode) {
   EXPECT_EQ(s.steps, 0);
   for (const auto& e : rig.plant.log()) ASSERT_TRUE(isZero(e.c));  // held still while waiting
 }
+
+namespace {
+
+// Reads the runner's GuidanceView on the observers' thread, as the RViz publisher does.
+class ViewReader final : public sim::EpisodeObserver {
+ public:
+  explicit ViewReader(RealtimeRunner& runner) : runner_(runner) {}
+  void onStep(const sim::StepRecord&, const core::GuidanceController&) override {
+    if (const GuidanceView* v = runner_.newestView()) {
+      ++views;
+      if (v->sequence <= last_sequence || v->t < last_view_t) ++out_of_order;
+      last_sequence = v->sequence;
+      last_view_t = v->t;
+      if (!v->path.empty()) ++with_path;
+      obstacles = v->all.size();
+    }
+  }
+  long views = 0, out_of_order = 0, with_path = 0;
+  double last_view_t = 0.0;
+  std::uint64_t last_sequence = 0;
+  std::size_t obstacles = 0;
+
+ private:
+  RealtimeRunner& runner_;
+};
+
+// The kinematic plant that now and then takes 20 ms for a step (a slow physics step, a page fault).
+class StallingPlant final : public core::Plant {
+ public:
+  StallingPlant(double radius, std::vector<core::Circle> obstacles) : inner_(radius, std::move(obstacles)) {}
+  void reset(const core::Pose2& start) override { inner_.reset(start); }
+  void step(const core::Twist& c, double dt) override {
+    if (++steps_ % 250 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    inner_.step(c, dt);
+  }
+  const core::PlantState& state() const override { return inner_.state(); }
+  const char* name() const override { return "stalling-kinematic"; }
+
+ private:
+  core::KinematicPlant inner_;
+  long steps_ = 0;
+};
+
+// Ticks per second of wall time over an episode stopped after about 1.2 s, with or without catch-up.
+double ticksPerWallSecond(bool catch_up) {
+  Rig rig;
+  rig.options.catch_up = catch_up;
+  rig.scenario.goal = {20.0, 0.0, 0.0};  // far, in the open: the stop ends the run
+  rig.scenario.obstacles.clear();
+  StallingPlant plant(rig.params.robot.radius, {});
+  ObstacleBoard board({});
+  std::atomic<bool> stop{false};
+  RealtimeRunner runner(rig.params, plant, rig.pilot, rig.planner, rig.scenario, board, {&rig.pose, &rig.stylus},
+                        rig.options);
+  StartFlag start;
+  runner.addObserver(&start);
+  std::thread stopper([&] {
+    start.waitAndSleep(1200);
+    stop.store(true);
+  });
+  const sim::EpisodeSummary s = runner.run(stop);
+  stopper.join();
+  return static_cast<double>(s.steps) / s.duration_s;
+}
+
+}  // namespace
+
+TEST(RealtimeRunner, GuidanceViewReachesTheObserversThreadAtItsRateInOrder) {
+  Rig rig;
+  rig.options.view_rate_hz = 50.0;
+  std::atomic<bool> stop{false};
+  RealtimeRunner runner = rig.runner();
+  ViewReader reader(runner);
+  runner.addObserver(&reader);
+  const sim::EpisodeSummary s = runner.run(stop);
+  ASSERT_EQ(s.outcome, sim::Outcome::ReachedGoal);
+  const double expected = s.duration_s * 50.0;  // one view every 20 ticks
+  EXPECT_GT(reader.views, 0.8 * expected) << reader.views << " views in " << s.duration_s << " s";
+  EXPECT_LE(reader.views, expected + 1.0);
+  EXPECT_EQ(reader.out_of_order, 0);  // every view newer than the one before
+  EXPECT_LE(reader.last_view_t, s.duration_s);
+  EXPECT_GT(reader.with_path, 0);        // the planner's path P reaches the view
+  EXPECT_EQ(reader.obstacles, 1u);
+}
+
+TEST(RealtimeRunner, NoGuidanceViewUnlessAsked) {
+  Rig rig;
+  rig.options.timeout_s = 0.2;
+  std::atomic<bool> stop{false};
+  RealtimeRunner runner = rig.runner();
+  ViewReader reader(runner);
+  runner.addObserver(&reader);
+  runner.run(stop);
+  EXPECT_EQ(reader.views, 0);
+}
+
+TEST(RealtimeRunner, ASimulatedPlantCatchesUpLateTicksSoItsSimTimeKeepsToTheWallClock) {
+  // 20 ms stalls every 250 ticks: skipping the missed ticks (the hardware's rule) loses ~7 % of sim time;
+  // catching up runs them back to back.
+  const double kept = ticksPerWallSecond(true), skipped = ticksPerWallSecond(false);
+  EXPECT_NEAR(kept, 1000.0, 10.0);
+  EXPECT_LT(skipped, 960.0);
+}

@@ -16,6 +16,13 @@ class TripleBuffer {
   TripleBuffer() = default;
   explicit TripleBuffer(const T& initial) : slots_{initial, initial, initial} {}
 
+  /// Before either side runs: prepares every slot (e.g. reserves a vector's
+  /// capacity, so that filling back() never allocates).
+  template <typename F>
+  void forEachSlot(F&& f) {
+    for (T& slot : slots_) f(slot);
+  }
+
   /// Writer side: the slot to fill; then publish().
   T& back() { return slots_[back_]; }
   /// Writer side: makes back() the newest value (the old middle becomes back()).

@@ -21,6 +21,7 @@
 #include "conav/core/triple_buffer.hpp"
 #include "conav/rt/haptic_mapping.hpp"
 #include "conav/rt/live_input.hpp"
+#include "conav/rt/publisher_gate.hpp"
 
 namespace conav::ros {
 
@@ -37,6 +38,8 @@ struct RosHapticOptions {
   std::string wrench_frame;     ///< WrenchStamped frame_id (empty: the stylus pose's frame)
   double v_max = 1.0;           ///< |v| clamp of the returned command
   double w_max = 10.0;          ///< |ω| clamp
+  std::string publisher;        ///< the stylus publisher to trust (its node name); empty: the first one seen
+  double intruder_hold_s = 0.1; ///< another publisher keeps the stream invalid this long after its last message
 };
 
 class RosHapticOperator final : public core::Operator, public rt::LiveInput {
@@ -67,7 +70,7 @@ class RosHapticOperator final : public core::Operator, public rt::LiveInput {
     char frame[64] = {};
     char detail[160] = {};
   };
-  void onStylus(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onStylus(const ::ros::MessageEvent<const geometry_msgs::PoseStamped>& event);
   void publishForce(const rt::Vec3& force);
 
   RosHapticOptions options_;
@@ -77,6 +80,7 @@ class RosHapticOperator final : public core::Operator, public rt::LiveInput {
   ::ros::Subscriber stylus_sub_;
 
   // callback side
+  rt::PublisherGate gate_;
   core::TripleBuffer<Sample> samples_;
   std::uint64_t cb_sequence_ = 0, cb_messages_ = 0, cb_invalid_ = 0;
   char last_detail_[160] = {};

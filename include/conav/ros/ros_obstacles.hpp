@@ -5,6 +5,7 @@
 // are dropped with a warning. `rostopic pub` can send one, no custom message needed.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -12,20 +13,27 @@
 #include <ros/ros.h>
 
 #include "conav/rt/obstacle_board.hpp"
+#include "conav/rt/publisher_gate.hpp"
 
 namespace conav::ros {
 
 /// The circles a PolygonStamped encodes; `dropped` counts the unusable points.
 std::vector<core::Circle> circlesFromPolygon(const geometry_msgs::PolygonStamped& msg, std::size_t* dropped = nullptr);
 
+/// Takes obstacle sets from one publisher only (`publisher`, or the first one seen):
+/// a message from another is refused, counted and reported on stderr.
 class RosObstacleSubscriber {
  public:
-  RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, rt::ObstacleBoard& board);
+  RosObstacleSubscriber(::ros::NodeHandle& nh, const std::string& topic, rt::ObstacleBoard& board,
+                        const std::string& publisher = "");
+  std::size_t refused() const { return refused_.load(std::memory_order_relaxed); }
 
  private:
-  void onObstacles(const geometry_msgs::PolygonStamped::ConstPtr& msg);
+  void onObstacles(const ::ros::MessageEvent<const geometry_msgs::PolygonStamped>& event);
   rt::ObstacleBoard& board_;
   std::string topic_;
+  rt::PublisherGate gate_;
+  std::atomic<std::size_t> refused_{0};
   ::ros::Subscriber sub_;
 };
 

@@ -6,6 +6,9 @@
 // (sim::VelocityEstimator). Contact is derived from the pose against the known
 // obstacles (the paper's obstacles were projected on the floor).
 //
+// Only one publisher may drive it (rt::PublisherGate): a second one on the
+// pose topic makes the stream invalid, so the watchdog stops the robot.
+//
 // Threads: the pose callback runs on a ROS spinner thread and hands each
 // sample to the loop through a wait-free triple buffer; poll(), step() and
 // state() belong to the force-loop thread; halt() may be called from any thread.
@@ -22,6 +25,7 @@
 #include "conav/rt/live_input.hpp"
 #include "conav/rt/obstacle_board.hpp"
 #include "conav/rt/pose_conversion.hpp"
+#include "conav/rt/publisher_gate.hpp"
 #include "conav/rt/timing.hpp"
 #include "conav/sim/velocity_estimator.hpp"
 
@@ -39,6 +43,8 @@ struct RosPlantOptions {
   double v_max = 1.0;              ///< |v| clamp of every command sent
   double w_max = 10.0;             ///< |ω| clamp
   double a_max = 1.0;              ///< the robot's braking limit (m/s^2), for the guidance's stopping distance
+  std::string publisher;           ///< the pose publisher to trust (its node name); empty: the first one seen
+  double intruder_hold_s = 0.1;    ///< another publisher keeps the stream invalid this long after its last message
 };
 
 /// Latency of the command path inside conav-ros, per pose message.
@@ -82,7 +88,7 @@ class RosPlant final : public core::Plant, public rt::LiveInput {
     std::uint64_t messages = 0, invalid = 0;
     char detail[160] = {};
   };
-  void onPose(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onPose(const ::ros::MessageEvent<const geometry_msgs::PoseStamped>& event);
   void publish(double v, double w);
 
   RosPlantOptions options_;
@@ -92,6 +98,7 @@ class RosPlant final : public core::Plant, public rt::LiveInput {
   ::ros::Subscriber pose_sub_;
 
   // callback side
+  rt::PublisherGate gate_;
   core::TripleBuffer<Sample> samples_;
   sim::VelocityEstimator estimator_;
   std::uint64_t cb_sequence_ = 0, cb_messages_ = 0, cb_invalid_ = 0;

@@ -27,6 +27,7 @@
 #include "conav/core/local_planner.hpp"
 #include "conav/core/operator.hpp"
 #include "conav/core/plant.hpp"
+#include "conav/core/triple_buffer.hpp"
 #include "conav/rt/live_input.hpp"
 #include "conav/rt/obstacle_board.hpp"
 #include "conav/rt/timing.hpp"
@@ -48,6 +49,23 @@ struct RealtimeRunnerOptions {
   int rt_priority = 0;              ///< SCHED_FIFO priority of the force loop (0: leave the scheduler alone)
   std::size_t log_capacity = 1 << 15;  ///< records buffered between the loop and the writer thread
   bool verbose = true;              ///< print start, watchdog and end lines on stderr
+  /// A simulated plant (MuJoCo, kinematic) runs the ticks it missed back to back, so that its sim time
+  /// keeps up with the wall clock; the hardware's ticks are skipped (the phase is kept).
+  bool catch_up = false;
+  double view_rate_hz = 0.0;        ///< hand a GuidanceView to the observers' thread this often (0: never)
+};
+
+/// What the guidance does, for a display off the force loop (RViz markers): handed over
+/// wait-free (core::TripleBuffer) at view_rate_hz; the vectors keep their capacity.
+struct GuidanceView {
+  double t = 0.0;                   ///< episode time
+  core::Pose2 pose;                 ///< q_r
+  core::Pose2 predicted_goal, goal; ///< q_g of eq. 4 and as extended (Algorithm 1)
+  core::Vec2 fc = core::Vec2::Zero(), fo = core::Vec2::Zero(), f = core::Vec2::Zero();  ///< world-frame forces
+  std::vector<core::Pose2> path;    ///< P
+  std::vector<core::Circle> active; ///< the active obstacles
+  std::vector<core::Circle> all;    ///< every obstacle known now
+  std::uint64_t sequence = 0;
 };
 
 /// One watchdog transition, as printed and as written to ros_stats.json.
@@ -91,6 +109,8 @@ class RealtimeRunner {
   sim::EpisodeSummary run(const std::atomic<bool>& stop);
 
   const LoopStats& stats() const { return stats_; }
+  /// The observers' thread: the newest GuidanceView, or nullptr when none arrived since the last call.
+  const GuidanceView* newestView();
 
  private:
   void event(double t, bool tripped, const WatchdogVerdict& v);
@@ -106,6 +126,7 @@ class RealtimeRunner {
   RealtimeRunnerOptions options_;
   std::vector<sim::EpisodeObserver*> observers_;
   LoopStats stats_;
+  core::TripleBuffer<GuidanceView> view_;
 };
 
 }  // namespace conav::rt
