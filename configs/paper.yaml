@@ -32,6 +32,8 @@ guidance:
   fc_combine: sum         # every obstacle pushes, clipped to eq. 6's largest magnitude (paper: single)
   fc_point: lookahead     # f_c measured at the point l ahead of the axle (paper: centre)
   fc_tangential: 0.1      # a robot stalled in front of an obstacle is turned aside (paper: 0)
+  path_comparison: remaining  # Alg. 2 line 1 compares what is left of P and P_new ahead (paper: total)
+  new_path_offer: once        # a declined P_new is dropped (paper: until_taken)
 
 planner:
   lambda_sf_obs: 0.20     # > v_max dt + R = 0.091 (Section III), with room for C_min
@@ -50,6 +52,10 @@ planner:
   near_radius: 0.8        # eq. 5 radius of the parent and rewire sets
   max_curvature: 8.0      # a 0.125 m turning radius: a way around from 0.32 m of an edge
   search_area: cover      # the search box holds a way around every obstacle it meets (paper: box)
+  edge_cost: arc_length   # RRT* minimises the rollouts' length (paper: eq5)
+  direct_first: on        # the direct control-law rollout to q_g is tried before sampling (paper: off)
+  start_relaxation: on    # a robot inside a band is planned for out of it (paper: off)
+  goal_extension_test: inflated  # q_g extended out of the lambda_sf_obs band (paper: obstacle)
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)
@@ -79,6 +85,19 @@ supervisor:           # the speed limit near obstacles, for people who react lat
   mode: speed_limit
   stop_distance: 0.1  # defends 1 cm of clearance around R
   rate: 2.0           # within the Jetbot's 2.5 m/s^2 braking
+
+latency:              # delays and rates of a lab (docs/latency.md); all 0: none (configs/lab.yaml sets them)
+  plan_min: 0.0       # planning latency L, uniform in [plan_min, plan_max] (s)
+  plan_max: 0.0
+  force_rate: 0.0     # Algorithm 2's rate (Hz); 0: every physics step
+  pose_delay: 0.0     # age of the pose the guidance sees (s)
+  pose_rate: 0.0      # pose measurements per second; 0: every step
+  pose_noise: 0.0     # position noise std dev (m)
+  pose_noise_theta: 0.0  # heading noise std dev (rad)
+  pose_dropout: 0.0   # share of pose measurements lost
+  velocity_tau: 0.05  # velocity estimate's low-pass time constant (s), as conav-ros
+  command_delay: 0.0  # age of the command the plant executes (s)
+  command_rate: 0.0   # commands per second; 0: every step
 
 protocol:             # the random scenes of conav run --seed and conav batch (--protocol paper|wide)
   arena_width: 5.0    # a 5 m x 5 m arena

@@ -147,7 +147,7 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
       video = std::make_unique<render::VideoRecorder>(spec.scenario, spec.params, video_options,
                                                       fs::path(out) / "episode.mp4", fs::path(out) / "summary.png");
 #endif
-    sim::CsvLogWriter log(fs::path(out) / "log.csv");
+    sim::CsvLogWriter log(fs::path(out) / "log.csv", sim::logExtras(spec.params));
     sim::PathLogWriter paths(fs::path(out) / "paths.csv");  // what `conav render --log` needs besides log.csv
     std::vector<sim::EpisodeObserver*> observers{&log, &paths};
     std::string wrote = "log.csv,paths.csv,summary.json,scenario.yaml";

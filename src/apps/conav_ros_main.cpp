@@ -351,7 +351,7 @@ int main(int argc, char** argv) {
     };
 
     try {
-      conav::sim::CsvLogWriter log(fs::path(out) / "log.csv");
+      conav::sim::CsvLogWriter log(fs::path(out) / "log.csv", conav::sim::logExtras(params));
       conav::sim::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::sim::dumpScenario(scenario));
       conav::rt::RealtimeRunner runner(params, plant, op, planner, scenario, board, inputs, run_opts);
       conav::ros::RosVisualizer visualizer(nh, vis, params, runner);

@@ -16,6 +16,7 @@ GuidanceController::GuidanceController(const Params& params, GuidanceMode mode, 
                                        std::size_t max_obstacles)
     : params_(params), mode_(mode), braking_deceleration_(kInfinity) {
   path_.reserve(max_path_points);
+  pending_.reserve(max_path_points);
   active_.reserve(max_obstacles);
   arc_.reserve(max_obstacles);
   features_.reserve(4 * max_obstacles);  // arcs and bridges: a disc rarely has more than three close neighbours
@@ -30,6 +31,7 @@ void GuidanceController::setBrakingDeceleration(double a) {
 
 void GuidanceController::reset() {
   path_.clear();
+  pending_.clear();
   active_.clear();
   out_ = GuidanceOutput{};
 }
@@ -124,18 +126,21 @@ Vec2 GuidanceController::collisionForceDirection(const Pose2& pose, const PoseRa
 bool GuidanceController::mayTakeNewPath(const Pose2& pose, const PoseRate& velocity, Span<Circle> active,
                                         double end_tolerance) const {
   if (path_.empty() || !pose.isFinite() || !velocity.isFinite() || !(end_tolerance < kInfinity)) return true;
+  if (params_.guidance.new_path_offer == NewPathOffer::UntilTaken) return true;  // declined now, taken later maybe
   const Vec2 p = pose.position();
   const PathProjection proj = projectOntoPath(path_, p);
   if (!proj.valid) return true;
   const double current = remainingLength(path_, proj);
   if (current <= 1e-9) return true;  // exhausted: update swaps in any new path
-  const GoalPrediction q_g = extendGoal(pose, velocity, params_.tAhead(), active, params_.planner.lambda_sf_obs,
+  const GoalPrediction q_g = extendGoal(pose, velocity, params_.tAhead(), active, params_.planner.goalExtensionInflation(),
                                         params_.planner.goal_extension_step, params_.planner.max_t_ahead);
   if ((path_.back().position() - q_g.goal.position()).norm() > params_.guidance.path_irrelevance) return true;
   // A new path runs from q_r to within end_tolerance of q_g, so it is at least
-  // this long; update takes it only if it is no longer than P's remainder.
+  // this long; update takes it only if it is no longer than P's remainder
+  // (path_comparison: remaining), or shorter than the whole of P (total).
   const double shortest = (q_g.goal.position() - p).norm() - end_tolerance;
-  return !(current < shortest - 1e-9);
+  const double bar = params_.guidance.path_comparison == PathComparison::Total ? path_.length() : current;
+  return !(bar < shortest - 1e-9);
 }
 
 const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
@@ -154,25 +159,37 @@ const GuidanceOutput& GuidanceController::update(const GuidanceInput& in) {
 
   // Line 5–6: active obstacles, q_g.
   out_.active_obstacles = selectActive(p, in.obstacles, g.detection_radius, active_);
-  out_.goal = extendGoal(in.pose, in.velocity, params_.tAhead(), active_, params_.planner.lambda_sf_obs,
+  out_.goal = extendGoal(in.pose, in.velocity, params_.tAhead(), active_, params_.planner.goalExtensionInflation(),
                          params_.planner.goal_extension_step, params_.planner.max_t_ahead);
 
-  // Lines 1–4: swap to P_new when it is no longer than P (ties go to the
-  // fresher path) or P is irrelevant: its end is far from q_g, or the robot
-  // has run past its end (an exhausted path would pull the robot back to a
-  // point behind it; with a stopped pilot that is a deadlock, since q_g = q_r).
+  // Lines 1–4: swap to P_new when it is shorter than P or P is irrelevant: its end is far from q_g, or the
+  // robot has run past its end (an exhausted path would pull the robot back to a point behind it; with a
+  // stopped pilot that is a deadlock, since q_g = q_r). guidance.path_comparison: total compares the whole
+  // paths, length(P_new) < length(P) (the paper); remaining compares what is left ahead of the robot, ties
+  // to the fresher path. guidance.new_path_offer: until_taken keeps P_new ("the most recent path") for the
+  // next ticks until it is taken or a newer plan supersedes it (the paper); once drops it when declined.
   PathProjection proj = projectOntoPath(path_, p);
   const bool exhausted = proj.valid && remainingLength(path_, proj) <= 1e-9;
-  if (in.new_path != nullptr && !in.new_path->empty()) {
+  const Path* offered = in.new_path != nullptr && !in.new_path->empty() ? in.new_path : nullptr;
+  if (g.new_path_offer == NewPathOffer::UntilTaken) {
+    if (offered != nullptr) pending_.assign(Span<Pose2>(offered->poses()));
+    offered = pending_.empty() ? nullptr : &pending_;
+  }
+  if (offered != nullptr) {
     bool swap = !proj.valid || exhausted;
     if (!swap) {
-      const double current = remainingLength(path_, proj);
-      const double candidate = remainingLength(*in.new_path, projectOntoPath(*in.new_path, p));
       const bool irrelevant = (path_.back().position() - out_.goal.goal.position()).norm() > g.path_irrelevance;
-      swap = candidate <= current || irrelevant;
+      if (g.path_comparison == PathComparison::Total) {
+        swap = offered->length() < path_.length() || irrelevant;
+      } else {
+        const double current = remainingLength(path_, proj);
+        const double candidate = remainingLength(*offered, projectOntoPath(*offered, p));
+        swap = candidate <= current || irrelevant;
+      }
     }
     if (swap) {
-      path_.assign(Span<Pose2>(in.new_path->poses()));
+      path_.assign(Span<Pose2>(offered->poses()));
+      pending_.clear();
       out_.path_swapped = true;
       proj = projectOntoPath(path_, p);
     }

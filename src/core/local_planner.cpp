@@ -23,7 +23,9 @@ const char* toString(PlanStatus s) {
 
 double startFloor(const Params& params) { return params.robot.radius + params.robot.v_max * params.sim.dt; }
 
-double nearStartRadius(const Params& params) { return 2.0 / params.planner.max_curvature; }
+double nearStartRadius(const Params& params) {
+  return params.planner.start_relaxation == Switch::On ? 2.0 / params.planner.max_curvature : 0.0;
+}
 
 void PlanningObstacles::build(const Vec2& start, Span<Circle> obstacles, double inflation, double near_radius) {
   start_ = start;
@@ -69,13 +71,18 @@ bool preparePlan(const Params& params, const PlanRequest& req, PlanResult& res) 
     res.status = PlanStatus::StartInCollision;
     return false;
   }
-  res.goal = extendGoal(req.pose, req.velocity, params.tAhead(), req.obstacles, pp.lambda_sf_obs,
+  res.goal = extendGoal(req.pose, req.velocity, params.tAhead(), req.obstacles, pp.goalExtensionInflation(),
                         pp.goal_extension_step, pp.max_t_ahead);
   res.area = searchArea(req.pose, res.goal.goal, pp.epsilon, pp.psi);
   if (pp.search_area == SearchAreaMode::Cover)
     res.area = coverObstacles(res.area, req.obstacles, pp.lambda_sf_obs, 2.0 * params.robot.radius);
   if (!res.goal.free) {
     res.status = PlanStatus::GoalBlocked;
+    return false;
+  }
+  // planner.start_relaxation: off (the paper's Remark 1 near q_r too): a start inside a band has no path.
+  if (pp.start_relaxation == Switch::Off && insideAny(req.pose.position(), req.obstacles, pp.lambda_sf_obs)) {
+    res.status = PlanStatus::NoPath;
     return false;
   }
   return true;

@@ -351,6 +351,10 @@ bool NhRrtStar::edge(const Pose2& from, const Pose2& target, double max_length, 
   return true;
 }
 
+double NhRrtStar::edgeCost(const Pose2& from, const RolloutResult& ro) const {
+  return settings_.edge_cost == EdgeCost::Eq5 ? eq5Distance(from, ro.end, settings_.gains) : ro.length;
+}
+
 bool NhRrtStar::inGoal(const Pose2& p) const {
   return (p.position() - settings_.goal.position()).norm() <= settings_.goal_position_tolerance &&
          std::abs(wrapAngle(p.theta - settings_.goal.theta)) <= settings_.goal_heading_tolerance;
@@ -387,7 +391,7 @@ void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
   Node g;
   g.pose = ro.end;
   g.parent = id;
-  g.cost = from.cost + ro.length;
+  g.cost = from.cost + edgeCost(from.pose, ro);
   g.edge_target = target;
   g.edge_max = max_len;
   const int gid = addNode(g);
@@ -448,7 +452,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     goal_nodes_.push_back(0);
     best_goal_cost_ = 0.0;
     first_solution_s_ = seconds(t0);
-  } else {
+  } else if (settings_.direct_first) {
     tryConnectGoal(0, t0);  // the direct control-law path, when it is free, is found at once
   }
 
@@ -482,7 +486,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     Node fresh;
     fresh.pose = ro.end;
     fresh.parent = nearest;
-    fresh.cost = nodes_[nearest].cost + ro.length;
+    fresh.cost = nodes_[nearest].cost + edgeCost(nodes_[nearest].pose, ro);
     fresh.edge_target = sample;
     fresh.edge_max = settings_.rollout.max_length;
 
@@ -507,7 +511,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     for (const auto& [lower_bound, i] : candidates) {
       if (lower_bound >= fresh.cost) break;  // no later candidate can be cheaper
       if (!edge(nodes_[i].pose, fresh.pose, connect_max, true, ro)) continue;
-      const double c = nodes_[i].cost + ro.length;
+      const double c = nodes_[i].cost + edgeCost(nodes_[i].pose, ro);
       if (c < fresh.cost) {
         fresh.cost = c;
         fresh.parent = i;
@@ -532,7 +536,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
         continue;
       if (eq5Distance(fresh.pose, n.pose, g) > r) continue;
       if (!edge(fresh.pose, n.pose, connect_max, true, ro)) continue;
-      const double c = fresh.cost + ro.length;
+      const double c = fresh.cost + edgeCost(fresh.pose, ro);
       if (c >= n.cost) continue;
       // Re-parent n under x_new unless that would close a cycle (x_new descends from n).
       bool cycle = false;
@@ -694,6 +698,8 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.theta_max = res.area.theta_max;
   s.max_iterations = budget.iterations;
   s.optimality_gap = pp.optimality_gap;
+  s.edge_cost = pp.edge_cost;
+  s.direct_first = pp.direct_first == Switch::On;
   s.seed = budget.seed;
   planner.setSettings(s);
   planner.setProblemDefinition(prob.pdef);

@@ -51,6 +51,10 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_CHOICE(guidance, fc_point, "where f_c measures from: the centre, or 1/angular_gain ahead", "centre",
                    "lookahead"),
       CONAV_REAL(guidance, fc_tangential, "-", "f_c's tangential share at a standstill (0 at v_max)"),
+      CONAV_CHOICE(guidance, path_comparison, "Alg. 2: the length of P and P_new still ahead, or the whole (paper)",
+                   "remaining", "total"),
+      CONAV_CHOICE(guidance, new_path_offer, "Alg. 2: P_new offered on its tick only, or until taken/superseded (paper)",
+                   "once", "until_taken"),
       CONAV_REAL(planner, lambda_sf_obs, "m", "obstacle inflation for planning (Remark 1)"),
       CONAV_REAL(planner, epsilon, "m", "search box margin (Alg. 1)"),
       CONAV_REAL(planner, psi, "rad", "search heading half-window (Alg. 1)"),
@@ -68,6 +72,13 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(planner, max_curvature, "1/m", "curvature limit of rollouts"),
       CONAV_CHOICE(planner, search_area, "search area: the box of Alg. 1, or it grown to cover the obstacles it meets",
                    "box", "cover"),
+      CONAV_CHOICE(planner, edge_cost, "NH-RRT* edge cost: rollout arc length, or eq. 5 (paper)", "arc_length", "eq5"),
+      CONAV_CHOICE(planner, direct_first, "try the direct control-law rollout to q_g before sampling (paper: off)",
+                   "off", "on"),
+      CONAV_CHOICE(planner, start_relaxation, "near q_r, grow an obstacle whose band holds q_r only to q_r (paper: off)",
+                   "off", "on"),
+      CONAV_CHOICE(planner, goal_extension_test, "extend q_g while it is within lambda_sf_obs of an obstacle, or inside "
+                   "one (paper)", "inflated", "obstacle"),
       CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
       CONAV_REAL(pilot, kp, "1/s", "pilot heading proportional gain"),
       CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),
@@ -89,6 +100,17 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_CHOICE(supervisor, mode, "supervisory speed limit near obstacles (paper: off)", "off", "speed_limit"),
       CONAV_REAL(supervisor, stop_distance, "m", "distance to an obstacle edge the speed limit defends"),
       CONAV_REAL(supervisor, rate, "1/s", "closing speed allowed per metre above stop_distance"),
+      CONAV_REAL(latency, plan_min, "s", "planning latency: L drawn uniform in [plan_min, plan_max] (0: none)"),
+      CONAV_REAL(latency, plan_max, "s", "planning latency: upper end of L"),
+      CONAV_REAL(latency, force_rate, "Hz", "Algorithm 2's rate, held between updates (0: every step)"),
+      CONAV_REAL(latency, pose_delay, "s", "age of the pose the guidance and the planner see"),
+      CONAV_REAL(latency, pose_rate, "Hz", "pose measurement rate (0: every step)"),
+      CONAV_REAL(latency, pose_noise, "m", "std dev of the measured position per axis"),
+      CONAV_REAL(latency, pose_noise_theta, "rad", "std dev of the measured heading"),
+      CONAV_REAL(latency, pose_dropout, "-", "probability that a pose measurement is lost"),
+      CONAV_REAL(latency, velocity_tau, "s", "low-pass time constant of the velocity estimated from measured poses"),
+      CONAV_REAL(latency, command_delay, "s", "age of the command the plant executes"),
+      CONAV_REAL(latency, command_rate, "Hz", "command rate, held between (0: every step)"),
       CONAV_REAL(protocol, arena_width, "m", "random scenes: arena x extent, centred"),
       CONAV_REAL(protocol, arena_height, "m", "random scenes: arena y extent, centred"),
       CONAV_INT(protocol, obstacles, "-", "random scenes: number of non-overlapping circles"),
@@ -235,6 +257,19 @@ std::vector<ParamError> validate(const Params& p) {
   }
   if (p.stylus.reaction_delay > 1.0) c.fail("stylus.reaction_delay", "must be <= 1 s (a human reacts in 0.1-0.3 s)");
   if (p.stylus.force_gain > 5.0) c.fail("stylus.force_gain", "must be <= 5 (a hand that amplifies the force fivefold)");
+
+  const LatencyParams& lat = p.latency;
+  for (const char* key : {"latency.plan_min", "latency.plan_max", "latency.force_rate", "latency.pose_delay",
+                          "latency.pose_rate", "latency.pose_noise", "latency.pose_noise_theta", "latency.pose_dropout",
+                          "latency.velocity_tau", "latency.command_delay", "latency.command_rate"})
+    c.nonNegative(key);
+  if (lat.plan_max < lat.plan_min) c.fail("latency.plan_max", "must be >= latency.plan_min = " + num(lat.plan_min));
+  for (const char* key : {"latency.plan_max", "latency.pose_delay", "latency.command_delay"})
+    if (c.v(key) > 10.0) c.fail(key, "must be <= 10 s (a delay, not a schedule)");
+  for (const char* key : {"latency.force_rate", "latency.pose_rate", "latency.command_rate"})
+    if (c.v(key) * p.sim.dt > 1.0 + 1e-9)
+      c.fail(key, "must be <= 1 / sim.dt = " + num(1.0 / p.sim.dt) + " Hz (0: every step), nothing runs faster than the physics");
+  if (lat.pose_dropout >= 1.0) c.fail("latency.pose_dropout", "must be < 1 (1 loses every measurement)");
 
   if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
   if (p.guidance.fc_lead_time > 2.0) c.fail("guidance.fc_lead_time", "must be <= 2 s (a reaction allowance)");

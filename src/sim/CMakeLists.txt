@@ -8,6 +8,7 @@ add_library(conav_sim
   log_reader.cpp
   episode_setup.cpp
   velocity_estimator.cpp
+  latency.cpp
   batch.cpp
 )
 if(CONAV_WITH_MUJOCO)

@@ -7,6 +7,7 @@
 
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/episode_step.hpp"
+#include "conav/sim/latency.hpp"
 
 namespace conav::sim {
 
@@ -78,8 +79,11 @@ const core::PlanResult* DeterministicPlanSchedule::plan(std::int64_t step, const
                                                         core::Span<core::Circle> all,
                                                         const core::GuidanceController& guidance,
                                                         core::LocalPlanner& planner) {
-  if (step % every_ != 0) return nullptr;
+  if (step <= last_step_) next_ = 0;  // a new episode
+  last_step_ = step;
+  if (step < next_) return nullptr;
   const auto tick = static_cast<std::uint64_t>(step / every_);
+  next_ = (step / every_ + 1) * every_;
   core::selectActive(s.pose.position(), all, detection_radius_, active_);
   if (skip_discarded_ && !guidance.mayTakeNewPath(s.pose, s.velocity, active_, planner.pathEndTolerance()))
     return nullptr;
@@ -105,7 +109,11 @@ EpisodeSummary EpisodeRunner::run() {
   StepLimits limits;
   limits.max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
   EpisodeStep step(params_, plant_, operator_, scenario_, options_.mode, limits);
-  DeterministicPlans plans(params_, planner_, options_.seed, options_.skip_discarded_plans);
+  // With a planning latency the plan lands L later, when the skip rule's answer at its start says nothing.
+  const bool delayed = params_.latency.planModel();
+  DeterministicPlans schedule(params_, planner_, options_.seed, options_.skip_discarded_plans && !delayed);
+  DelayedPlans late(schedule, params_.latency, dt, options_.seed);
+  PlanSource& plans = delayed ? static_cast<PlanSource&>(late) : schedule;
 
   EpisodeSummary identity;
   identity.seed = options_.seed;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "conav/core/obstacles.hpp"
+#include "conav/sim/latency.hpp"
 
 namespace conav::sim {
 
@@ -15,8 +16,13 @@ EpisodeStep::EpisodeStep(const core::Params& params, core::Plant& plant, core::O
                          core::GuidanceMode mode, StepLimits limits)
     : params_(params), plant_(plant), op_(&op), scenario_(scenario), mode_(mode), limits_(limits),
       supervisor_(params) {
+  if (params_.latency.poseModel()) sensor_ = std::make_unique<PoseSensor>(params_.latency, params_.sim.dt);
+  if (params_.latency.commandModel()) link_ = std::make_unique<CommandLink>(params_.latency, params_.sim.dt);
+  force_rate_ = params_.latency.force_rate;
   setMode(mode);
 }
+
+EpisodeStep::~EpisodeStep() = default;
 
 void EpisodeStep::setMode(core::GuidanceMode mode) {
   mode_ = mode;
@@ -41,6 +47,9 @@ void EpisodeStep::reset(const EpisodeSummary& identity) {
   out_ = core::GuidanceOutput{};
   out_.lambda_o = out_.lambda_c = out_.lambda_p = kInfinity;  // nothing measured yet
   plan_ = nullptr;
+  sensed_ = plant_.state();
+  if (sensor_) sensor_->reset(plant_.state(), identity.seed);
+  if (link_) link_->reset();
   step_ = 0;
   ended_ = false;
 }
@@ -90,6 +99,10 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
     return false;
   }
 
+  // What the guidance, the planner and the supervisor see; the operator sees the robot itself.
+  sensed_ = sensor_ ? sensor_->sense(step_, s) : s;
+  const core::PlantState& g = sensed_;
+
   if (in.hold) {
     // The watchdog holds the robot: zero force to the hand, zero velocity to the plant.
     const core::OperatorOutput u = op_->act({in.t, in.dt, s.pose, s.velocity, {}});
@@ -103,15 +116,22 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
     record_.clearance = s.clearance;
     record_.lambda_c = kInfinity;  // no f_c acts
     record_.supervised = false;
+    record_.force_updated = true;
+    record_.sensed = g.pose;
+    if (link_) link_->deliver(step_, {});
     plant_.step({}, in.dt);
     ++step_;
     return true;
   }
 
+  // The force loop at latency.force_rate: Algorithm 2 and the plan hand-over run on its steps only, the
+  // force is held (zero-order hold) in between.
+  const bool update = RateGate(force_rate_, params_.sim.dt).due(step_);
+
   // Algorithm 1 on the runner's schedule; the guidance never waits for a plan.
   const core::Path* new_path = nullptr;
-  if (mode_ == core::GuidanceMode::Proposed && plans != nullptr) {
-    plan_ = plans->take(step_, s, in.obstacles, *guidance_);
+  if (update && mode_ == core::GuidanceMode::Proposed && plans != nullptr) {
+    plan_ = plans->take(step_, g, in.obstacles, *guidance_);
     if (plan_ != nullptr) {
       ++summary_.plans;
       summary_.plan_times_s.push_back(plan_->total_s);
@@ -121,13 +141,17 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
   }
 
   // Algorithm 2, the operator (eq. 9), the supervisory speed limit (off unless configured), the plant.
-  out_ = guidance_->update({s.pose, s.velocity, in.obstacles, new_path});
+  if (update) out_ = guidance_->update({g.pose, g.velocity, in.obstacles, new_path});
+  else out_.path_swapped = false;
   const core::OperatorOutput u = op_->act({in.t, in.dt, s.pose, s.velocity, out_.f});
   summary_.max_force = std::max(summary_.max_force, out_.f.norm());
-  const core::SupervisedCommand sent = supervisor_.filter(u.command, s.pose, guidance_->activeObstacles());
+  core::SupervisedCommand sent = supervisor_.filter(u.command, g.pose, guidance_->activeObstacles());
   summary_.supervised_steps += sent.acted ? 1 : 0;
+  if (link_) sent.command = link_->deliver(step_, sent.command);
   record_ = makeStepRecord(step_, s, u, out_, lambda_all, sent);
   record_.t = in.t;
+  record_.force_updated = update;
+  record_.sensed = g.pose;
   plant_.step(sent.command, in.dt);
   ++step_;
   return true;

@@ -115,7 +115,8 @@ LogRow quantizeRecord(const StepRecord& r) {
   return o;
 }
 
-LogRow parseLogLine(const std::string& line, std::int64_t step, const std::string& source, std::int64_t line_no) {
+LogRow parseLogLine(const std::string& line, std::int64_t step, const std::string& source, std::int64_t line_no,
+                    std::size_t extra) {
   static const char* const kNames[] = {"t",        "x",        "y",      "theta",  "v_user", "w_user",
                                        "v_cmd",    "w_cmd",    "fc_v",   "fc_w",   "fo_v",   "fo_w",
                                        "f_v",      "f_w",      "lambda_o", "lambda_p", "goal_x", "goal_y",
@@ -123,9 +124,10 @@ LogRow parseLogLine(const std::string& line, std::int64_t step, const std::strin
                                        "supervised"};
   constexpr std::size_t kColumns = sizeof kNames / sizeof kNames[0];
   const std::vector<std::string> f = splitCommas(line);
-  if (f.size() != kColumns)
+  if (f.size() != kColumns + extra)
     throw LogError(where(source, line_no) + ": " + std::to_string(f.size()) + " columns, expected " +
-                   std::to_string(kColumns) + " (" + logCsvHeader() + ")");
+                   std::to_string(kColumns + extra) + " (" + logCsvHeader() + (extra > 0 ? ", and the lab models'" : "") +
+                   ")");
   double v[kColumns];
   for (std::size_t i = 0; i + 2 < kColumns; ++i) v[i] = number(f[i], kNames[i], source, line_no);
   const std::int64_t has = integer(f[kColumns - 2], "has_path", source, line_no);
@@ -156,7 +158,16 @@ LogReader::LogReader(const fs::path& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "r");
   if (file_ == nullptr) throw LogError(path.string() + ": cannot read: " + std::strerror(errno));
   readLine(file_, line_);
-  if (line_ != logCsvHeader())
+  const std::string base = logCsvHeader();
+  bool ok = line_ == base;
+  if (!ok && line_.rfind(base + ",", 0) == 0) {  // the lab models' columns (latency.*), in logExtraColumns' order
+    for (const LogExtras e : {LogExtras{true, false}, LogExtras{false, true}, LogExtras{true, true}})
+      if (line_ == base + logExtraColumns(e)) {
+        ok = true;
+        extra_ = (e.force_updated ? 1 : 0) + (e.sensed ? 3 : 0);
+      }
+  }
+  if (!ok)
     throw LogError(path.string() + ":1: not a conav log.csv (header is '" + line_.substr(0, 80) + "', expected '" +
                    logCsvHeader() + "')");
 }
@@ -174,7 +185,7 @@ bool LogReader::next(LogRow& row) {
       if (std::feof(file_)) return false;
       continue;
     }
-    row = parseLogLine(line_, step_++, path_.string(), line_no_);
+    row = parseLogLine(line_, step_++, path_.string(), line_no_, extra_);
     return true;
   }
 }

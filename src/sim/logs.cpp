@@ -55,8 +55,16 @@ const char* logCsvHeader() {
          "goal_x,goal_y,goal_theta,path_len,clearance,lambda_c,has_path,supervised";
 }
 
-CsvLogWriter::CsvLogWriter(fs::path path) : out_(std::move(path)) {
-  std::fprintf(out_.get(), "%s\n", logCsvHeader());
+LogExtras logExtras(const core::Params& params) {
+  return {params.latency.force_rate > 0.0, params.latency.poseModel()};
+}
+
+std::string logExtraColumns(const LogExtras& e) {
+  return std::string(e.force_updated ? ",force_updated" : "") + (e.sensed ? ",sensed_x,sensed_y,sensed_theta" : "");
+}
+
+CsvLogWriter::CsvLogWriter(fs::path path, LogExtras extras) : out_(std::move(path)), extras_(extras) {
+  std::fprintf(out_.get(), "%s%s\n", logCsvHeader(), logExtraColumns(extras_).c_str());
 }
 
 CsvLogWriter::~CsvLogWriter() = default;  // unfinished: only the .partial file remains
@@ -65,10 +73,13 @@ void CsvLogWriter::onStep(const StepRecord& r, const core::GuidanceController& /
   // %.9g: enough digits to replay, and the same text for the same doubles everywhere.
   std::fprintf(out_.get(),
                "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-               "%.9g,%.9g,%.9g,%d,%d\n",
+               "%.9g,%.9g,%.9g,%d,%d",
                r.t, r.pose.x, r.pose.y, r.pose.theta, r.user.v, r.user.w, r.command.v, r.command.w, r.fc.v, r.fc.w,
                r.fo.v, r.fo.w, r.f.v, r.f.w, r.lambda_o, r.lambda_p, r.goal.x, r.goal.y, r.goal.theta, r.path_length,
                r.clearance, r.lambda_c, r.has_path ? 1 : 0, r.supervised ? 1 : 0);
+  if (extras_.force_updated) std::fprintf(out_.get(), ",%d", r.force_updated ? 1 : 0);
+  if (extras_.sensed) std::fprintf(out_.get(), ",%.9g,%.9g,%.9g", r.sensed.x, r.sensed.y, r.sensed.theta);
+  std::fputc('\n', out_.get());
 }
 
 void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) { out_.commit(); }

@@ -8,7 +8,7 @@ Recorder::Recorder(std::filesystem::path dir, const sim::Scenario& scenario, con
     : dir_(std::move(dir)) {
   sim::prepareOutputDir(dir_);
   sim::writeFileAtomic(dir_ / "scenario.yaml", sim::dumpScenario(scenario));
-  log_ = std::make_unique<sim::CsvLogWriter>(dir_ / "log.csv");
+  log_ = std::make_unique<sim::CsvLogWriter>(dir_ / "log.csv", sim::logExtras(params));
   paths_ = std::make_unique<sim::PathLogWriter>(dir_ / "paths.csv");
   log_->onStart(scenario, params);
   paths_->onStart(scenario, params);

@@ -10,6 +10,7 @@
 
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/episode_setup.hpp"
+#include "conav/sim/latency.hpp"
 #include "conav/sim/mujoco_plant.hpp"
 
 namespace conav::viewer {
@@ -219,9 +220,12 @@ void Session::makeRealtimePlanner() {
 }
 
 void Session::makePlanSource() {
-  if (config_.schedule == Schedule::Deterministic)
-    plans_ = std::make_unique<sim::DeterministicPlans>(config_.params, *planner_, seed_);  // conav run's, per episode
-  else
+  if (config_.schedule == Schedule::Deterministic) {
+    const core::Params& p = config_.params;  // conav run's schedule and planning latency, per episode
+    plans_ = std::make_unique<sim::DeterministicPlans>(p, *planner_, seed_, !p.latency.planModel());
+    if (p.latency.planModel())
+      plans_ = std::make_unique<sim::DelayedPlans>(std::move(plans_), p.latency, p.sim.dt, seed_);
+  } else
     plans_ = std::make_unique<sim::RealtimePlans>(*rt_);
 }
 

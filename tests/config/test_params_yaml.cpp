@@ -114,6 +114,56 @@ TEST(ParamsYaml, ChoicesByName) {
   EXPECT_TRUE(mentions(problemsOf("guidance:\n  fc_combine: 1\n"), "guidance.fc_combine", "expected one of"));
 }
 
+TEST(ParamsYaml, PaperDepartureSwitchesByName) {
+  const core::Params defaults;
+  EXPECT_EQ(defaults.planner.edge_cost, core::EdgeCost::ArcLength);
+  EXPECT_EQ(defaults.planner.direct_first, core::Switch::On);
+  EXPECT_EQ(defaults.planner.start_relaxation, core::Switch::On);
+  EXPECT_EQ(defaults.planner.goal_extension_test, core::GoalExtensionTest::Inflated);
+  EXPECT_EQ(defaults.guidance.path_comparison, core::PathComparison::Remaining);
+  EXPECT_EQ(defaults.guidance.new_path_offer, core::NewPathOffer::Once);
+  const core::Params p = config::parseParams(
+      "planner:\n  edge_cost: eq5\n  direct_first: off\n  start_relaxation: off\n  goal_extension_test: obstacle\n"
+      "guidance:\n  path_comparison: total\n  new_path_offer: until_taken\n");
+  EXPECT_EQ(p.planner.edge_cost, core::EdgeCost::Eq5);
+  EXPECT_EQ(p.planner.direct_first, core::Switch::Off);
+  EXPECT_EQ(p.planner.start_relaxation, core::Switch::Off);
+  EXPECT_EQ(p.planner.goal_extension_test, core::GoalExtensionTest::Obstacle);
+  EXPECT_EQ(p.guidance.path_comparison, core::PathComparison::Total);
+  EXPECT_EQ(p.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
+  const core::Params back = config::parseParams(config::dumpParams(p));
+  EXPECT_EQ(back.planner.edge_cost, core::EdgeCost::Eq5);
+  EXPECT_EQ(back.planner.direct_first, core::Switch::Off);
+  EXPECT_EQ(back.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
+  EXPECT_TRUE(mentions(problemsOf("planner:\n  edge_cost: euclid\n"), "planner.edge_cost",
+                       "expected one of arc_length, eq5, got 'euclid'"));
+  EXPECT_TRUE(mentions(problemsOf("planner:\n  direct_first: yes\n"), "planner.direct_first",
+                       "expected one of off, on"));
+  EXPECT_TRUE(mentions(problemsOf("planner:\n  start_relaxation: 2\n"), "planner.start_relaxation",
+                       "expected one of off, on"));
+  EXPECT_TRUE(mentions(problemsOf("planner:\n  goal_extension_test: inside\n"), "planner.goal_extension_test",
+                       "expected one of inflated, obstacle"));
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  path_comparison: shorter\n"), "guidance.path_comparison",
+                       "expected one of remaining, total"));
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  new_path_offer: always\n"), "guidance.new_path_offer",
+                       "expected one of once, until_taken"));
+}
+
+TEST(ParamsYaml, LatencyKeysAreValidated) {
+  const core::Params p = config::parseParams("latency:\n  plan_min: 0.3\n  plan_max: 0.6\n  force_rate: 350\n");
+  EXPECT_DOUBLE_EQ(p.latency.plan_min, 0.3);
+  EXPECT_DOUBLE_EQ(p.latency.force_rate, 350.0);
+  EXPECT_TRUE(p.latency.any());
+  EXPECT_FALSE(core::Params{}.latency.any());
+  EXPECT_TRUE(mentions(problemsOf("latency:\n  plan_min: 0.5\n  plan_max: 0.3\n"), "latency.plan_max",
+                       "must be >= latency.plan_min"));
+  EXPECT_TRUE(mentions(problemsOf("latency:\n  force_rate: 2000\n"), "latency.force_rate", "1 / sim.dt"));
+  EXPECT_TRUE(mentions(problemsOf("latency:\n  pose_dropout: 1\n"), "latency.pose_dropout", "must be < 1"));
+  EXPECT_TRUE(mentions(problemsOf("latency:\n  command_delay: -0.1\n"), "latency.command_delay", "must be >= 0"));
+  EXPECT_TRUE(mentions(problemsOf("latency:\n  pose_delay: 20\n"), "latency.pose_delay", "<= 10 s"));
+  EXPECT_TRUE(mentions(problemsOf("latency:\n  pose_rat: 100\n"), "latency.pose_rat", "latency.pose_rate"));
+}
+
 TEST(ParamsYaml, OverridesAreValidatedLikeTheFile) {
   core::Params p = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
   config::applyOverrides(p, {"guidance.k=4", "planner.search_area=box", "guidance.k=5"});

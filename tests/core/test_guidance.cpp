@@ -297,6 +297,87 @@ TEST(Guidance, MayTakeNewPathOnlyWhenAlgorithm2CouldSwap) {
   EXPECT_TRUE(d.update({{0, 0, 0}, ahead, {}, &best_possible}).path_swapped);
 }
 
+// guidance.path_comparison: total is the paper's line 1, length(P_new) < length(P): a robot far along P
+// takes a detour shorter than the whole of P though longer than what is left of P; remaining keeps P.
+TEST(Guidance, TotalComparisonIsThePapersLengthOfPAgainstLengthOfPNew) {
+  const Path p = straightPath(0, 1.3, 0, 27);  // 1.3 long
+  const Pose2 far_along{0.9, 0, 0};           // 0.4 of P left
+  const PoseRate slow{0.4, 0, 0};             // q_g = (1.3, 0): P stays relevant
+  std::vector<Pose2> detour;                  // from q_r to P's end, 1.0 long: > 0.4, < 1.3
+  for (int i = 0; i <= 20; ++i) {
+    const double s = i / 20.0, y = 0.4 * std::sin(kPi * s);
+    detour.push_back({0.9 + 0.4 * s, y, 0.0});
+  }
+  const Path longer_than_left(detour);
+  ASSERT_GT(longer_than_left.length(), 0.4);
+  ASSERT_LT(longer_than_left.length(), 1.3);
+
+  GuidanceController remaining(Params{});
+  remaining.update({{0, 0, 0}, {1, 0, 0}, {}, &p});
+  EXPECT_FALSE(remaining.update({far_along, slow, {}, &longer_than_left}).path_swapped);
+  EXPECT_NEAR(remaining.path().length(), 1.3, 1e-12);
+
+  Params paper;
+  paper.guidance.path_comparison = PathComparison::Total;
+  GuidanceController total(paper);
+  total.update({{0, 0, 0}, {1, 0, 0}, {}, &p});
+  EXPECT_TRUE(total.mayTakeNewPath(far_along, slow, {}, paper.planner.goal_tolerance));
+  EXPECT_TRUE(total.update({far_along, slow, {}, &longer_than_left}).path_swapped);
+  EXPECT_NEAR(total.path().length(), longer_than_left.length(), 1e-12);
+  // Equal total lengths keep P: the paper's comparison is strict.
+  const Path same = straightPath(0.9, 0.9 + longer_than_left.length(), 0, 27);
+  EXPECT_FALSE(total.update({far_along, slow, {}, &same}).path_swapped);
+}
+
+// guidance.new_path_offer: until_taken keeps a declined P_new as "the most recent path" and swaps it in on
+// a later tick when P becomes irrelevant, with no new plan offered on that tick; once forgets it.
+TEST(Guidance, UntilTakenSwapsInADeclinedPathOneTickLater) {
+  const Path p = straightPath(0, 1.0, 0, 20);  // ends at q_g = (1, 0)
+  std::vector<Pose2> diagonal;                // toward (0.75, 0.75), 1.2 long: declined while P is relevant
+  for (int i = 0; i <= 20; ++i) diagonal.push_back({0.6 * i / 20.0, 0.6 * i / 20.0 + 0.1 * std::sin(kPi * i / 20.0), kPi / 4});
+  for (int i = 1; i <= 5; ++i) diagonal.push_back({0.6 + 0.15 * i / 5.0, 0.6 + 0.15 * i / 5.0, kPi / 4});
+  const Path declined(diagonal);
+  ASSERT_GT(declined.length(), 1.0);
+  const Pose2 turned{0, 0, kPi / 4};
+  const PoseRate toward{std::sqrt(0.5) * 1.06, std::sqrt(0.5) * 1.06, 0};  // q_g near the diagonal's end: P irrelevant
+
+  for (const NewPathOffer offer : {NewPathOffer::Once, NewPathOffer::UntilTaken}) {
+    Params params;
+    params.guidance.new_path_offer = offer;
+    GuidanceController c(params);
+    c.update({{0, 0, 0}, {1, 0, 0}, {}, &p});
+    EXPECT_FALSE(c.update({{0, 0, 0}, {1, 0, 0}, {}, &declined}).path_swapped);
+    EXPECT_NEAR(c.path().length(), 1.0, 1e-12);
+    const GuidanceOutput& later = c.update({turned, toward, {}, nullptr});  // no plan on this tick
+    if (offer == NewPathOffer::UntilTaken) {
+      EXPECT_TRUE(later.path_swapped);
+      EXPECT_NEAR(c.path().length(), declined.length(), 1e-12);
+      EXPECT_TRUE(c.pendingPath().empty());  // taken: nothing left to offer
+      EXPECT_FALSE(c.update({turned, toward, {}, nullptr}).path_swapped);
+    } else {
+      EXPECT_FALSE(later.path_swapped);
+      EXPECT_NEAR(c.path().length(), 1.0, 1e-12);
+    }
+  }
+}
+
+// A newer P_new supersedes the one held: the paper's "most recent path".
+TEST(Guidance, UntilTakenHoldsTheMostRecentPath) {
+  Params params;
+  params.guidance.new_path_offer = NewPathOffer::UntilTaken;
+  GuidanceController c(params);
+  const Path p = straightPath(0, 1.0, 0, 20);
+  c.update({{0, 0, 0}, {1, 0, 0}, {}, &p});
+  const Path first = straightPath(0, 1.4, 0.05, 20), second = straightPath(0, 1.2, 0.05, 20);
+  EXPECT_FALSE(c.update({{0, 0, 0}, {1, 0, 0}, {}, &first}).path_swapped);
+  EXPECT_NEAR(c.pendingPath().length(), 1.4, 1e-12);
+  EXPECT_FALSE(c.update({{0, 0, 0}, {1, 0, 0}, {}, &second}).path_swapped);
+  EXPECT_NEAR(c.pendingPath().length(), 1.2, 1e-12);
+  EXPECT_TRUE(c.mayTakeNewPath({0, 0, 0}, {1, 0, 0}, {}, params.planner.goal_tolerance));  // plan on: P_new may be taken later
+  c.reset();
+  EXPECT_TRUE(c.pendingPath().empty());
+}
+
 TEST(Guidance, ModesSwitchComponents) {
   const Path p = straightPath(0, 1, 0.2, 20);
   const std::vector<Circle> obstacles{{Vec2(0.5, -0.4), 0.2}};

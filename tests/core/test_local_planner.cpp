@@ -119,3 +119,26 @@ TEST(PlanningObstacles, InsideABandMustNotGetCloserNearTheStart) {
   // The other circle keeps its full band, near q_r or not.
   EXPECT_TRUE(grown.blocked(Vec2(0.0, -1.6 + 0.3 + inflation - 1e-3)));
 }
+
+// planner.goal_extension_test: obstacle is the paper's Algorithm 1 line 2, "while q_g is inside an obstacle":
+// a q_g in the λ_sf_obs band but outside the obstacle is not extended; inflated extends it out of the band.
+TEST(PreparePlan, GoalExtensionTestObstacleExtendsOnlyOutOfTheObstacle) {
+  Params inflated, paper;
+  paper.planner.goal_extension_test = GoalExtensionTest::Obstacle;
+  EXPECT_DOUBLE_EQ(inflated.planner.goalExtensionInflation(), inflated.planner.lambda_sf_obs);
+  EXPECT_DOUBLE_EQ(paper.planner.goalExtensionInflation(), 0.0);
+  // At 1 m/s along +x, t_ahead = 1 s: q_g = (1, 0), 0.1 from the edge of a circle centred at (1, 0.6).
+  const std::vector<Circle> band{{Vec2(1.0, 0.6), 0.5}};
+  PlanResult r;
+  ASSERT_TRUE(preparePlan(inflated, {{0, 0, 0}, {1, 0, 0}, band}, r));
+  EXPECT_GT(r.goal.extensions, 0);
+  EXPECT_GE(distanceToEdge(r.goal.goal.position(), band[0]), inflated.planner.lambda_sf_obs);
+  ASSERT_TRUE(preparePlan(paper, {{0, 0, 0}, {1, 0, 0}, band}, r));
+  EXPECT_EQ(r.goal.extensions, 0);
+  EXPECT_NEAR(r.goal.goal.x, 1.0, 1e-12);
+  // Inside the obstacle itself both extend.
+  const std::vector<Circle> inside{{Vec2(1.0, 0.3), 0.5}};
+  ASSERT_TRUE(preparePlan(paper, {{0, 0, 0}, {1, 0, 0}, inside}, r));
+  EXPECT_GT(r.goal.extensions, 0);
+  EXPECT_GE(distanceToEdge(r.goal.goal.position(), inside[0]), 0.0);
+}

@@ -483,3 +483,68 @@ TEST(NhRrtStarClosedLoop, TheWeakMappingUndercutsTheBoundThere) {
     below += closedLoop(params, sc.start, sc.goal, sc.obstacles, sc.seed).min_lambda < bound ? 1 : 0;
   EXPECT_GE(below, 2);
 }
+
+// planner.direct_first: off is the paper's Algorithm 1, which only samples. With no iterations the direct
+// control-law rollout is the only way to a path; with a budget both find paths in free space.
+TEST(NhRrtStar, DirectFirstOffFindsPathsOnlyBySampling) {
+  Params params;
+  const PlanRequest free_run{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {}};
+  PlanBudget none = budget(3);
+  none.iterations = 0;
+  NhRrtStarPlanner ours(params);
+  EXPECT_TRUE(ours.plan(free_run, none).found());
+  params.planner.direct_first = Switch::Off;
+  NhRrtStarPlanner paper(params);
+  EXPECT_EQ(paper.plan(free_run, none).status, PlanStatus::NoPath);
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) found += paper.plan(free_run, budget(seed)).found() ? 1 : 0;
+  EXPECT_EQ(found, 20);
+}
+
+// planner.edge_cost: eq5 makes the tree minimise the sum of eq. 5 along its edges (the paper uses eq. 5 as
+// distance and cost); arc_length minimises the rollouts' length. The two trees choose different paths,
+// both keep the safe distance, and the arc-length tree's paths are the shorter ones on the whole.
+TEST(NhRrtStar, Eq5EdgeCostChoosesOtherPathsThanArcLength) {
+  Params arc_params, eq5_params;
+  eq5_params.planner.edge_cost = EdgeCost::Eq5;
+  NhRrtStarPlanner arc(arc_params), eq5(eq5_params);
+  int both = 0, different = 0;
+  double arc_total = 0.0, eq5_total = 0.0;
+  for (const Problem& p : problems(100, 17, arc_params)) {
+    const PlanResult a = arc.plan(p.request, budget(4)), e = eq5.plan(p.request, budget(4));
+    if (!a.found() || !e.found()) continue;
+    ++both;
+    arc_total += a.path.length();
+    eq5_total += e.path.length();
+    different += std::abs(a.path.length() - e.path.length()) > 1e-9 ? 1 : 0;
+    for (const Pose2& q : e.path.poses())
+      for (const Circle& c : p.obstacles) ASSERT_GE(distanceToEdge(q.position(), c), arc_params.planner.lambda_sf_obs - 1e-9);
+  }
+  ASSERT_GE(both, 20);
+  EXPECT_GE(different, 5);
+  EXPECT_LE(arc_total, eq5_total);
+}
+
+// planner.start_relaxation: off is the paper's Remark 1 everywhere, near q_r too: a robot the operator has
+// pushed inside the λ_sf_obs band gets no plan (f_c alone), where on plans it out of the band.
+TEST(NhRrtStar, StartRelaxationOffGivesNoPlanInsideTheBand) {
+  Params params;
+  params.planner.start_relaxation = Switch::Off;
+  EXPECT_EQ(nearStartRadius(params), 0.0);
+  NhRrtStarPlanner paper(params), ours{Params{}};
+  const Circle obstacle{Vec2(0.0, 1.0), 0.5};
+  const std::vector<Circle> obstacles{obstacle};
+  for (const double gap : {0.1, 0.15, 0.19}) {
+    const Pose2 pose{0.0, 1.0 - obstacle.radius - gap, -0.3};
+    const PlanRequest req{pose, unicycleRate(pose, {1.0, 0.0}), obstacles};
+    EXPECT_FALSE(paper.plan(req, budget(9)).found()) << "gap " << gap;
+    EXPECT_TRUE(ours.plan(req, budget(9)).found()) << "gap " << gap;
+  }
+  // Outside the band the switch changes nothing.
+  const Pose2 clear{0.0, 1.0 - obstacle.radius - 0.3, 0.0};
+  const PlanRequest req{clear, unicycleRate(clear, {1.0, 0.0}), obstacles};
+  const PlanResult a = paper.plan(req, budget(2)), b = ours.plan(req, budget(2));
+  ASSERT_TRUE(a.found());
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i].x, b.path[i].x);
+}

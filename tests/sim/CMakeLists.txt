@@ -15,3 +15,4 @@ conav_test(test_sim_safety test_safety.cpp)
 # Seconds in a Release build, minutes under the sanitizers.
 conav_sweep_test(test_sim_safety_sweep test_safety_sweep.cpp)
 conav_test(test_sim_velocity_estimator test_velocity_estimator.cpp)
+conav_test(test_sim_latency test_latency.cpp)

@@ -90,6 +90,8 @@ class GuidanceController {
 
   void reset();
   const Path& path() const { return path_; }
+  /// The newest plan offered but not yet taken (guidance.new_path_offer: until_taken; empty otherwise).
+  const Path& pendingPath() const { return pending_; }
   const std::vector<Circle>& activeObstacles() const { return active_; }
   const Params& params() const { return params_; }
   GuidanceMode mode() const { return mode_; }
@@ -99,6 +101,7 @@ class GuidanceController {
   GuidanceMode mode_;
   double braking_deceleration_;
   Path path_;
+  Path pending_;  ///< guidance.new_path_offer: until_taken: the newest plan not yet taken
   std::vector<Circle> active_;
   std::vector<char> arc_;                 ///< collisionForceDirection: per active obstacle, whether its arc counts
   std::vector<NearestObstacle> features_; ///< collisionForceDirection: the edges f_c sees this tick

@@ -57,7 +57,8 @@ struct PlanResult {
 double startFloor(const Params& params);
 
 /// How far from q_r the "must not get closer" rule of PlanningObstacles holds:
-/// 2/planner.max_curvature, the room the tightest U-turn of a rollout needs.
+/// 2/planner.max_curvature, the room the tightest U-turn of a rollout needs;
+/// 0 (the rule off, the paper) with planner.start_relaxation: off.
 double nearStartRadius(const Params& params);
 
 /// The obstacles as every planner sees them (Remark 1, Section III): each

@@ -45,6 +45,10 @@ class NhRrtStar : public ompl::base::Planner {
     /// whole budget.
     double optimality_gap = 0.0;
     std::uint64_t seed = 1;
+    /// Edge cost: the rollout's arc length, or eq. 5 from the edge's start to where the rollout ends (the
+    /// paper's distance and cost). Both are at least the straight line, which the pruning bounds rely on.
+    EdgeCost edge_cost = EdgeCost::ArcLength;
+    bool direct_first = true;  ///< try the control-law rollout from q_r to q_g before sampling
   };
 
   explicit NhRrtStar(const ompl::base::SpaceInformationPtr& si);
@@ -109,6 +113,7 @@ class NhRrtStar : public ompl::base::Planner {
   /// the length if collision-free and (when `must_reach`) arriving at `target`.
   bool edge(const Pose2& from, const Pose2& target, double max_length, bool must_reach, RolloutResult& out) const;
   bool inGoal(const Pose2& pose) const;
+  double edgeCost(const Pose2& from, const RolloutResult& ro) const;  ///< Settings::edge_cost of one rollout
   void propagateCost(int node, double delta);
   void tryConnectGoal(int node, std::chrono::steady_clock::time_point t0);
   void buildDensePath(int goal_node);

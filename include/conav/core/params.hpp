@@ -36,6 +36,18 @@ enum class FcCombine {
   Sum,     ///< eq. 6 along each obstacle's own u_c, summed, clipped to eq. 6's largest magnitude
 };
 
+/// What Algorithm 2 compares when P_new arrives (guidance.path_comparison).
+enum class PathComparison {
+  Remaining,  ///< the length of each path still ahead of the robot; P_new wins ties
+  Total,      ///< the paper: length(P_new) < length(P), the whole paths
+};
+
+/// How long a new plan is offered to Algorithm 2 (guidance.new_path_offer).
+enum class NewPathOffer {
+  Once,        ///< on the tick it arrives only; declined, it is dropped
+  UntilTaken,  ///< the paper ("the most recent path"): every tick until it is taken or a newer plan supersedes it
+};
+
 struct GuidanceParams {
   double k = 3.0;                  ///< eq. 2 gain (paper: 3.0)
   double lambda_a = 0.4;           ///< f_c activation distance (paper: 0.4)
@@ -51,12 +63,30 @@ struct GuidanceParams {
   FcCombine fc_combine = FcCombine::Single;  ///< one obstacle (paper) or the clipped sum over all of them
   FcPoint fc_point = FcPoint::Centre;         ///< where on the robot f_c measures from (paper: the centre)
   double fc_tangential = 0.0;      ///< at a standstill, f_c turned by atan(this) toward the side the robot heads past the obstacle (less with speed); 0: radial (paper)
+  // Departures whose built-in default is conav's (see PlannerParams).
+  PathComparison path_comparison = PathComparison::Remaining;  ///< paper: total
+  NewPathOffer new_path_offer = NewPathOffer::Once;             ///< paper: until_taken
 };
 
 /// Algorithm 1's search area (planner.search_area).
 enum class SearchAreaMode {
   Box,    ///< the paper: the box around q_r and q_g grown by ε
   Cover,  ///< that box, grown to hold every active obstacle it meets with room to pass it on either side
+};
+
+/// The NH-RRT*'s edge cost (planner.edge_cost).
+enum class EdgeCost {
+  ArcLength,  ///< the rollout's arc length: the tree minimises path length, which Algorithm 2 compares
+  Eq5,        ///< the paper (after Park et al.): eq. 5 from the edge's start to where its rollout ends
+};
+
+/// An on/off switch in a parameter file.
+enum class Switch { Off, On };
+
+/// What q_g's extension (Alg. 1) tests against (planner.goal_extension_test).
+enum class GoalExtensionTest {
+  Inflated,  ///< q_g is extended while it lies within λ_sf_obs of an obstacle (the planner could not reach it)
+  Obstacle,  ///< the paper: while q_g lies inside an obstacle
 };
 
 struct PlannerParams {
@@ -76,6 +106,14 @@ struct PlannerParams {
   double near_radius = 0.8;         ///< eq. 5 radius of the parent/rewire neighbour sets
   double max_curvature = 5.0;       ///< |κ| limit of every rollout (1/m)
   SearchAreaMode search_area = SearchAreaMode::Box;  ///< Alg. 1 lines 6-7 (paper: box)
+  // Departures whose built-in default is conav's (code that builds Params{} keeps its behaviour);
+  // configs/paper-exact.yaml sets the paper's value of each.
+  EdgeCost edge_cost = EdgeCost::ArcLength;  ///< paper: eq5
+  Switch direct_first = Switch::On;          ///< try the direct control-law rollout to q_g before sampling (paper: off)
+  Switch start_relaxation = Switch::On;      ///< near q_r, an obstacle whose λ_sf_obs band holds q_r is grown only to q_r's distance (paper: off)
+  GoalExtensionTest goal_extension_test = GoalExtensionTest::Inflated;  ///< paper: obstacle
+  /// The inflation q_g's extension tests against: λ_sf_obs, or 0 (the paper's "inside the obstacle").
+  double goalExtensionInflation() const { return goal_extension_test == GoalExtensionTest::Inflated ? lambda_sf_obs : 0.0; }
 };
 
 struct PilotParams {
@@ -108,6 +146,29 @@ struct SupervisorParams {
   SupervisorMode mode = SupervisorMode::Off;  ///< off (paper: the person's command is never limited) | speed_limit
   double stop_distance = 0.1;  ///< the robot centre's distance to an obstacle edge the limit defends (m), > R
   double rate = 2.0;           ///< how fast that distance may close per metre above it (1/s)
+};
+
+/// Deterministic models of the lab's delays and rates in the episode loop (docs/latency.md); every key 0 (the
+/// default) leaves the loop exactly as without them. The paper's system: 300–600 ms per replan, a 300–400 Hz
+/// force loop, motion capture over a network, a Jetbot commanded over WiFi (configs/lab.yaml).
+struct LatencyParams {
+  double plan_min = 0.0;       ///< planning latency L drawn uniform in [plan_min, plan_max] per plan (s); 0: none
+  double plan_max = 0.0;       ///< upper end of L (s); equal to plan_min: a fixed L
+  double force_rate = 0.0;     ///< Algorithm 2's (the force loop's) rate, zero-order hold between (Hz); 0: every step
+  double pose_delay = 0.0;     ///< age of the pose the guidance and the planner see (s)
+  double pose_rate = 0.0;      ///< pose measurement rate (Hz); 0: every step
+  double pose_noise = 0.0;     ///< std dev of the measured position, per axis (m)
+  double pose_noise_theta = 0.0;  ///< std dev of the measured heading (rad)
+  double pose_dropout = 0.0;   ///< probability that a measurement is lost
+  double velocity_tau = 0.05;  ///< q̇_r from the measured poses: low-pass time constant (s), as conav-ros
+  double command_delay = 0.0;  ///< age of the command the plant executes (s)
+  double command_rate = 0.0;   ///< command rate, zero-order hold between (Hz); 0: every step
+  bool planModel() const { return plan_max > 0.0; }
+  bool poseModel() const {
+    return pose_delay > 0.0 || pose_rate > 0.0 || pose_noise > 0.0 || pose_noise_theta > 0.0 || pose_dropout > 0.0;
+  }
+  bool commandModel() const { return command_delay > 0.0 || command_rate > 0.0; }
+  bool any() const { return planModel() || force_rate > 0.0 || poseModel() || commandModel(); }
 };
 
 /// The random-scene generator (sim::randomScenario): the paper's Section VI-A
@@ -146,6 +207,7 @@ struct Params {
   StylusParams stylus;
   SimParams sim;
   SupervisorParams supervisor;
+  LatencyParams latency;
   ProtocolParams protocol;
 
   /// t_ahead = v_max / a_max (Table I).

@@ -33,6 +33,8 @@ struct StepRecord {
   double path_length = 0.0; ///< length(P) ahead of the robot, 0 without a path
   bool has_path = false;
   bool supervised = false;  ///< the supervisory speed limit changed the command (SpeedSupervisor)
+  bool force_updated = true;  ///< latency.force_rate: Algorithm 2 ran on this step (false: f held)
+  core::Pose2 sensed;       ///< the pose the guidance saw (latency.pose_*: measured; else the true pose)
 };
 
 /// The row of one force-loop step from what the step computed (λ_o over all
@@ -110,13 +112,16 @@ class DeterministicPlanSchedule {
   DeterministicPlanSchedule(const core::Params& params, std::uint64_t seed, bool skip_discarded = true);
 
   /// At force-loop step `step`, before `guidance` updates: the plan of this
-  /// tick, or nullptr (no tick, or a skipped one). The result lives until the
-  /// next call that plans.
+  /// tick, or nullptr (no tick, or a skipped one). A caller that does not ask
+  /// on every step (latency.force_rate, a plan in flight) gets the tick it
+  /// missed on the next step it asks. The result lives until the next call
+  /// that plans.
   const core::PlanResult* plan(std::int64_t step, const core::PlantState& state, core::Span<core::Circle> all,
                                const core::GuidanceController& guidance, core::LocalPlanner& planner);
 
  private:
   std::int64_t every_;
+  std::int64_t next_ = 0, last_step_ = -1;
   double detection_radius_;
   int iterations_;
   std::uint64_t seed_;

@@ -4,9 +4,12 @@
 // clock) differ only in their clock, their planner schedule (a PlanSource) and
 // their I/O; this is where Algorithm 2 runs. Per tick:
 //   termination (collision, goal within pilot.stop_distance, operator done,
-//   timeout) → planner hand-over → GuidanceController::update (Algorithm 2) →
-//   Operator::act with f (eq. 9) → SpeedSupervisor::filter → the log row →
-//   Plant::step → the summary's running figures.
+//   timeout) → pose sensing → planner hand-over → GuidanceController::update
+//   (Algorithm 2) → Operator::act with f (eq. 9) → SpeedSupervisor::filter →
+//   the command link → the log row → Plant::step → the summary's running
+//   figures. The lab models (core::LatencyParams, sim/latency.hpp) sit at
+//   pose sensing, the force loop's rate and the command link; all off, the
+//   guidance sees the true state and the plant gets the command at once.
 #pragma once
 
 #include <cstdint>
@@ -67,6 +70,9 @@ class RealtimePlans final : public PlanSource {
   core::RealtimePlanner& planner_;
 };
 
+class PoseSensor;
+class CommandLink;
+
 /// What a runner tells the step about this tick.
 struct StepInput {
   double t = 0.0;                   ///< episode time: the plant's (simulated clock) or the wall clock's
@@ -90,6 +96,7 @@ class EpisodeStep {
   /// `op` may be swapped between ticks (setOperator); plant and operator outlive the step.
   EpisodeStep(const core::Params& params, core::Plant& plant, core::Operator& op, const Scenario& scenario,
               core::GuidanceMode mode = core::GuidanceMode::Proposed, StepLimits limits = {});
+  ~EpisodeStep();
 
   /// A new episode: the plant at rest at the start, the operator reset, Algorithm 2's path cleared, the
   /// summary's figures restarted. `identity` names the run in the summary (seed, plant, operator, ...).
@@ -110,6 +117,8 @@ class EpisodeStep {
   const core::PlanResult* plan() const { return plan_; }
   const core::GuidanceController& guidance() const { return *guidance_; }
   const core::GuidanceOutput& guidanceOutput() const { return out_; }
+  /// The state the guidance saw on the last tick (the true state without latency.pose_*).
+  const core::PlantState& sensedState() const { return sensed_; }
   core::GuidanceMode mode() const { return mode_; }
   /// The running summary; outcome, reached_goal and collided are set once the episode ended.
   const EpisodeSummary& summary() const { return summary_; }
@@ -132,6 +141,10 @@ class EpisodeStep {
   StepRecord record_;
   core::GuidanceOutput out_;
   const core::PlanResult* plan_ = nullptr;
+  std::unique_ptr<PoseSensor> sensor_;  // latency.pose_*; null: the true state
+  std::unique_ptr<CommandLink> link_;   // latency.command_*; null: at once
+  double force_rate_ = 0.0;             // latency.force_rate; 0: every step
+  core::PlantState sensed_;
   std::int64_t step_ = 0;
   bool ended_ = false;
 };

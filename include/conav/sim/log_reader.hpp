@@ -59,8 +59,10 @@ struct LogRow {
 /// it and parsed back. Bit-identical to reading the written file.
 LogRow quantizeRecord(const StepRecord& record);
 
-/// Parses one data line of log.csv; throws LogError naming `source`, `line_no` and the column.
-LogRow parseLogLine(const std::string& line, std::int64_t step, const std::string& source, std::int64_t line_no);
+/// Parses one data line of log.csv; throws LogError naming `source`, `line_no` and the column. `extra`:
+/// the lab models' columns after the standard ones (logExtraColumns), checked for count, not read.
+LogRow parseLogLine(const std::string& line, std::int64_t step, const std::string& source, std::int64_t line_no,
+                    std::size_t extra = 0);
 
 /// Reads a whole log.csv (checks the header). Throws LogError.
 std::vector<LogRow> readLog(const std::filesystem::path& path);
@@ -79,6 +81,7 @@ class LogReader {
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
   std::int64_t line_no_ = 1, step_ = 0;
+  std::size_t extra_ = 0;
   std::string line_;
 };
 

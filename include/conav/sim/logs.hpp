@@ -43,10 +43,20 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
 /// The header of log.csv.
 const char* logCsvHeader();
 
+/// The columns log.csv carries after logCsvHeader()'s when a lab model is on: `force_updated` (0/1, with
+/// latency.force_rate) and `sensed_x,sensed_y,sensed_theta` (the pose the guidance saw, with latency.pose_*).
+struct LogExtras {
+  bool force_updated = false;
+  bool sensed = false;
+};
+LogExtras logExtras(const core::Params& params);
+/// ",force_updated,sensed_x,..." for `extras`; empty for none.
+std::string logExtraColumns(const LogExtras& extras);
+
 /// Streams log.csv as the episode runs; complete only after onEnd.
 class CsvLogWriter final : public EpisodeObserver {
  public:
-  explicit CsvLogWriter(std::filesystem::path path);
+  explicit CsvLogWriter(std::filesystem::path path, LogExtras extras = {});
   ~CsvLogWriter() override;
   CsvLogWriter(const CsvLogWriter&) = delete;
   CsvLogWriter& operator=(const CsvLogWriter&) = delete;
@@ -55,6 +65,7 @@ class CsvLogWriter final : public EpisodeObserver {
 
  private:
   PartialFile out_;
+  LogExtras extras_;
 };
 
 /// summary.json text (nlohmann::json, 2-space indent).
