@@ -1,5 +1,5 @@
 # The `conav` program: one cmd_*.cpp per subcommand, registered in main.cpp.
-add_executable(conav main.cpp cmd_validate.cpp cmd_run.cpp cmd_bench.cpp cmd_bench_sim.cpp cmd_bench_planner.cpp cmd_batch.cpp cmd_report.cpp)
+add_executable(conav main.cpp cmd_validate.cpp cmd_run.cpp cmd_bench.cpp cmd_bench_sim.cpp cmd_bench_planner.cpp cmd_batch.cpp cmd_sweep.cpp cmd_report.cpp)
 target_link_libraries(conav PRIVATE conav_core conav_config conav_sim conav_version CLI11::CLI11)
 find_library(CONAV_LODEPNG lodepng REQUIRED)  # Debian: liblodepng-dev, for `conav report`'s plots
 target_link_libraries(conav PRIVATE ${CONAV_LODEPNG})

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/batch.hpp"
 #include "conav/sim/logs.hpp"
@@ -32,50 +33,6 @@ struct BatchArgs {
   int jobs = 0;
   double trajectory_period = 0.05;
   bool quiet = false;
-};
-
-std::string seconds(double s) {
-  char buf[32];
-  if (s < 100) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 6000) std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  return buf;
-}
-
-/// Trials done, successes, collisions, time left. On a terminal it redraws one
-/// line (at most 10 times a second); otherwise it prints a line every 10 %.
-class ProgressBar {
- public:
-  explicit ProgressBar(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {}
-
-  void operator()(const sim::BatchProgress& p) {
-    if (quiet_ || p.total == 0) return;
-    const double left = p.done > 0 ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
-    char stats[160];
-    std::snprintf(stats, sizeof stats, "%d/%d trials, %d reached the goal, %d collided, %s elapsed, ~%s left", p.done,
-                  p.total, p.reached_goal, p.collisions, seconds(p.elapsed_s).c_str(), seconds(left).c_str());
-    if (tty_) {
-      const auto now = std::chrono::steady_clock::now();
-      if (p.done < p.total && now - last_draw_ < std::chrono::milliseconds(100)) return;
-      last_draw_ = now;
-      constexpr int kWidth = 24;
-      const int filled = p.done * kWidth / p.total;
-      std::fprintf(stderr, "\r[%s%s] %s\x1b[K", std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                   std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), stats);
-      if (p.done == p.total) std::fputc('\n', stderr);
-    } else {
-      const int decile = p.done * 10 / p.total;
-      if (decile <= last_decile_) return;
-      last_decile_ = decile;
-      std::fprintf(stderr, "conav batch: %s\n", stats);
-    }
-    std::fflush(stderr);
-  }
-
- private:
-  bool quiet_, tty_;
-  int last_decile_ = 0;
-  std::chrono::steady_clock::time_point last_draw_{};
 };
 
 void printOutcome(const char* who, const sim::BatchResult& b, const std::string& out) {

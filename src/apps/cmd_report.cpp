@@ -23,6 +23,7 @@
 #include "conav/sim/batch.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/sim/scenario.hpp"
+#include "conav/sim/sweep.hpp"
 
 namespace fs = std::filesystem;
 
@@ -182,6 +183,7 @@ double niceStep(double range, int max_ticks) {
 
 struct Loaded {
   std::string dir, label;
+  std::string cell;  ///< a sweep cell's axis labels ("eq5 lab"); empty for a plain batch
   sim::BatchResult batch;
   sim::BatchAggregate agg;
 };
@@ -400,7 +402,8 @@ std::string slug(const std::string& s) {
 }
 
 /// report.md and the plots; throws OutputError.
-void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& dirs, const std::string& out) {
+void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& dirs, const std::string& out,
+                 const std::string& sweeps) {
   std::stable_sort(loaded.begin(), loaded.end(), [](const Loaded& a, const Loaded& b) {
     const auto& ma = a.batch.meta;
     const auto& mb = b.batch.meta;
@@ -424,6 +427,7 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
   for (const auto& d : dirs) r += " " + d;
   r += "`. Protocol: the paper's Section VI-A (5 random non-overlapping circles, start and goal at least "
        "lambda_a from every obstacle); trial i of a sweep with seed S is `conav run --seed S+i`.\n\n";
+  r += sweeps;
   r += "## Outcomes\n\n";
   r += "| plant | operator | condition | trials | reached goal | collisions | timeouts | min obstacle distance (m): all "
        "(reached the goal) | Prop. 3 bound (m) | max final goal distance (m) | mean time to goal (s) | plan failures / plans | "
@@ -433,7 +437,8 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
   for (const auto& l : loaded) {
     const auto& a = l.agg;
     const auto& m = l.batch.meta;
-    r += "| " + m.plant + " | " + m.op + " | " + m.condition + " | " + std::to_string(a.trials) + " | " +
+    r += "| " + (l.cell.empty() ? m.plant : l.cell + " " + m.plant) + " | " + m.op + " | " + m.condition + " | " +
+         std::to_string(a.trials) + " | " +
          std::to_string(a.reached_goal) + " | " + std::to_string(a.collisions) + " | " + std::to_string(a.timeouts) +
          " | " + md(a.min_obstacle_distance) + " (" + md(a.min_obstacle_distance_reached) + ") | " +
          md(a.proposition3_bound) + " | " +
@@ -540,24 +545,44 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
 
 int runReport(const std::vector<std::string>& dirs, std::string out) {
   std::vector<Loaded> loaded;
+  std::string sweeps;
   try {
     if (out.empty()) {
       if (dirs.size() > 1) throw sim::BatchError("several batch directories: say where the report goes with --out DIR");
       out = dirs.front();
     }
+    // A sweep folder stands for its cells' batches, each labelled with its axes' values.
+    std::vector<std::pair<std::string, std::string>> batches;  // directory, cell label
     for (const auto& d : dirs) {
+      if (!sim::isSweepDir(d)) {
+        batches.emplace_back(d, "");
+        continue;
+      }
+      const sim::SweepManifest m = sim::readSweepManifest(d);
+      sweeps += "## Sweep " + d + "\n\n```\n" + m.command + "\n```\n\nCells: the rows below whose plant column starts "
+                "with the values of ";
+      for (std::size_t i = 0; i < m.axes.size(); ++i) sweeps += (i > 0 ? ", " : "") + m.axes[i].name;
+      sweeps += " (sweep.csv and sweep.md in " + d + " tabulate them).\n\n";
+      for (const auto& c : m.cells) {
+        std::string label;
+        for (const auto& v : c.labels) label += (label.empty() ? "" : " ") + v;
+        batches.emplace_back((fs::path(d) / c.dir).string(), label);
+      }
+    }
+    for (const auto& [d, cell] : batches) {
       Loaded l;
       l.dir = d;
+      l.cell = cell;
       l.batch = sim::readBatch(d);
       l.agg = sim::aggregate(l.batch);
       const auto& m = l.batch.meta;
-      l.label = m.plant + " " + m.condition;
+      l.label = (cell.empty() ? "" : cell + " ") + m.plant + " " + m.condition;
       if (m.op != "pilot") l.label += " " + m.op;
       if (m.planner != "nh-rrt") l.label += " " + m.planner;
       loaded.push_back(std::move(l));
     }
     sim::prepareOutputDir(out);
-    writeReport(loaded, dirs, out);
+    writeReport(loaded, dirs, out, sweeps);
   } catch (const sim::BatchError& e) {
     std::fprintf(stderr, "conav report: %s\n", e.what());
     return kExitBadInput;
@@ -578,9 +603,10 @@ void addReportCommand(CLI::App& app, Registry& registry) {
   auto* sub = app.add_subcommand(
       "report",
       "Write report.md and PNG plots (outcome table, minimum-distance histograms, trajectory montages) from "
-      "`conav batch` outputs; give several to put conditions and plants side by side.\n"
+      "`conav batch` outputs or `conav sweep` folders (every cell); give several to put conditions and plants side by "
+      "side.\n"
       "Example: conav report out/kin-proposed out/kin-collision-only out/kin-none --out out/report");
-  sub->add_option("dirs", *dirs, "batch output directories")->required();
+  sub->add_option("dirs", *dirs, "batch output directories, or sweep folders")->required();
   sub->add_option("--out", *out, "report directory (default: the batch directory, when there is one)");
   registry.add(sub, [dirs, out]() { return runReport(*dirs, *out); });
 }

@@ -63,6 +63,8 @@ void addRunCommand(CLI::App& app, Registry& registry);
 /// `conav batch` and `conav merge` (cmd_batch.cpp); `conav report` (cmd_report.cpp).
 void addBatchCommands(CLI::App& app, Registry& registry);
 void addReportCommand(CLI::App& app, Registry& registry);
+/// `conav sweep` (cmd_sweep.cpp).
+void addSweepCommand(CLI::App& app, Registry& registry);
 /// The video options of `conav run --video` and `conav render` (cmd_render.cpp).
 struct VideoArgs {
   double fps = 30.0;

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   conav::app::addRunCommand(app, registry);
   conav::app::addRenderCommand(app, registry);
   conav::app::addBatchCommands(app, registry);
+  conav::app::addSweepCommand(app, registry);
   conav::app::addReportCommand(app, registry);
   auto* bench = app.add_subcommand("bench", "Measure conav's own speed (medians and p99)");
   bench->require_subcommand(1);

@@ -10,6 +10,7 @@ add_library(conav_sim
   velocity_estimator.cpp
   latency.cpp
   batch.cpp
+  sweep.cpp
 )
 if(CONAV_WITH_MUJOCO)
   find_package(mujoco REQUIRED)  # Debian: libmujoco-dev (+ libqhull-dev to configure)

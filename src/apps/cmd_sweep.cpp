@@ -1,0 +1,201 @@
+// `conav sweep`: batches over a grid of parameters × plants × conditions, one
+// sub-folder per cell, and sweep.csv / sweep.md over all of them. A re-run
+// skips the cells that are complete, so an interrupted sweep loses at most
+// the cell it was running.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "conav/sim/batch.hpp"
+#include "conav/sim/logs.hpp"
+#include "conav/sim/sweep.hpp"
+#include "progress.hpp"
+
+namespace fs = std::filesystem;
+
+namespace conav::app {
+
+namespace {
+
+struct SweepArgs {
+  std::string config, out, op = "pilot", planner = "nh-rrt", protocol;
+  std::string plants = "kinematic", conditions = "proposed";
+  std::vector<std::string> grids, variants, sets;
+  int trials = 100;
+  std::int64_t seed = 0;
+  int jobs = 0;
+  double trajectory_period = 0.05;
+  bool quiet = false, dry_run = false;
+};
+
+std::vector<std::string> names(const std::string& list, const char* option) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = list.find(',', start);
+    const std::string n = list.substr(start, c == std::string::npos ? std::string::npos : c - start);
+    if (n.empty()) throw sim::BatchError(std::string(option) + " '" + list + "': an empty name");
+    out.push_back(n);
+    if (c == std::string::npos) return out;
+    start = c + 1;
+  }
+}
+
+std::string commandLine(const SweepArgs& a) {
+  std::string s = "conav sweep --config " + a.config;
+  for (const auto& kv : a.sets) s += " --set " + kv;
+  if (!a.protocol.empty()) s += " --protocol " + a.protocol;
+  for (const auto& g : a.grids) s += " --grid " + g;
+  for (const auto& v : a.variants) s += " --variants " + v;
+  s += " --plants " + a.plants + " --conditions " + a.conditions;
+  if (a.op != "pilot") s += " --operator " + a.op;
+  if (a.planner != "nh-rrt") s += " --planner " + a.planner;
+  s += " --trials " + std::to_string(a.trials);
+  if (a.seed != 0) s += " --seed " + std::to_string(a.seed);
+  return s + " --out " + a.out;
+}
+
+void record(sim::SweepRow& row, const sim::BatchResult& batch) {
+  row.agg = sim::aggregate(batch);
+  row.elapsed_s = batch.elapsed_s;
+  const int closest = row.agg.min_obstacle_distance_trial;
+  row.closest_seed = closest >= 0 && closest < static_cast<int>(batch.trials.size())
+                         ? static_cast<std::int64_t>(batch.trials[static_cast<std::size_t>(closest)].summary.seed)
+                         : -1;
+  row.done = true;
+}
+
+int runSweepCmd(const SweepArgs& a) {
+  std::vector<sim::SweepAxis> axes;
+  std::vector<sim::SweepCell> cells;
+  std::vector<sim::BatchSpec> specs;
+  const std::string command = commandLine(a);
+  try {
+    if (a.seed < 0) throw sim::BatchError("--seed " + std::to_string(a.seed) + ": must be >= 0");
+    for (const auto& g : a.grids) axes.push_back(sim::parseGrid(g));
+    for (const auto& v : a.variants)
+      for (auto& axis : sim::readVariants(v)) axes.push_back(std::move(axis));
+    cells = sim::sweepCells(axes, names(a.plants, "--plants"), names(a.conditions, "--conditions"));
+    // Every cell's parameters are checked before the first one runs: a typo fails now, not an hour in.
+    for (const sim::SweepCell& c : cells) {
+      sim::BatchSpec spec;
+      spec.meta.config_path = a.config;
+      spec.meta.plant = c.plant;
+      spec.meta.op = a.op;
+      spec.meta.planner = a.planner;
+      spec.meta.condition = c.condition;
+      spec.meta.seed = static_cast<std::uint64_t>(a.seed);
+      spec.meta.trials = a.trials;
+      spec.meta.trajectory_period = a.trajectory_period;
+      spec.jobs = a.jobs;
+      std::vector<std::string> sets = a.sets;
+      sets.insert(sets.end(), c.sets.begin(), c.sets.end());
+      try {
+        sim::checkBatchSpec(spec);
+        spec.params = loadEffectiveParams(a.config, a.protocol, sets);
+      } catch (const std::exception& e) {
+        throw sim::BatchError("cell " + c.dir + ": " + e.what());
+      }
+      spec.meta.overrides = overridesText(a.protocol, sets);
+      spec.config_text = effectiveConfigText(a.config, a.protocol, sets, spec.params);
+      specs.push_back(std::move(spec));
+    }
+    if (a.dry_run) {
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        std::printf("%s: %s\n", cells[i].dir.c_str(), specs[i].meta.overrides.c_str());
+      std::printf("conav sweep: %zu cells x %d trials (dry run: nothing run)\n", cells.size(), a.trials);
+      return 0;
+    }
+    sim::prepareOutputDir(a.out);
+    sim::writeFileAtomic(fs::path(a.out) / "sweep.json", sim::sweepManifestJson({command, axes, cells}));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav sweep: %s\n", e.what());
+    return kExitBadInput;
+  }
+
+  std::vector<sim::SweepRow> rows(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) rows[i].cell = cells[i];
+  auto writeTables = [&]() {
+    sim::writeFileAtomic(fs::path(a.out) / "sweep.csv", sim::sweepCsv(axes, rows));
+    sim::writeFileAtomic(fs::path(a.out) / "sweep.md", sim::sweepMarkdown(axes, rows, command));
+  };
+  int skipped = 0;
+  try {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const fs::path dir = fs::path(a.out) / cells[i].dir;
+      const std::string who = "conav sweep [" + std::to_string(i + 1) + "/" + std::to_string(cells.size()) + "] " +
+                              cells[i].dir.substr(cells[i].dir.find('/') + 1);
+      if (sim::cellComplete(dir, specs[i])) {
+        record(rows[i], sim::readBatch(dir));
+        ++skipped;
+        if (!a.quiet) std::fprintf(stderr, "%s: complete, skipped\n", who.c_str());
+        continue;
+      }
+      ProgressBar bar(a.quiet, who);
+      const sim::BatchResult result = sim::runBatch(specs[i], [&bar](const sim::BatchProgress& p) { bar(p); });
+      sim::writeBatch(dir, result);
+      record(rows[i], result);
+      writeTables();  // after every cell: the table so far is on disk
+    }
+    writeTables();
+  } catch (const sim::OutputError& e) {
+    std::fprintf(stderr, "conav sweep: %s\n", e.what());
+    return kExitBadInput;
+  }
+  double wall = 0.0;
+  for (const auto& r : rows) wall += r.elapsed_s > 0 ? r.elapsed_s : 0.0;
+  std::printf("conav sweep: %zu cells x %d trials (%d complete already, skipped), %s of batches\n", cells.size(),
+              a.trials, skipped, seconds(wall).c_str());
+  for (const auto& r : rows)
+    std::printf("  %-60s reached %d/%d, collided %d, timed out %d, closest %.3f m\n", r.cell.dir.c_str(),
+                r.agg.reached_goal, r.agg.trials, r.agg.collisions, r.agg.timeouts, r.agg.min_obstacle_distance);
+  std::printf("  wrote %s/{sweep.csv,sweep.md,sweep.json} and a batch folder per cell\n", a.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void addSweepCommand(CLI::App& app, Registry& registry) {
+  auto a = std::make_shared<SweepArgs>();
+  auto* sub = app.add_subcommand(
+      "sweep",
+      "Run a batch for every combination of parameter values x plants x conditions, one sub-folder per cell, and "
+      "tabulate them in sweep.csv and sweep.md. A re-run with the same options skips complete cells.\n"
+      "Example: conav sweep --config configs/paper.yaml --grid guidance.k=2,3 --grid guidance.angular_gain=1,12 "
+      "--plants kinematic,mujoco --trials 100 --out out/sweep");
+  sub->add_option("--config", a->config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
+  sub->add_option("--grid", a->grids,
+                  "KEY=V1,V2,...: one axis, the key at each value (repeatable; the cells are every combination)")
+      ->type_name("KEY=V1,V2")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_option("--variants", a->variants,
+                  "YAML file of named variants, each top-level key one axis (docs/batch.md; e.g. docs/ablation.yaml)")
+      ->check(CLI::ExistingFile)
+      ->type_name("FILE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_option("--plants", a->plants, "comma-separated: kinematic, mujoco")->capture_default_str();
+  sub->add_option("--conditions", a->conditions, "comma-separated: proposed, collision-only, none")
+      ->capture_default_str();
+  sub->add_option("--operator", a->op, "pilot | stylus (MuJoCo plant only)")->capture_default_str();
+  sub->add_option("--planner", a->planner, "nh-rrt | rs-rrt | direct")->capture_default_str();
+  sub->add_option("--trials", a->trials, "N: trials per cell")->capture_default_str();
+  sub->add_option("--seed", a->seed, "S: trial i of every cell uses seed S + i (the same scenes in every cell)")
+      ->capture_default_str();
+  sub->add_option("--protocol", a->protocol, protocolHelp());
+  addSetOption(sub, a->sets);
+  sub->add_option("--jobs,-j", a->jobs, "threads per batch (0: all cores)")->capture_default_str();
+  sub->add_option("--trajectory-period", a->trajectory_period, "seconds between kept poses (0: none)")
+      ->capture_default_str();
+  sub->add_option("--out", a->out, "output folder (created if missing)")->required();
+  sub->add_flag("--dry-run", a->dry_run, "list the cells and their overrides, run nothing");
+  sub->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
+  registry.add(sub, [a]() { return runSweepCmd(*a); });
+}
+
+}  // namespace conav::app

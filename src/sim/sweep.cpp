@@ -1,0 +1,270 @@
+#include "conav/sim/sweep.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "conav/sim/logs.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace conav::sim {
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = s.find(',', start);
+    out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
+    if (c == std::string::npos) return out;
+    start = c + 1;
+  }
+}
+
+// File-name safe: letters, digits, '.', '-'; anything else becomes '-'.
+std::string slug(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '-';
+    out += keep ? c : '-';
+  }
+  return out.empty() ? "-" : out;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string number(double v, const char* format = "%.4f") {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+SweepAxis parseGrid(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw BatchError("--grid '" + text + "': expected KEY=V1,V2,... (e.g. --grid guidance.k=2,3,4)");
+  SweepAxis axis;
+  axis.name = text.substr(0, eq);
+  std::set<std::string> seen;
+  for (const std::string& v : splitList(text.substr(eq + 1))) {
+    if (v.empty()) throw BatchError("--grid '" + text + "': an empty value (two commas, or one at an end)");
+    if (!seen.insert(v).second) throw BatchError("--grid '" + text + "': value '" + v + "' is given twice");
+    axis.variants.push_back({v, {axis.name + "=" + v}});
+  }
+  return axis;
+}
+
+std::vector<SweepAxis> readVariants(const fs::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw BatchError(file.string() + ": " + e.what());
+  }
+  if (!root.IsMap() || root.size() == 0)
+    throw BatchError(file.string() + ": expected a mapping of axes, each a mapping of variant names to "
+                     "{KEY: VALUE, ...} (see docs/batch.md)");
+  std::vector<SweepAxis> axes;
+  for (const auto& a : root) {
+    SweepAxis axis;
+    axis.name = a.first.as<std::string>();
+    if (!a.second.IsMap() || a.second.size() == 0)
+      throw BatchError(file.string() + ": axis '" + axis.name + "': expected a mapping of variant names to {KEY: VALUE, ...}");
+    for (const auto& v : a.second) {
+      SweepVariant variant;
+      variant.label = v.first.as<std::string>();
+      if (!v.second.IsNull() && !v.second.IsMap())
+        throw BatchError(file.string() + ": " + axis.name + "." + variant.label +
+                         ": expected {KEY: VALUE, ...} or {} (the base config)");
+      if (v.second.IsMap())
+        for (const auto& kv : v.second) {
+          if (!kv.second.IsScalar())
+            throw BatchError(file.string() + ": " + axis.name + "." + variant.label + "." + kv.first.as<std::string>() +
+                             ": expected a single value");
+          variant.sets.push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+        }
+      axis.variants.push_back(std::move(variant));
+    }
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+std::vector<SweepCell> sweepCells(const std::vector<SweepAxis>& axes, const std::vector<std::string>& plants,
+                                  const std::vector<std::string>& conditions) {
+  std::set<std::string> names;
+  for (const auto& a : axes) {
+    if (a.variants.empty()) throw BatchError("axis '" + a.name + "' has no values");
+    if (!names.insert(a.name).second) throw BatchError("axis '" + a.name + "' is given twice");
+  }
+  if (plants.empty() || conditions.empty()) throw BatchError("--plants and --conditions need at least one name each");
+  std::vector<SweepCell> cells;
+  std::vector<std::size_t> at(axes.size(), 0);
+  for (;;) {
+    for (const auto& plant : plants) {
+      for (const auto& condition : conditions) {
+        SweepCell c;
+        c.index = static_cast<int>(cells.size());
+        std::string name;
+        for (std::size_t i = 0; i < axes.size(); ++i) {
+          const SweepVariant& v = axes[i].variants[at[i]];
+          c.labels.push_back(v.label);
+          c.sets.insert(c.sets.end(), v.sets.begin(), v.sets.end());
+          name += slug(v.label) + "_";
+        }
+        c.plant = plant;
+        c.condition = condition;
+        char index[16];
+        std::snprintf(index, sizeof index, "%03d", c.index);
+        c.dir = "cells/" + std::string(index) + "-" + name + slug(plant) + "_" + slug(condition);
+        cells.push_back(std::move(c));
+      }
+    }
+    // Next combination: the last axis fastest.
+    std::size_t i = axes.size();
+    while (i > 0) {
+      --i;
+      if (++at[i] < axes[i].variants.size()) break;
+      at[i] = 0;
+      if (i == 0) return cells;
+    }
+    if (axes.empty()) return cells;
+  }
+}
+
+bool cellComplete(const fs::path& dir, const BatchSpec& spec) {
+  if (!fs::exists(dir / "summary.json")) return false;
+  try {
+    const BatchResult b = readBatch(dir);
+    const BatchMeta& m = b.meta;
+    const BatchMeta& want = spec.meta;
+    return m.config_hash == configHash(spec.params) && m.plant == want.plant && m.op == want.op &&
+           m.planner == want.planner && m.condition == want.condition && m.seed == want.seed &&
+           m.trials == want.trials && m.shard.index == want.shard.index && m.shard.count == want.shard.count &&
+           m.trajectory_period == want.trajectory_period && static_cast<int>(b.trials.size()) == want.trials;
+  } catch (const std::exception&) {
+    return false;  // unreadable or half written: run it again
+  }
+}
+
+std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
+  std::string s = "cell,dir";
+  for (const auto& a : axes) s += "," + csvField(a.name);
+  s += ",plant,condition,trials,reached,collisions,timeouts,operator_stopped,closest_approach_m,closest_seed,"
+       "min_clearance_m,mean_time_to_goal_s,max_final_goal_distance_m,standstills_over_10s,plans,plan_failures,"
+       "passed,elapsed_s\n";
+  for (const SweepRow& r : rows) {
+    s += std::to_string(r.cell.index) + "," + csvField(r.cell.dir);
+    for (const auto& l : r.cell.labels) s += "," + csvField(l);
+    s += "," + csvField(r.cell.plant) + "," + csvField(r.cell.condition);
+    if (!r.done) {
+      s += ",,,,,,,,,,,,,,,\n";
+      continue;
+    }
+    const BatchAggregate& a = r.agg;
+    s += "," + std::to_string(a.trials) + "," + std::to_string(a.reached_goal) + "," + std::to_string(a.collisions) +
+         "," + std::to_string(a.timeouts) + "," + std::to_string(a.operator_stopped) + "," +
+         number(a.min_obstacle_distance) + "," +
+         (r.closest_seed >= 0 ? std::to_string(r.closest_seed) : "") + "," +
+         number(a.min_clearance) + "," + (a.mean_time_to_goal >= 0 ? number(a.mean_time_to_goal, "%.3f") : "") + "," +
+         number(a.max_final_goal_distance) + "," + std::to_string(a.standstills_over_10s) + "," +
+         std::to_string(a.plans) + "," + std::to_string(a.plan_failures) + "," + (a.passed ? "1" : "0") + "," +
+         (r.elapsed_s >= 0 ? number(r.elapsed_s, "%.1f") : "") + "\n";
+  }
+  return s;
+}
+
+std::string sweepMarkdown(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows,
+                          const std::string& command) {
+  std::string s = "# Sweep\n\n```\n" + command + "\n```\n\n|";
+  for (const auto& a : axes) s += " " + a.name + " |";
+  s += " plant | condition | trials | reached | collided | timeouts | closest approach (m) | mean time to goal (s) | "
+       "max final goal distance (m) | wall (s) |\n|";
+  for (std::size_t i = 0; i < axes.size(); ++i) s += "---|";
+  s += "---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+  for (const SweepRow& r : rows) {
+    s += "|";
+    for (const auto& l : r.cell.labels) s += " " + l + " |";
+    s += " " + r.cell.plant + " | " + r.cell.condition + " |";
+    if (!r.done) {
+      s += " – | – | – | – | – | – | – | – |\n";
+      continue;
+    }
+    const BatchAggregate& a = r.agg;
+    s += " " + std::to_string(a.trials) + " | " + std::to_string(a.reached_goal) + " | " + std::to_string(a.collisions) +
+         " | " + std::to_string(a.timeouts) + " | " + number(a.min_obstacle_distance, "%.3f") + " | " +
+         (a.mean_time_to_goal >= 0 ? number(a.mean_time_to_goal, "%.2f") : "–") + " | " +
+         number(a.max_final_goal_distance, "%.3f") + " | " + (r.elapsed_s >= 0 ? number(r.elapsed_s, "%.1f") : "–") +
+         " |\n";
+  }
+  s += "\nEach row is a batch in its `dir` (sweep.csv): `conav report` on this folder draws them all.\n";
+  return s;
+}
+
+std::string sweepManifestJson(const SweepManifest& m) {
+  json j;
+  j["command"] = m.command;
+  j["axes"] = json::array();
+  for (const auto& a : m.axes) {
+    json va = json::array();
+    for (const auto& v : a.variants) va.push_back({{"label", v.label}, {"sets", v.sets}});
+    j["axes"].push_back({{"name", a.name}, {"variants", va}});
+  }
+  j["cells"] = json::array();
+  for (const auto& c : m.cells)
+    j["cells"].push_back({{"index", c.index}, {"labels", c.labels}, {"sets", c.sets}, {"plant", c.plant},
+                          {"condition", c.condition}, {"dir", c.dir}});
+  return j.dump(2) + "\n";
+}
+
+bool isSweepDir(const fs::path& dir) { return fs::exists(dir / "sweep.json"); }
+
+SweepManifest readSweepManifest(const fs::path& dir) {
+  const fs::path file = dir / "sweep.json";
+  std::ifstream in(file);
+  if (!in) throw BatchError(file.string() + ": cannot read (is " + dir.string() + " a `conav sweep --out` folder?)");
+  SweepManifest m;
+  try {
+    const json j = json::parse(in);
+    m.command = j.at("command").get<std::string>();
+    for (const auto& a : j.at("axes")) {
+      SweepAxis axis;
+      axis.name = a.at("name").get<std::string>();
+      for (const auto& v : a.at("variants"))
+        axis.variants.push_back({v.at("label").get<std::string>(), v.at("sets").get<std::vector<std::string>>()});
+      m.axes.push_back(std::move(axis));
+    }
+    for (const auto& c : j.at("cells")) {
+      SweepCell cell;
+      cell.index = c.at("index").get<int>();
+      cell.labels = c.at("labels").get<std::vector<std::string>>();
+      cell.sets = c.at("sets").get<std::vector<std::string>>();
+      cell.plant = c.at("plant").get<std::string>();
+      cell.condition = c.at("condition").get<std::string>();
+      cell.dir = c.at("dir").get<std::string>();
+      m.cells.push_back(std::move(cell));
+    }
+  } catch (const json::exception& e) {
+    throw BatchError(file.string() + ": " + e.what());
+  }
+  return m;
+}
+
+}  // namespace conav::sim

@@ -1,0 +1,195 @@
+// `conav sweep`: axes from --grid and --variants, the cells' order and names, the table against the batches
+// the cells stand for, skipping complete cells, bad input before any run, and `conav report` on a sweep.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "conav/sim/batch.hpp"
+#include "conav/sim/sweep.hpp"
+#include "support/conav_cli.hpp"
+
+using namespace conav;
+namespace fs = std::filesystem;
+
+namespace {
+
+conav::test::CliResult run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path tmp(const std::string& name) {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(testing::TempDir()) / ("conav_sweep_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir / name;
+}
+
+/// trials.csv without its wall-clock columns (the last four).
+std::string deterministicTrials(const fs::path& dir) {
+  std::istringstream in(slurp(dir / "trials.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
+  std::istringstream in(slurp(file));
+  std::string line;
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+const std::string kConfig = CONAV_SOURCE_DIR "/configs/paper.yaml";
+
+}  // namespace
+
+TEST(Sweep, GridAxesAndTheirErrors) {
+  const sim::SweepAxis a = sim::parseGrid("guidance.k=3,4.5");
+  EXPECT_EQ(a.name, "guidance.k");
+  ASSERT_EQ(a.variants.size(), 2u);
+  EXPECT_EQ(a.variants[1].label, "4.5");
+  EXPECT_EQ(a.variants[1].sets, std::vector<std::string>{"guidance.k=4.5"});
+  EXPECT_THROW(sim::parseGrid("guidance.k"), sim::BatchError);
+  EXPECT_THROW(sim::parseGrid("guidance.k=3,,4"), sim::BatchError);
+  EXPECT_THROW(sim::parseGrid("guidance.k=3,3"), sim::BatchError);
+  EXPECT_THROW(sim::parseGrid("=3"), sim::BatchError);
+}
+
+TEST(Sweep, CellsAreEveryCombinationFirstAxisSlowest) {
+  const std::vector<sim::SweepAxis> axes{sim::parseGrid("a.x=1,2"), sim::parseGrid("b.y=p,q,r")};
+  const auto cells = sim::sweepCells(axes, {"kinematic", "mujoco"}, {"proposed"});
+  ASSERT_EQ(cells.size(), 12u);
+  EXPECT_EQ(cells[0].labels, (std::vector<std::string>{"1", "p"}));
+  EXPECT_EQ(cells[0].plant, "kinematic");
+  EXPECT_EQ(cells[1].plant, "mujoco");
+  EXPECT_EQ(cells[2].labels, (std::vector<std::string>{"1", "q"}));
+  EXPECT_EQ(cells[11].labels, (std::vector<std::string>{"2", "r"}));
+  EXPECT_EQ(cells[11].sets, (std::vector<std::string>{"a.x=2", "b.y=r"}));
+  EXPECT_EQ(cells[11].dir, "cells/011-2_r_mujoco_proposed");
+  EXPECT_EQ(sim::sweepCells({}, {"kinematic"}, {"proposed", "none"}).size(), 2u);  // no axes: plants x conditions
+  EXPECT_THROW(sim::sweepCells({axes[0], axes[0]}, {"kinematic"}, {"proposed"}), sim::BatchError);
+}
+
+TEST(Sweep, VariantsFileAxes) {
+  const fs::path file = tmp("variants.yaml");
+  std::ofstream(file) << "departures:\n  paper: {}\n  both: {planner.edge_cost: arc_length, guidance.k: 4}\n"
+                         "latency:\n  none: {}\n  lab: {latency.plan_min: 0.3}\n";
+  const auto axes = sim::readVariants(file);
+  ASSERT_EQ(axes.size(), 2u);
+  EXPECT_EQ(axes[0].name, "departures");
+  ASSERT_EQ(axes[0].variants.size(), 2u);
+  EXPECT_TRUE(axes[0].variants[0].sets.empty());
+  EXPECT_EQ(axes[0].variants[1].sets, (std::vector<std::string>{"planner.edge_cost=arc_length", "guidance.k=4"}));
+  EXPECT_EQ(axes[1].variants[1].label, "lab");
+  std::ofstream(file) << "departures: [a, b]\n";
+  EXPECT_THROW(sim::readVariants(file), sim::BatchError);
+  std::ofstream(file) << "departures:\n  x: {guidance.k: [1, 2]}\n";
+  EXPECT_THROW(sim::readVariants(file), sim::BatchError);
+}
+
+// The acceptance check: a 2 x 2 grid of 20 trials; each cell is the batch that `conav batch --set` gives.
+TEST(Sweep, TableMatchesThePerCellBatches) {
+  const fs::path out = tmp("grid");
+  const std::string args = "sweep --config " + kConfig +
+                           " --grid guidance.k=3,4 --grid planner.edge_cost=arc_length,eq5 --trials 20 --seed 7 -q"
+                           " --out " + out.string();
+  const auto r = run(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto rows = csvRows(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  const auto& h = rows[0];
+  const std::vector<std::pair<std::string, std::string>> cells{
+      {"3", "arc_length"}, {"3", "eq5"}, {"4", "arc_length"}, {"4", "eq5"}};
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const auto& row = rows[i + 1];
+    EXPECT_EQ(row[column(h, "guidance.k")], cells[i].first);
+    EXPECT_EQ(row[column(h, "planner.edge_cost")], cells[i].second);
+    const fs::path single = tmp("single" + std::to_string(i));
+    const auto b = run("batch --config " + kConfig + " --set guidance.k=" + cells[i].first +
+                       " --set planner.edge_cost=" + cells[i].second + " --trials 20 --seed 7 -q --out " +
+                       single.string());
+    ASSERT_EQ(b.code, 0) << b.output;
+    const fs::path cell = out / row[column(h, "dir")];
+    EXPECT_EQ(deterministicTrials(cell), deterministicTrials(single)) << cell;
+    const sim::BatchAggregate a = sim::aggregate(sim::readBatch(single));
+    EXPECT_EQ(row[column(h, "trials")], "20");
+    EXPECT_EQ(std::stoi(row[column(h, "reached")]), a.reached_goal);
+    EXPECT_EQ(std::stoi(row[column(h, "collisions")]), a.collisions);
+    EXPECT_EQ(std::stoi(row[column(h, "timeouts")]), a.timeouts);
+    EXPECT_NEAR(std::stod(row[column(h, "closest_approach_m")]), a.min_obstacle_distance, 5e-5);
+    EXPECT_NEAR(std::stod(row[column(h, "mean_time_to_goal_s")]), a.mean_time_to_goal, 5e-4);
+  }
+  EXPECT_NE(slurp(out / "sweep.md").find("| 4 | eq5 | kinematic | proposed | 20 |"), std::string::npos);
+
+  // A re-run skips every complete cell; one whose batch is gone is run again, to the same result.
+  const std::string before = deterministicTrials(out / rows[2][column(h, "dir")]);
+  fs::remove(out / rows[2][column(h, "dir")] / "summary.json");
+  const auto again = run(args.substr(0, args.size() - std::string(" -q --out " + out.string()).size()) + " --out " +
+                         out.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  std::size_t skipped = 0;
+  for (std::size_t at = again.output.find("complete, skipped"); at != std::string::npos;
+       at = again.output.find("complete, skipped", at + 1))
+    ++skipped;
+  EXPECT_EQ(skipped, 3u) << again.output;
+  EXPECT_EQ(deterministicTrials(out / rows[2][column(h, "dir")]), before);
+
+  // conav report on the folder: every cell in the outcome table.
+  const auto rep = run("report " + out.string());
+  ASSERT_EQ(rep.code, 0) << rep.output;
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("## Sweep"), std::string::npos);
+  for (const auto& c : cells) EXPECT_NE(md.find("| " + c.first + " " + c.second + " kinematic |"), std::string::npos);
+}
+
+TEST(Sweep, BadCellFailsBeforeAnythingRuns) {
+  const fs::path out = tmp("bad");
+  auto r = run("sweep --config " + kConfig + " --grid guidance.k=3,1 --trials 5 -q --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("guidance.k = 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Proposition 3"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = run("sweep --config " + kConfig + " --grid guidance.kk=3 --trials 5 -q --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("did you mean 'guidance.k'"), std::string::npos) << r.output;
+  r = run("sweep --config " + kConfig + " --plants kinematic,,mujoco --trials 5 -q --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--plants"), std::string::npos) << r.output;
+  r = run("sweep --config " + kConfig + " --plants wheelchair --trials 5 -q --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("wheelchair"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
