@@ -252,6 +252,9 @@ int main(int argc, char** argv) {
   plant_opts.intruder_hold_s = max_age;
   haptic_opts.intruder_hold_s = max_age;
   const bool real_plant = plant_name == "ros", real_operator = op_name == "ros-haptic";
+  if (real_plant && params.latency.any())
+    std::fprintf(stderr, "conav-ros: warning: %s sets latency.* models, which add simulated delays on top of the "
+                 "robot's real ones (docs/latency.md); set them to 0 for a hardware run\n", config.c_str());
   run_opts.catch_up = !real_plant;  // a simulated plant keeps its sim time on the wall clock
   run_opts.view_rate_hz = vis.markers_topic.empty() && vis.robot_frame.empty() ? 0.0 : vis.rate_hz;
   if (real_plant) vis.sim_pose_topic.clear();  // the real robot's pose is the motion capture's

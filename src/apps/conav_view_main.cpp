@@ -21,6 +21,12 @@ int main(int argc, char** argv) {
       "Example: conav-view --config configs/paper.yaml --scenario configs/scenarios/showcase_gap.yaml --input mouse"};
   app.set_version_flag("--version", "conav-view " CONAV_VERSION);
   app.add_option("--config", o.config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
+  app.add_option("--set", o.sets,
+                 "KEY=VALUE: override one parameter of --config (repeatable, applied in order, validated like the "
+                 "file), e.g. --set guidance.k=4 --set latency.force_rate=350")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--scenario", o.scenario, "scenario file (YAML); ] and [ step through the other files of its folder");
   app.add_option("--seed", o.seed,
                  "seeds the planner; without --scenario also draws a random scenario by the paper's protocol "

@@ -875,6 +875,7 @@ int runViewer(const ViewerOptions& o) {
     if (o.scenario.empty() && o.seed < 0)
       throw std::invalid_argument("give a scenario: --scenario FILE, or --seed N for a random one");
     params = config::loadParams(o.config);
+    if (!o.sets.empty()) config::applyOverrides(params, o.sets);  // validated like the file
     list = std::make_unique<ScenarioList>(o, params);
     sc.params = params;
     sc.plant = o.plant;

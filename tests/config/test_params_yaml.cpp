@@ -185,3 +185,14 @@ TEST(ParamsYaml, OverridesAreValidatedLikeTheFile) {
   EXPECT_TRUE(mentions(problems({"planner.iterations=1.5"}), "planner.iterations", "integer"));
   EXPECT_TRUE(mentions(problems({"guidance.k=1"}), "guidance.k = 1", "Proposition 3"));
 }
+
+// docs/parameters.md documents every key of the table.
+TEST(ParamsYaml, EveryKeyIsInTheParametersDoc) {
+  std::ifstream in(CONAV_SOURCE_DIR "/docs/parameters.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  ASSERT_FALSE(doc.empty());
+  for (const auto& info : core::paramTable())
+    EXPECT_NE(doc.find("| `" + std::string(info.key) + "` |"), std::string::npos) << info.key;
+}

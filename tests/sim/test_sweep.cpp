@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "conav/config/params_yaml.hpp"
 #include "conav/sim/batch.hpp"
 #include "conav/sim/sweep.hpp"
 #include "support/conav_cli.hpp"
@@ -192,4 +194,60 @@ TEST(Sweep, BadCellFailsBeforeAnythingRuns) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("wheelchair"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// docs/ablation.yaml's `all` on configs/paper-exact.yaml is configs/paper.yaml, and its `lab` latencies on
+// paper.yaml are configs/lab.yaml: the ablation table's first and last rows are the configs users run.
+TEST(Sweep, AblationVariantsLeadFromPaperExactToPaperYamlAndLab) {
+  const auto axes = sim::readVariants(CONAV_SOURCE_DIR "/docs/ablation.yaml");
+  ASSERT_EQ(axes.size(), 2u);
+  const sim::SweepAxis& latency = axes[0];
+  const sim::SweepAxis& departures = axes[1];
+  EXPECT_EQ(latency.name, "latency");
+  EXPECT_EQ(departures.name, "departures");
+  auto find = [](const sim::SweepAxis& a, const std::string& label) {
+    for (const auto& v : a.variants)
+      if (v.label == label) return v.sets;
+    ADD_FAILURE() << "no variant " << label;
+    return std::vector<std::string>{};
+  };
+  const core::Params exact = config::loadParams(CONAV_SOURCE_DIR "/configs/paper-exact.yaml");
+  const core::Params paper = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
+  const core::Params lab = config::loadParams(CONAV_SOURCE_DIR "/configs/lab.yaml");
+  EXPECT_TRUE(find(departures, "paper-exact").empty());
+  core::Params all = exact;
+  config::applyOverrides(all, find(departures, "all"));
+  EXPECT_EQ(config::dumpParams(all), config::dumpParams(paper));
+  core::Params in_lab = paper;
+  config::applyOverrides(in_lab, find(latency, "lab"));
+  EXPECT_EQ(config::dumpParams(in_lab), config::dumpParams(lab));
+  EXPECT_TRUE(lab.latency.any());
+  EXPECT_FALSE(paper.latency.any());
+  // Every departure switched on alone changes paper-exact, and each is one of all's.
+  for (const auto& v : departures.variants) {
+    if (v.label == "paper-exact" || v.label == "all") continue;
+    core::Params one = exact;
+    config::applyOverrides(one, v.sets);
+    EXPECT_NE(config::dumpParams(one), config::dumpParams(exact)) << v.label;
+    for (const auto& kv : v.sets) {
+      const auto& a = find(departures, "all");
+      EXPECT_NE(std::find(a.begin(), a.end(), kv), a.end()) << v.label << ": " << kv;
+    }
+  }
+  // The paper's stated values in paper-exact.
+  EXPECT_EQ(exact.guidance.fc_reference, core::FcReference::Nearest);
+  EXPECT_EQ(exact.guidance.path_comparison, core::PathComparison::Total);
+  EXPECT_EQ(exact.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
+  EXPECT_EQ(exact.planner.edge_cost, core::EdgeCost::Eq5);
+  EXPECT_EQ(exact.planner.direct_first, core::Switch::Off);
+  EXPECT_EQ(exact.planner.start_relaxation, core::Switch::Off);
+  EXPECT_EQ(exact.planner.goal_extension_test, core::GoalExtensionTest::Obstacle);
+  EXPECT_EQ(exact.planner.search_area, core::SearchAreaMode::Box);
+  EXPECT_EQ(exact.supervisor.mode, core::SupervisorMode::Off);
+  EXPECT_DOUBLE_EQ(exact.guidance.k, 3.0);
+  EXPECT_DOUBLE_EQ(exact.guidance.lambda_a, 0.4);
+  EXPECT_DOUBLE_EQ(exact.guidance.angular_gain, 1.0);
+  EXPECT_DOUBLE_EQ(exact.planner.optimality_gap, 0.0);
+  EXPECT_DOUBLE_EQ(exact.pilot.stop_distance, 0.25);
+  EXPECT_EQ(exact.protocol.obstacles, 5);
 }

@@ -424,6 +424,8 @@ TEST(BadInput, BadScenarioConfigOrScriptIsAClearMessageAndExit2) {
       {view({}), "give a scenario"},
       {view({"--scenario", kGap, "--input", "joystick"}), "joystick"},
       {view({"--scenario", kGap, "--overlays", "path,nonsense"}), "nonsense"},
+      {view({"--scenario", kGap, "--set", "guidance.kk=4"}), "did you mean 'guidance.k'"},
+      {view({"--scenario", kGap, "--set", "guidance.k=1"}), "Proposition 3"},
   };
   for (const auto& c : cases) {
     ProcessOptions o;

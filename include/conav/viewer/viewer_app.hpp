@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace conav::viewer {
 
@@ -21,6 +22,7 @@ inline constexpr int kExitNoDisplay = 3;   ///< no X display / no window could b
 
 struct ViewerOptions {
   std::string config, scenario;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE, applied to the config in order
   std::int64_t seed = -1;
   std::string plant = "kinematic", input = "mouse", planner = "nh-rrt", condition = "proposed",
               schedule = "realtime";

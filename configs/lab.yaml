@@ -1,0 +1,109 @@
+# configs/paper.yaml in the paper's lab: Algorithm 1's 300-600 ms per plan,
+# Algorithm 2 at 350 Hz, motion capture over a network, a Jetbot commanded
+# over WiFi (the paper's Section VI; the values it does not give are assumed,
+# each comment says which). Everything outside `latency:` is paper.yaml's
+# (a test keeps it so). docs/latency.md has the models and their effect.
+#   conav run --config configs/lab.yaml --seed 3 --plant mujoco --out out/lab
+
+control_law:
+  k_phi: 6.0        # paper (eq. 5)
+  k_delta: 3.0      # paper (eq. 5)
+  beta: 0.4         # speed reduction with curvature, as in Park and Kuipers' implementations
+  lambda: 2.0       # its exponent, the same source
+
+robot:
+  radius: 0.09      # the Jetbot's footprint circle
+  v_max: 1.0        # the pilot's unit speed; about the Jetbot's top speed
+  a_max: 2.5        # the Jetbot's braking (its motors give 2.6 m/s^2); t_ahead = 0.4 s
+  w_max: 10.0       # the Jetbot's turn rate at full opposite wheel speeds
+
+guidance:
+  k: 3.0            # paper (eq. 2)
+  lambda_a: 0.4     # paper (eq. 6)
+  c_min: 0.1        # f_o's dead band: about R either side of the path
+  c_max: 0.30       # full f_o once the robot is clear of the path by twice its width
+  c_act: 1.0        # paths more than a second of travel away are ignored
+  detection_radius: 1.5   # covers q_g and f_c's reach (lead and braking included)
+  angular_gain: 12.0      # f_w = F.n / l, l = 0.083 m: the point l ahead moves by q_u + F
+  path_irrelevance: 0.5   # five replans of travel
+  fc_reference: stopping_point  # f_c from where the robot would stop (paper: nearest)
+  fc_lead_time: 0.2       # ... if the person reacted 0.2 s late (paper: 0)
+  fc_merge_gap: 0.4       # gaps the planner cannot use are closed for f_c too (paper: 0, off)
+  fc_combine: sum         # every obstacle pushes, clipped to eq. 6's largest magnitude (paper: single)
+  fc_point: lookahead     # f_c measured at the point l ahead of the axle (paper: centre)
+  fc_tangential: 0.1      # a robot stalled in front of an obstacle is turned aside (paper: 0)
+  path_comparison: remaining  # Alg. 2 line 1 compares what is left of P and P_new ahead (paper: total)
+  new_path_offer: once        # a declined P_new is dropped (paper: until_taken)
+
+planner:
+  lambda_sf_obs: 0.20     # > v_max dt + R = 0.091 (Section III), with room for C_min
+  epsilon: 1.0            # room to pass the protocol's largest obstacle beside the line
+  psi: 1.5707963267948966 # +-90 deg: enough to swing around an obstacle, never reverse
+  goal_extension_step: 0.1  # Delta: 0.1 m per step at unit speed
+  max_t_ahead: 4.0        # stop extending past the detection radius
+  iterations: 600         # deterministic schedule: a few ms per plan
+  time_budget: 0.010      # real-time schedule: 10 ms per plan
+  optimality_gap: 0.02    # stop once within 2 % of the straight line to q_g
+  goal_bias: 0.1          # the usual RRT* goal bias
+  goal_tolerance: 0.05    # a path ends within 5 cm of q_g
+  goal_heading_tolerance: 1.5707963267948966  # q_g's heading is only a guess
+  max_edge_length: 0.6    # steering rollouts up to 0.6 m
+  rollout_step: 0.02      # 2 cm collision checks, well under lambda_sf_obs - R
+  near_radius: 0.8        # eq. 5 radius of the parent and rewire sets
+  max_curvature: 8.0      # a 0.125 m turning radius: a way around from 0.32 m of an edge
+  search_area: cover      # the search box holds a way around every obstacle it meets (paper: box)
+  edge_cost: arc_length   # RRT* minimises the rollouts' length (paper: eq5)
+  direct_first: on        # the direct control-law rollout to q_g is tried before sampling (paper: off)
+  start_relaxation: on    # a robot inside a band is planned for out of it (paper: off)
+  goal_extension_test: inflated  # q_g extended out of the lambda_sf_obs band (paper: obstacle)
+
+pilot:
+  speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)
+  kp: 2.0             # turns toward the goal in about 0.5 s
+  kd: 0.1             # light damping of the heading error
+  max_turn_rate: 3.0  # a person steering a stylus does not spin faster
+  stop_distance: 0.25 # paper: the pilot stops 0.25 from the goal
+
+sim:
+  dt: 0.001           # 1 kHz physics and force loop (paper: 300-400 Hz)
+  timeout: 60.0       # an episode of the protocol takes about 5 s
+  replan_period: 0.1  # 10 Hz (paper: every 300-600 ms)
+
+stylus:               # the virtual Geomagic Touch (models/stylus.xml) and the pilot's hand; --operator stylus
+  v_at_limit: 2.0     # full forward travel = 2 m/s: the pilot's 1 m/s sits mid-travel
+  w_at_limit: 10.0    # full left travel = robot.w_max
+  force_scale: 3.3    # the Touch's peak force for a full-travel command
+  hand_stiffness: 2000.0  # a firm grip: 1.6 mm of yield at 3.3 N
+  hand_damping: 19.0  # critically damped with the 45 g tip
+  reaction_delay: 0.0 # eq. 9's instant response; a person's 0.1-0.3 s is an experiment (--set)
+  force_gain: 1.0     # the hand goes along with the felt force exactly (Assumption 3)
+  intent_noise_v: 0.0 # no noise in the intent (eq. 9's pilot)
+  intent_noise_w: 0.0
+  intent_noise_tau: 0.5  # a person's aim wanders over about half a second, when noise is on
+
+supervisor:           # the speed limit near obstacles, for people who react late (paper: off)
+  mode: speed_limit
+  stop_distance: 0.1  # defends 1 cm of clearance around R
+  rate: 2.0           # within the Jetbot's 2.5 m/s^2 braking
+
+latency:                  # the paper's lab (Section VI), docs/latency.md
+  plan_min: 0.3            # paper: Algorithm 1 took 300-600 ms per path
+  plan_max: 0.6
+  force_rate: 350.0        # paper: Algorithm 2 at 300-400 Hz
+  pose_delay: 0.01         # OptiTrack over the network to the desktop: ~10 ms (assumed)
+  pose_rate: 120.0         # OptiTrack's usual frame rate (assumed)
+  pose_noise: 0.0005       # sub-millimetre marker noise (assumed)
+  pose_noise_theta: 0.005  # about 0.3 deg (assumed)
+  pose_dropout: 0.01       # one frame in a hundred lost (assumed)
+  velocity_tau: 0.05       # as conav-ros
+  command_delay: 0.02      # Twist over WiFi to the Jetbot: ~20 ms (assumed)
+  command_rate: 100.0      # Twist at 100 Hz (assumed)
+
+protocol:             # the random scenes of conav run --seed and conav batch (--protocol paper|wide)
+  arena_width: 5.0    # a 5 m x 5 m arena
+  arena_height: 5.0
+  obstacles: 5        # paper: 5 non-overlapping circles
+  min_radius: 0.2     # radii ~ U[0.2, 0.5] m
+  max_radius: 0.5
+  min_start_goal: 3.0 # start and goal at least 3 m apart
+  start_heading_spread: 0.7853981633974483  # start heading = bearing to the goal +- 45 deg
