@@ -32,7 +32,7 @@ struct BatchArgs {
   std::int64_t seed = 0;
   int jobs = 0;
   double trajectory_period = 0.05;
-  bool quiet = false;
+  bool quiet = false, resume = false;
 };
 
 void printOutcome(const char* who, const sim::BatchResult& b, const std::string& out) {
@@ -101,14 +101,41 @@ int runBatchCmd(const BatchArgs& args) {
     return kExitBadInput;
   }
   ProgressBar bar(args.quiet);
-  const sim::BatchResult result = sim::runBatch(spec, [&bar](const sim::BatchProgress& p) { bar(p); });
+  installStopHandlers();
+  sim::BatchResult result;
   try {
-    sim::writeBatch(args.out, result);
+    result = sim::runBatchToDir(args.out, spec, args.resume ? sim::Resume::Same : sim::Resume::Fresh,
+                                [&bar](const sim::BatchProgress& p) { bar(p); }, &stopRequests());
+  } catch (const sim::BatchError& e) {
+    std::fprintf(stderr, "conav batch: %s\n", e.what());
+    return kExitBadInput;
   } catch (const sim::OutputError& e) {
     std::fprintf(stderr, "conav batch: %s\n", e.what());
     return kExitBadInput;
   }
+  if (!result.complete) {
+    const sim::TrialRange r = sim::shardTrials(spec.meta.trials, spec.meta.shard);
+    std::fprintf(stderr,
+                 "conav batch: stopped: %zu of %d trials are in %s (summary.json says \"complete\": false); the same "
+                 "command with --resume runs the other %zu\n",
+                 result.trials.size(), r.size(), args.out.c_str(), static_cast<std::size_t>(r.size()) - result.trials.size());
+    return stoppedExitCode();
+  }
+  if (result.resumed > 0 && !args.quiet)
+    std::fprintf(stderr, "conav batch: resumed: %d trials were finished already, %zu run now\n", result.resumed,
+                 result.trials.size() - static_cast<std::size_t>(result.resumed));
   printOutcome("conav batch", result, args.out);
+  const sim::BatchAggregate a = sim::aggregate(result);
+  if (a.errors > 0) {
+    std::fprintf(stderr, "conav batch: %d trials failed with an error (outcome `error` in trials.csv, listed in "
+                 "summary.json's \"errors\"):\n", a.errors);
+    int shown = 0;
+    for (const auto& t : result.trials)
+      if (t.summary.outcome == sim::Outcome::Error && shown++ < 10)
+        std::fprintf(stderr, "  trial %d (seed %llu): %s\n", t.trial, static_cast<unsigned long long>(t.summary.seed),
+                     t.error.c_str());
+    return 1;
+  }
   return 0;
 }
 
@@ -157,7 +184,10 @@ void addBatchCommands(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   sub->add_option("--planner", a->planner, "nh-rrt | rs-rrt (wall-clock budget: not reproducible) | direct")
       ->capture_default_str();
-  sub->add_option("--out", a->out, "output directory (created if missing; files in it are replaced)")->required();
+  sub->add_option("--out", a->out,
+                  "output directory (created if missing; its batch files are replaced, unless --resume); rows are "
+                  "appended as trials finish, so Ctrl-C or a kill keeps them")
+      ->required();
   sub->add_option("--seed", a->seed, "S: trial i draws randomScenario(S + i) and seeds its planner with S + i")
       ->capture_default_str();
   sub->add_option("--protocol", a->protocol, protocolHelp());
@@ -174,6 +204,10 @@ void addBatchCommands(CLI::App& app, Registry& registry) {
                   "seconds between the poses kept in trajectories.csv (0: none)")
       ->capture_default_str();
   sub->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
+  sub->add_flag("--resume", a->resume,
+                "continue an interrupted batch in --out: keep its finished trials (same sweep: config, protocol, "
+                "plant, operator, planner, condition, seed, trials, shard) and run the rest; a complete one is left "
+                "as it is");
   registry.add(sub, [a]() { return runBatchCmd(*a); });
 
   auto dirs = std::make_shared<std::vector<std::string>>();

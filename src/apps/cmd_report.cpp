@@ -284,6 +284,7 @@ std::string outcomeWord(const sim::EpisodeSummary& s) {
     case sim::Outcome::Collided: return "COLLIDED";
     case sim::Outcome::Timeout: return "TIMEOUT";
     case sim::Outcome::OperatorStopped: return "STOPPED";
+    case sim::Outcome::Error: return "ERROR";
   }
   return "?";
 }

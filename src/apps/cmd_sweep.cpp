@@ -124,6 +124,7 @@ int runSweepCmd(const SweepArgs& a) {
     sim::writeFileAtomic(fs::path(a.out) / "sweep.md", sim::sweepMarkdown(axes, rows, command));
   };
   int skipped = 0;
+  installStopHandlers();
   try {
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const fs::path dir = fs::path(a.out) / cells[i].dir;
@@ -136,13 +137,24 @@ int runSweepCmd(const SweepArgs& a) {
         continue;
       }
       ProgressBar bar(a.quiet, who);
-      const sim::BatchResult result = sim::runBatch(specs[i], [&bar](const sim::BatchProgress& p) { bar(p); });
-      sim::writeBatch(dir, result);
+      // A cell left unfinished by an earlier run of this sweep goes on from its finished trials.
+      const sim::BatchResult result = sim::runBatchToDir(
+          dir, specs[i], sim::Resume::IfSame, [&bar](const sim::BatchProgress& p) { bar(p); }, &stopRequests());
+      if (!result.complete) {
+        writeTables();
+        std::fprintf(stderr,
+                     "conav sweep: stopped in %s (%zu trials of it kept); the same command goes on from there\n",
+                     cells[i].dir.c_str(), result.trials.size());
+        return stoppedExitCode();
+      }
       record(rows[i], result);
       writeTables();  // after every cell: the table so far is on disk
     }
     writeTables();
   } catch (const sim::OutputError& e) {
+    std::fprintf(stderr, "conav sweep: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const sim::BatchError& e) {
     std::fprintf(stderr, "conav sweep: %s\n", e.what());
     return kExitBadInput;
   }

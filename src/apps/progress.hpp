@@ -1,8 +1,10 @@
 // Progress of long work on stderr (conav batch, conav sweep).
 #pragma once
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -57,5 +59,28 @@ class ProgressBar {
   int last_decile_ = 0;
   std::chrono::steady_clock::time_point last_draw_{};
 };
+
+/// SIGINT and SIGTERM for long work: the first asks it to stop between trials (stopRequests() > 0), the
+/// second exits at once with 128 + the signal (what the folder holds stays consistent: rows are whole).
+inline std::atomic<int>& stopRequests() {
+  static std::atomic<int> requests{0};
+  return requests;
+}
+inline volatile sig_atomic_t& stopSignal() {
+  static volatile sig_atomic_t sig = 0;
+  return sig;
+}
+inline void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = [](int sig) {
+    stopSignal() = sig;
+    if (stopRequests().fetch_add(1) >= 1) _exit(128 + sig);
+  };
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+/// The exit status of work that a signal stopped: 130 (SIGINT), 143 (SIGTERM).
+inline int stoppedExitCode() { return 128 + (stopSignal() != 0 ? static_cast<int>(stopSignal()) : SIGINT); }
 
 }  // namespace conav::app

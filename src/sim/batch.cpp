@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -230,6 +234,32 @@ TrialResult runTrial(const BatchSpec& spec, int trial) {
   return r;
 }
 
+namespace {
+
+// A trial that throws becomes a row with outcome `error`; the batch goes on.
+TrialResult runTrialOrError(const BatchSpec& spec, int trial) {
+  try {
+    return spec.run_trial ? spec.run_trial(spec, trial) : runTrial(spec, trial);
+  } catch (const std::exception& e) {
+    TrialResult r;
+    r.trial = trial;
+    r.summary.seed = trialSeed(spec.meta.seed, trial);
+    r.summary.scenario = "random seed " + std::to_string(r.summary.seed);
+    r.summary.outcome = Outcome::Error;
+    r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
+    r.summary.plant = spec.meta.plant;
+    r.summary.operator_name = spec.meta.op;
+    r.summary.planner = spec.meta.planner;
+    r.summary.condition = spec.meta.condition;
+    r.error = e.what();
+    for (char& c : r.error)
+      if (c == '\n' || c == '\r') c = ' ';  // one line: trials.csv holds it
+    return r;
+  }
+}
+
+}  // namespace
+
 BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
   checkBatchSpec(spec);
   const auto wall0 = std::chrono::steady_clock::now();
@@ -248,24 +278,16 @@ BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
   out.meta.protocol = core::protocolName(spec.params.protocol);
   out.trials.resize(static_cast<std::size_t>(n));
 
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
   std::atomic<int> next{0};
-  std::atomic<bool> stop{false};
   std::mutex mutex;
   BatchProgress p;
   p.total = n;
   auto worker = [&]() {
     for (;;) {
       const int k = next.fetch_add(1);
-      if (k >= n || stop.load()) return;
+      if (k >= n) return;
       const auto i = static_cast<std::size_t>(k);
-      try {
-        out.trials[i] = runTrial(spec, range.begin + k);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        stop.store(true);
-        continue;
-      }
+      out.trials[i] = runTrialOrError(spec, range.begin + k);
       const std::lock_guard<std::mutex> lock(mutex);
       ++p.done;
       p.reached_goal += out.trials[i].summary.reached_goal ? 1 : 0;
@@ -278,16 +300,6 @@ BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
   pool.reserve(static_cast<std::size_t>(jobs));
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  for (int k = 0; k < n; ++k) {
-    if (!errors[static_cast<std::size_t>(k)]) continue;
-    const int trial = range.begin + k;
-    try {
-      std::rethrow_exception(errors[static_cast<std::size_t>(k)]);
-    } catch (const std::exception& e) {
-      throw std::runtime_error("trial " + std::to_string(trial) + " (seed " +
-                               std::to_string(trialSeed(spec.meta.seed, trial)) + ") failed: " + e.what());
-    }
-  }
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }
@@ -311,6 +323,7 @@ BatchAggregate aggregate(const BatchResult& b) {
     a.collisions += s.outcome == Outcome::Collided ? 1 : 0;
     a.timeouts += s.outcome == Outcome::Timeout ? 1 : 0;
     a.operator_stopped += s.outcome == Outcome::OperatorStopped ? 1 : 0;
+    a.errors += s.outcome == Outcome::Error ? 1 : 0;
     if (s.min_obstacle_distance < a.min_obstacle_distance) {
       a.min_obstacle_distance = s.min_obstacle_distance;
       a.min_obstacle_distance_trial = static_cast<int>(i);
@@ -431,33 +444,61 @@ const char* const kTrialsHeader =
     "duration_s,steps,plans,plan_failures,max_force,longest_standstill_s,supervised_steps,plant,operator,planner,"
     "condition,"
     "wall_s,plan_time_median_s,plan_time_p99_s,plan_time_max_s";
+// What trialsCsv writes: the columns above with `error` (the message of a trial that threw) before the four
+// wall-clock ones, which stay last. Readers take folders without it.
+const char* const kTrialsHeaderWritten =
+    "trial,seed,scenario,outcome,reached_goal,collided,min_obstacle_distance,min_clearance,final_goal_distance,"
+    "duration_s,steps,plans,plan_failures,max_force,longest_standstill_s,supervised_steps,plant,operator,planner,"
+    "condition,error,"
+    "wall_s,plan_time_median_s,plan_time_p99_s,plan_time_max_s";
 const char* const kHistogramsHeader = "trial,force_bins,plan_time_bins";
 const char* const kTrajectoriesHeader = "trial,t,x,y,theta";
 
 Outcome parseOutcome(const std::string& s) {
-  for (const Outcome o : {Outcome::ReachedGoal, Outcome::Collided, Outcome::Timeout, Outcome::OperatorStopped})
+  for (const Outcome o :
+       {Outcome::ReachedGoal, Outcome::Collided, Outcome::Timeout, Outcome::OperatorStopped, Outcome::Error})
     if (s == toString(o)) return o;
   throw BatchError("unknown outcome '" + s + "'");
+}
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw BatchError("cannot read '" + path.string() + "' (not a batch output directory?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 /// A CSV file read by column name, with file:line in every error.
 class CsvReader {
  public:
-  CsvReader(const fs::path& path, const std::string& expected_header) : path_(path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw BatchError("cannot read '" + path.string() + "' (not a batch output directory?)");
+  /// `drop_partial_tail`: a last line without its newline (a write cut short) is not a row.
+  CsvReader(const fs::path& path, const std::string& expected_header, bool drop_partial_tail = false) : path_(path) {
+    const std::string text = readText(path);
+    std::size_t at = 0;
+    auto next = [&](std::string& line) {
+      if (at >= text.size()) return false;
+      const std::size_t nl = text.find('\n', at);
+      if (nl == std::string::npos && drop_partial_tail) return false;
+      line = text.substr(at, nl == std::string::npos ? std::string::npos : nl - at);
+      at = nl == std::string::npos ? text.size() : nl + 1;
+      return true;
+    };
     std::string line;
-    if (!std::getline(in, line)) throw BatchError("'" + path.string() + "' is empty");
+    if (!next(line)) throw BatchError("'" + path.string() + "' is empty");
     header_ = splitCsv(line);
     for (const auto& col : splitCsv(expected_header)) {
       const auto it = std::find(header_.begin(), header_.end(), col);
       if (it == header_.end()) throw BatchError("'" + path.string() + "': no column '" + col + "' in the header");
       index_[col] = static_cast<std::size_t>(it - header_.begin());
     }
-    while (std::getline(in, line))
+    const auto err = std::find(header_.begin(), header_.end(), "error");
+    if (err != header_.end()) index_["error"] = static_cast<std::size_t>(err - header_.begin());
+    while (next(line))
       if (!line.empty() && line != "\r") rows_.push_back(splitCsv(line));
   }
   std::size_t rows() const { return rows_.size(); }
+  bool has(const std::string& col) const { return index_.count(col) > 0; }
   [[noreturn]] void fail(std::size_t row, const std::string& what) const {
     throw BatchError("'" + path_.string() + "' line " + std::to_string(row + 2) + ": " + what);
   }
@@ -493,45 +534,90 @@ class CsvReader {
   std::vector<std::vector<std::string>> rows_;
 };
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw BatchError("cannot read '" + path.string() + "' (not a batch output directory?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+/// One row of trials.csv, its seed checked against the sweep's.
+TrialResult parseTrialRow(const CsvReader& t, std::size_t i, std::uint64_t sweep_seed) {
+  TrialResult r;
+  EpisodeSummary& s = r.summary;
+  r.trial = static_cast<int>(t.integer(i, "trial"));
+  s.seed = static_cast<std::uint64_t>(t.integer(i, "seed"));
+  if (s.seed != trialSeed(sweep_seed, r.trial))
+    t.fail(i, "seed " + std::to_string(s.seed) + " is not run.seed + trial = " +
+                  std::to_string(trialSeed(sweep_seed, r.trial)));
+  s.scenario = t.str(i, "scenario");
+  try {
+    s.outcome = parseOutcome(t.str(i, "outcome"));
+  } catch (const BatchError& e) {
+    t.fail(i, e.what());
+  }
+  s.reached_goal = t.flag(i, "reached_goal");
+  s.collided = t.flag(i, "collided");
+  s.min_obstacle_distance = t.real(i, "min_obstacle_distance");
+  s.min_clearance = t.real(i, "min_clearance");
+  s.final_goal_distance = t.real(i, "final_goal_distance");
+  s.duration_s = t.real(i, "duration_s");
+  s.steps = t.integer(i, "steps");
+  s.plans = static_cast<int>(t.integer(i, "plans"));
+  s.plan_failures = static_cast<int>(t.integer(i, "plan_failures"));
+  s.max_force = t.real(i, "max_force");
+  s.longest_standstill_s = t.real(i, "longest_standstill_s");
+  s.supervised_steps = t.integer(i, "supervised_steps");
+  s.plant = t.str(i, "plant");
+  s.operator_name = t.str(i, "operator");
+  s.planner = t.str(i, "planner");
+  s.condition = t.str(i, "condition");
+  s.wall_s = t.real(i, "wall_s");
+  r.plan_time_median_s = t.real(i, "plan_time_median_s");
+  r.plan_time_p99_s = t.real(i, "plan_time_p99_s");
+  r.plan_time_max_s = t.real(i, "plan_time_max_s");
+  if (t.has("error")) r.error = t.str(i, "error");
+  return r;
 }
 
 json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(); }
 
 }  // namespace
 
-std::string trialsCsv(const std::vector<TrialResult>& trials) {
-  std::string s = std::string(kTrialsHeader) + "\n";
-  for (const TrialResult& t : trials) {
-    const EpisodeSummary& e = t.summary;
-    s += std::to_string(t.trial) + ',' + std::to_string(e.seed) + ',' + field(e.scenario) + ',' + toString(e.outcome) +
+namespace {
+
+std::string trialRow(const TrialResult& t) {
+  const EpisodeSummary& e = t.summary;
+  return std::to_string(t.trial) + ',' + std::to_string(e.seed) + ',' + field(e.scenario) + ',' + toString(e.outcome) +
          ',' + (e.reached_goal ? '1' : '0') + ',' + (e.collided ? '1' : '0') + ',' + num(e.min_obstacle_distance) +
          ',' + num(e.min_clearance) + ',' + num(e.final_goal_distance) + ',' + num(e.duration_s) + ',' +
          std::to_string(e.steps) + ',' + std::to_string(e.plans) + ',' + std::to_string(e.plan_failures) + ',' +
          num(e.max_force) + ',' + num(e.longest_standstill_s) + ',' + std::to_string(e.supervised_steps) + ',' + field(e.plant) + ',' + field(e.operator_name) + ',' + field(e.planner) + ',' +
-         field(e.condition) + ',' + num(e.wall_s) + ',' + num(t.plan_time_median_s) + ',' + num(t.plan_time_p99_s) +
-         ',' + num(t.plan_time_max_s) + '\n';
-  }
+         field(e.condition) + ',' + field(t.error) + ',' + num(e.wall_s) + ',' + num(t.plan_time_median_s) + ',' +
+         num(t.plan_time_p99_s) + ',' + num(t.plan_time_max_s) + '\n';
+}
+
+std::string histogramRow(const TrialResult& t) {
+  return std::to_string(t.trial) + ',' + t.force.encode() + ',' + t.plan_time.encode() + '\n';
+}
+
+std::string trajectoryRows(const TrialResult& t) {
+  std::string s;
+  for (const TrajectorySample& p : t.trajectory)
+    s += std::to_string(t.trial) + ',' + num(p.t) + ',' + num(p.x) + ',' + num(p.y) + ',' + num(p.theta) + '\n';
+  return s;
+}
+
+}  // namespace
+
+std::string trialsCsv(const std::vector<TrialResult>& trials) {
+  std::string s = std::string(kTrialsHeaderWritten) + "\n";
+  for (const TrialResult& t : trials) s += trialRow(t);
   return s;
 }
 
 std::string histogramsCsv(const std::vector<TrialResult>& trials) {
   std::string s = std::string(kHistogramsHeader) + "\n";
-  for (const TrialResult& t : trials)
-    s += std::to_string(t.trial) + ',' + t.force.encode() + ',' + t.plan_time.encode() + '\n';
+  for (const TrialResult& t : trials) s += histogramRow(t);
   return s;
 }
 
 std::string trajectoriesCsv(const std::vector<TrialResult>& trials) {
   std::string s = std::string(kTrajectoriesHeader) + "\n";
-  for (const TrialResult& t : trials)
-    for (const TrajectorySample& p : t.trajectory)
-      s += std::to_string(t.trial) + ',' + num(p.t) + ',' + num(p.x) + ',' + num(p.y) + ',' + num(p.theta) + '\n';
+  for (const TrialResult& t : trials) s += trajectoryRows(t);
   return s;
 }
 
@@ -545,6 +631,7 @@ std::string batchSummaryJson(const BatchResult& b) {
   j["collisions"] = a.collisions;
   j["timeouts"] = a.timeouts;
   j["operator_stopped"] = a.operator_stopped;
+  j["trial_errors"] = a.errors;
   j["min_obstacle_distance"] = finiteOrNull(a.min_obstacle_distance);
   j["min_obstacle_distance_seed"] =
       a.min_obstacle_distance_trial >= 0 ? json(b.trials[static_cast<std::size_t>(a.min_obstacle_distance_trial)].summary.seed)
@@ -590,6 +677,13 @@ std::string batchSummaryJson(const BatchResult& b) {
                         {"replay", replayCommand(m, t)}});
   }
   j["failures"] = failures;
+  json errors = json::array();
+  for (const TrialResult& t : b.trials)
+    if (t.summary.outcome == Outcome::Error)
+      errors.push_back({{"trial", t.trial}, {"seed", t.summary.seed}, {"error", t.error}});
+  j["errors"] = errors;
+  j["complete"] = b.complete;
+  j["resumed_trials"] = b.resumed;
   j["run"] = {{"config", m.config_path},
               {"config_copy", "config.yaml"},
               {"config_hash", m.config_hash},
@@ -634,9 +728,10 @@ void writeBatch(const fs::path& dir, const BatchResult& b) {
 
 // ---- reading and merging ----------------------------------------------------
 
-BatchResult readBatch(const fs::path& dir) {
-  BatchResult b;
-  const fs::path summary_path = dir / "summary.json";
+namespace {
+
+/// summary.json's record of what was run (its "run" section), its timing and completeness.
+void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
   json j;
   try {
     j = json::parse(readText(summary_path));
@@ -658,11 +753,24 @@ BatchResult readBatch(const fs::path& dir) {
     m.merged_from = r.at("merged_from").get<std::vector<std::string>>();
     const json& e = j.at("timing").at("elapsed_s");
     b.elapsed_s = e.is_number() ? e.get<double>() : -1.0;
+    b.complete = j.value("complete", true);  // folders from before checkpointing were written whole
+    b.resumed = j.value("resumed_trials", 0);
   } catch (const json::exception& e) {
     throw BatchError("'" + summary_path.string() + "': " + e.what());
   } catch (const BatchError& e) {
     throw BatchError("'" + summary_path.string() + "': " + e.what());
   }
+}
+
+}  // namespace
+
+BatchResult readBatch(const fs::path& dir) {
+  BatchResult b;
+  const fs::path summary_path = dir / "summary.json";
+  readSummaryMeta(summary_path, b);
+  if (!b.complete)
+    throw BatchError("'" + dir.string() + "' is an unfinished batch (interrupted, or still running): finish it with "
+                     "the same `conav batch` command and --resume");
   if (b.meta.trials < 1 || b.meta.shard.count > b.meta.trials)
     throw BatchError("'" + summary_path.string() + "': run.trials and run.shard are inconsistent");
 
@@ -686,41 +794,10 @@ BatchResult readBatch(const fs::path& dir) {
   b.trials.resize(t.rows());
   for (std::size_t i = 0; i < t.rows(); ++i) {
     TrialResult& r = b.trials[i];
-    EpisodeSummary& s = r.summary;
-    r.trial = static_cast<int>(t.integer(i, "trial"));
+    r = parseTrialRow(t, i, b.meta.seed);
     if (r.trial != range.begin + static_cast<int>(i))
       t.fail(i, "trial " + std::to_string(r.trial) + ", expected " + std::to_string(range.begin + static_cast<int>(i)) +
                     " (rows of shard " + b.meta.shard.str() + " in order)");
-    s.seed = static_cast<std::uint64_t>(t.integer(i, "seed"));
-    if (s.seed != trialSeed(b.meta.seed, r.trial))
-      t.fail(i, "seed " + std::to_string(s.seed) + " is not run.seed + trial = " +
-                    std::to_string(trialSeed(b.meta.seed, r.trial)));
-    s.scenario = t.str(i, "scenario");
-    try {
-      s.outcome = parseOutcome(t.str(i, "outcome"));
-    } catch (const BatchError& e) {
-      t.fail(i, e.what());
-    }
-    s.reached_goal = t.flag(i, "reached_goal");
-    s.collided = t.flag(i, "collided");
-    s.min_obstacle_distance = t.real(i, "min_obstacle_distance");
-    s.min_clearance = t.real(i, "min_clearance");
-    s.final_goal_distance = t.real(i, "final_goal_distance");
-    s.duration_s = t.real(i, "duration_s");
-    s.steps = t.integer(i, "steps");
-    s.plans = static_cast<int>(t.integer(i, "plans"));
-    s.plan_failures = static_cast<int>(t.integer(i, "plan_failures"));
-    s.max_force = t.real(i, "max_force");
-    s.longest_standstill_s = t.real(i, "longest_standstill_s");
-    s.supervised_steps = t.integer(i, "supervised_steps");
-    s.plant = t.str(i, "plant");
-    s.operator_name = t.str(i, "operator");
-    s.planner = t.str(i, "planner");
-    s.condition = t.str(i, "condition");
-    s.wall_s = t.real(i, "wall_s");
-    r.plan_time_median_s = t.real(i, "plan_time_median_s");
-    r.plan_time_p99_s = t.real(i, "plan_time_p99_s");
-    r.plan_time_max_s = t.real(i, "plan_time_max_s");
   }
 
   const CsvReader h(dir / "histograms.csv", kHistogramsHeader);
@@ -834,6 +911,210 @@ BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vecto
     for (const TrialResult& t : p.trials) out.trials[static_cast<std::size_t>(t.trial)] = t;
   out.elapsed_s = -1.0;
   return out;
+}
+
+
+// ---- checkpointed batches ----------------------------------------------------
+
+namespace {
+
+/// The finished trials of an interrupted batch in `dir`: rows of trials.csv whose histograms.csv row is there
+/// too (a write cut short leaves a partial last line, which is dropped), with their trajectories.
+std::map<int, TrialResult> finishedTrials(const fs::path& dir, const BatchMeta& meta) {
+  std::map<int, TrialResult> done;
+  const TrialRange range = shardTrials(meta.trials, meta.shard);
+  const CsvReader t(dir / "trials.csv", kTrialsHeader, true);
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    TrialResult r = parseTrialRow(t, i, meta.seed);
+    if (r.trial < range.begin || r.trial >= range.end) t.fail(i, "trial " + std::to_string(r.trial) + " is not in this shard");
+    done[r.trial] = std::move(r);
+  }
+  std::map<int, bool> has_histogram;
+  const CsvReader h(dir / "histograms.csv", kHistogramsHeader, true);
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    const auto it = done.find(static_cast<int>(h.integer(i, "trial")));
+    if (it == done.end()) continue;
+    try {
+      it->second.force.decode(h.str(i, "force_bins"));
+      it->second.plan_time.decode(h.str(i, "plan_time_bins"));
+    } catch (const BatchError& e) {
+      h.fail(i, e.what());
+    }
+    has_histogram[it->first] = true;
+  }
+  for (auto it = done.begin(); it != done.end();) it = has_histogram.count(it->first) ? std::next(it) : done.erase(it);
+  const CsvReader p(dir / "trajectories.csv", kTrajectoriesHeader, true);
+  for (std::size_t i = 0; i < p.rows(); ++i) {
+    const auto it = done.find(static_cast<int>(p.integer(i, "trial")));
+    if (it != done.end()) it->second.trajectory.push_back({p.real(i, "t"), p.real(i, "x"), p.real(i, "y"), p.real(i, "theta")});
+  }
+  return done;
+}
+
+/// Why `found` is not the sweep `want` (empty: it is), by the merge rules.
+std::string differentSweep(const BatchMeta& found, const BatchMeta& want) {
+  auto differs = [](const std::string& what, const std::string& a, const std::string& b) {
+    return a == b ? std::string() : what + " " + a + " in the folder, " + b + " now; ";
+  };
+  std::string why = differs("config hash", found.config_hash, want.config_hash) +
+                    differs("protocol", found.protocol, want.protocol) + differs("plant", found.plant, want.plant) +
+                    differs("operator", found.op, want.op) + differs("planner", found.planner, want.planner) +
+                    differs("condition", found.condition, want.condition) +
+                    differs("seed", std::to_string(found.seed), std::to_string(want.seed)) +
+                    differs("trials", std::to_string(found.trials), std::to_string(want.trials)) +
+                    differs("shard", found.shard.str(), want.shard.str()) +
+                    differs("trajectory period", num(found.trajectory_period), num(want.trajectory_period));
+  return why.empty() ? why : why.substr(0, why.size() - 2);
+}
+
+/// A file kept open for appending whole rows; each append is flushed.
+class Appender {
+ public:
+  explicit Appender(const fs::path& path) : path_(path), f_(std::fopen(path.c_str(), "ab")) {
+    if (f_ == nullptr) throw OutputError("cannot append to '" + path.string() + "': " + std::strerror(errno));
+  }
+  ~Appender() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  Appender(const Appender&) = delete;
+  Appender& operator=(const Appender&) = delete;
+  void append(const std::string& text) {
+    if (text.empty()) return;
+    if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0)
+      throw OutputError("write to '" + path_.string() + "' failed (disk full?)");
+  }
+
+ private:
+  fs::path path_;
+  std::FILE* f_;
+};
+
+}  // namespace
+
+BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume resume, const ProgressFn& progress,
+                          const std::atomic<int>* stop) {
+  checkBatchSpec(spec);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const TrialRange range = shardTrials(spec.meta.trials, spec.meta.shard);
+  const int n = range.size();
+  int jobs = spec.jobs > 0 ? spec.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = std::max(1, std::min(jobs, n));
+
+  BatchResult out;
+  out.meta = spec.meta;
+  out.meta.jobs = jobs;
+  out.meta.merged_from.clear();
+  out.params = spec.params;
+  out.config_text = spec.config_text;
+  if (out.meta.config_hash.empty()) out.meta.config_hash = configHash(spec.params);
+  out.meta.protocol = core::protocolName(spec.params.protocol);
+  out.complete = false;
+
+  // What an earlier run left: the finished trials of the same sweep.
+  prepareOutputDir(dir);
+  std::map<int, TrialResult> done;
+  if (resume != Resume::Fresh && fs::exists(dir / "summary.json")) {
+    try {
+      BatchResult found;
+      readSummaryMeta(dir / "summary.json", found);
+      const std::string why = differentSweep(found.meta, out.meta);
+      if (!why.empty()) throw BatchError("'" + dir.string() + "' holds another sweep (" + why + ")");
+      if (found.complete) return readBatch(dir);  // nothing left to run: the folder stays as it is
+      done = finishedTrials(dir, found.meta);
+    } catch (const BatchError&) {
+      if (resume == Resume::Same) throw;
+      done.clear();
+    }
+  }
+  out.resumed = static_cast<int>(done.size());
+
+  // The folder as the finished trials make it, rewritten whole; then rows are appended to it.
+  auto snapshot = [&]() {
+    BatchResult b = out;
+    for (const auto& [trial, r] : done) b.trials.push_back(r);
+    b.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return b;
+  };
+  {
+    const BatchResult b = snapshot();
+    writeFileAtomic(dir / "config.yaml", b.config_text);
+    writeFileAtomic(dir / "summary.json", batchSummaryJson(b));  // "complete": false until the end
+    writeFileAtomic(dir / "trajectories.csv", trajectoriesCsv(b.trials));
+    writeFileAtomic(dir / "histograms.csv", histogramsCsv(b.trials));
+    writeFileAtomic(dir / "trials.csv", trialsCsv(b.trials));
+  }
+  Appender trajectories(dir / "trajectories.csv"), histograms(dir / "histograms.csv"), trials(dir / "trials.csv");
+
+  std::vector<int> todo;
+  for (int k = range.begin; k < range.end; ++k)
+    if (done.count(k) == 0) todo.push_back(k);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::condition_variable wake;
+  int running = jobs;
+  std::exception_ptr write_error;
+  BatchProgress p;
+  p.total = n;
+  p.done = static_cast<int>(done.size());
+  for (const auto& [trial, r] : done) {
+    p.reached_goal += r.summary.reached_goal ? 1 : 0;
+    p.collisions += r.summary.collided ? 1 : 0;
+  }
+  auto stopped = [&]() { return stop != nullptr && stop->load() > 0; };
+  auto worker = [&]() {
+    for (;;) {
+      if (stopped()) break;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) break;
+      TrialResult r = runTrialOrError(spec, todo[k]);
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (write_error) break;
+      try {  // trials.csv last: its row says the trial is whole
+        trajectories.append(trajectoryRows(r));
+        histograms.append(histogramRow(r));
+        trials.append(trialRow(r));
+      } catch (...) {
+        write_error = std::current_exception();
+        break;
+      }
+      ++p.done;
+      p.reached_goal += r.summary.reached_goal ? 1 : 0;
+      p.collisions += r.summary.collided ? 1 : 0;
+      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      done[r.trial] = std::move(r);
+      if (progress) progress(p);
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    wake.notify_all();
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(jobs));
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  {
+    // summary.json over the finished trials about once a second, for a reader and for a kill -9.
+    std::unique_lock<std::mutex> lock(mutex);
+    while (running > 0) {
+      if (wake.wait_for(lock, std::chrono::seconds(1), [&] { return running == 0; })) break;
+      if (write_error) continue;
+      try {
+        writeFileAtomic(dir / "summary.json", batchSummaryJson(snapshot()));
+      } catch (...) {
+        write_error = std::current_exception();
+      }
+    }
+  }
+  for (auto& t : pool) t.join();
+  if (write_error) std::rethrow_exception(write_error);
+
+  BatchResult b = snapshot();
+  b.complete = static_cast<int>(b.trials.size()) == n;
+  if (b.complete) {
+    writeBatch(dir, b);  // trial order; summary.json last
+  } else {
+    writeFileAtomic(dir / "summary.json", batchSummaryJson(b));
+  }
+  return b;
 }
 
 }  // namespace conav::sim

@@ -55,6 +55,7 @@ const char* toString(Outcome o) {
     case Outcome::Collided: return "collided";
     case Outcome::Timeout: return "timeout";
     case Outcome::OperatorStopped: return "operator_stopped";
+    case Outcome::Error: return "error";
   }
   return "unknown";
 }

@@ -167,7 +167,7 @@ bool cellComplete(const fs::path& dir, const BatchSpec& spec) {
 std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
   std::string s = "cell,dir";
   for (const auto& a : axes) s += "," + csvField(a.name);
-  s += ",plant,condition,trials,reached,collisions,timeouts,operator_stopped,closest_approach_m,closest_seed,"
+  s += ",plant,condition,trials,reached,collisions,timeouts,operator_stopped,errors,closest_approach_m,closest_seed,"
        "min_clearance_m,mean_time_to_goal_s,max_final_goal_distance_m,standstills_over_10s,plans,plan_failures,"
        "passed,elapsed_s\n";
   for (const SweepRow& r : rows) {
@@ -175,12 +175,13 @@ std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<Sweep
     for (const auto& l : r.cell.labels) s += "," + csvField(l);
     s += "," + csvField(r.cell.plant) + "," + csvField(r.cell.condition);
     if (!r.done) {
-      s += ",,,,,,,,,,,,,,,\n";
+      s += ",,,,,,,,,,,,,,,,\n";
       continue;
     }
     const BatchAggregate& a = r.agg;
     s += "," + std::to_string(a.trials) + "," + std::to_string(a.reached_goal) + "," + std::to_string(a.collisions) +
-         "," + std::to_string(a.timeouts) + "," + std::to_string(a.operator_stopped) + "," +
+         "," + std::to_string(a.timeouts) + "," + std::to_string(a.operator_stopped) + "," + std::to_string(a.errors) +
+         "," +
          number(a.min_obstacle_distance) + "," +
          (r.closest_seed >= 0 ? std::to_string(r.closest_seed) : "") + "," +
          number(a.min_clearance) + "," + (a.mean_time_to_goal >= 0 ? number(a.mean_time_to_goal, "%.3f") : "") + "," +

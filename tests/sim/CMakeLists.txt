@@ -20,3 +20,8 @@ conav_test(test_sim_sweep test_sweep.cpp)
 target_compile_definitions(test_sim_sweep PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
 target_link_libraries(test_sim_sweep PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_sim_sweep conav)
+# Interrupts `conav batch` with signals: a few seconds of trials, so labelled `sweep` (not under the sanitizers).
+conav_sweep_test(test_sim_batch_checkpoint test_batch_checkpoint.cpp)
+target_compile_definitions(test_sim_batch_checkpoint PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
+target_link_libraries(test_sim_batch_checkpoint PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_sim_batch_checkpoint conav)

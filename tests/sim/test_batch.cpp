@@ -5,12 +5,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 
@@ -219,6 +221,94 @@ TEST(BatchLibrary, WriteReadRoundTripsExactly) {
   // An edited config copy no longer matches the hash the results were made with.
   std::ofstream(dir / "config.yaml", std::ios::app) << "\nguidance:\n  k: 4.0\n";
   EXPECT_THROW(sim::readBatch(dir), sim::BatchError);
+}
+
+namespace {
+
+sim::BatchSpec smallSpec(int trials, std::uint64_t seed) {
+  sim::BatchSpec spec;
+  spec.params = config::loadParams(testConfig().string());
+  spec.config_text = slurp(testConfig());
+  spec.meta.config_path = testConfig().string();
+  spec.meta.trials = trials;
+  spec.meta.seed = seed;
+  spec.meta.planner = "direct";
+  spec.jobs = 2;
+  return spec;
+}
+
+}  // namespace
+
+// A trial that throws is a row with outcome `error` and its message; every other trial completes.
+TEST(BatchLibrary, ATrialThatThrowsIsAnErrorRowAndTheRestComplete) {
+  sim::BatchSpec spec = smallSpec(6, 30);
+  spec.run_trial = [](const sim::BatchSpec& s, int trial) {
+    if (trial == 2) throw std::runtime_error("the plant blew up,\nbadly");
+    return sim::runTrial(s, trial);
+  };
+  const fs::path dir = tmp("errors");
+  const sim::BatchResult b = sim::runBatchToDir(dir, spec, sim::Resume::Fresh);
+  ASSERT_TRUE(b.complete);
+  ASSERT_EQ(b.trials.size(), 6u);
+  EXPECT_EQ(b.trials[2].summary.outcome, sim::Outcome::Error);
+  EXPECT_EQ(b.trials[2].error, "the plant blew up, badly");
+  EXPECT_EQ(b.trials[2].summary.seed, 32u);
+  for (const int i : {0, 1, 3, 4, 5}) EXPECT_NE(b.trials[static_cast<std::size_t>(i)].summary.outcome, sim::Outcome::Error);
+  const sim::BatchAggregate a = sim::aggregate(b);
+  EXPECT_EQ(a.errors, 1);
+  EXPECT_FALSE(a.passed);
+  const sim::BatchResult r = sim::readBatch(dir);
+  EXPECT_EQ(r.trials[2].summary.outcome, sim::Outcome::Error);
+  EXPECT_EQ(r.trials[2].error, "the plant blew up, badly");
+  const json j = json::parse(slurp(dir / "summary.json"));
+  EXPECT_TRUE(j["complete"].get<bool>());
+  ASSERT_EQ(j["errors"].size(), 1u);
+  EXPECT_EQ(j["errors"][0]["trial"], 2);
+  EXPECT_EQ(j["trial_errors"], 1);
+}
+
+// Stopped after a few trials and cut mid-row (a kill during a write), a resumed batch keeps every whole row,
+// runs only the missing trials, and ends as the uninterrupted run does.
+TEST(BatchLibrary, StoppedThenResumedEqualsOneRun) {
+  const sim::BatchSpec spec = smallSpec(12, 40);
+  const fs::path whole = tmp("whole"), cut = tmp("cut");
+  const sim::BatchResult one = sim::runBatchToDir(whole, spec, sim::Resume::Fresh);
+  ASSERT_TRUE(one.complete);
+
+  std::atomic<int> stop{0};
+  sim::BatchSpec slow = spec;
+  slow.jobs = 1;
+  const sim::BatchResult part = sim::runBatchToDir(
+      cut, slow, sim::Resume::Fresh, [&stop](const sim::BatchProgress& p) { if (p.done >= 5) stop = 1; }, &stop);
+  EXPECT_FALSE(part.complete);
+  ASSERT_EQ(part.trials.size(), 5u);
+  EXPECT_THROW(sim::readBatch(cut), sim::BatchError);  // unfinished: not for merge or report
+  EXPECT_FALSE(json::parse(slurp(cut / "summary.json"))["complete"].get<bool>());
+  std::ofstream(cut / "trials.csv", std::ios::app) << "5,45,random seed 45,reached_go";  // a row cut short
+  std::ofstream(cut / "trajectories.csv", std::ios::app) << "5,0,1.5,0.2,0.1\n5,0.05,1.5";
+
+  sim::BatchSpec other = spec;
+  other.meta.seed = 41;
+  EXPECT_THROW(sim::runBatchToDir(cut, other, sim::Resume::Same), sim::BatchError);  // another sweep's folder
+
+  int ran = 0;
+  const sim::BatchResult resumed =
+      sim::runBatchToDir(cut, spec, sim::Resume::Same, [&ran](const sim::BatchProgress&) { ++ran; });
+  ASSERT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.resumed, 5);
+  EXPECT_EQ(ran, 7);
+  EXPECT_EQ(deterministicTrials(cut), deterministicTrials(whole));
+  EXPECT_EQ(slurp(cut / "trajectories.csv"), slurp(whole / "trajectories.csv"));
+  const sim::BatchResult back = sim::readBatch(cut);
+  EXPECT_EQ(back.resumed, 5);
+  for (std::size_t i = 0; i < back.trials.size(); ++i) EXPECT_EQ(back.trials[i].force.encode(), one.trials[i].force.encode());
+
+  // A complete folder is left as it is.
+  const std::string before = slurp(cut / "summary.json");
+  const sim::BatchResult again = sim::runBatchToDir(cut, spec, sim::Resume::Same, [&ran](const sim::BatchProgress&) { ++ran; });
+  EXPECT_TRUE(again.complete);
+  EXPECT_EQ(ran, 7);
+  EXPECT_EQ(slurp(cut / "summary.json"), before);
 }
 
 TEST(BatchLibrary, ProtocolIsRecordedAndMergeRefusesToMixIt) {

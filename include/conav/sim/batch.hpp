@@ -9,19 +9,23 @@
 // Results are stored by trial index, so they do not depend on the number of
 // threads, and the union of the K shards is the sweep.
 //
-// Output directory (every file written atomically):
+// Output directory (runBatchToDir appends rows as trials finish; a complete
+// folder is rewritten in trial order, every file atomically):
 //   trials.csv        one row per trial: trial, seed, scenario, the fields of
-//                     `conav run`'s summary.json; the last four columns
-//                     (wall_s, plan_time_*) are wall-clock measurements, the
-//                     only ones that differ between two runs of a sweep
+//                     `conav run`'s summary.json, `error` (what a trial that
+//                     threw said); the last four columns (wall_s,
+//                     plan_time_*) are wall-clock measurements, the only ones
+//                     that differ between two runs of a sweep
 //   histograms.csv    per trial, |f| over all force-loop steps and the wall
 //                     time of every plan, as sparse LogHistogram bins "b:c;b:c"
 //   trajectories.csv  per trial, the pose every `trajectory_period` seconds
 //                     and at the last step (for montages)
 //   config.yaml       the parameter file's bytes, for replays
-//   summary.json      what was run, the aggregate, the acceptance checks
+//   summary.json      what was run, the aggregate, the acceptance checks,
+//                     "complete" (false while running or once interrupted)
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -111,6 +115,7 @@ struct TrialResult {
   LogHistogram force = LogHistogram::forces();         ///< |f| of every force-loop step
   LogHistogram plan_time = LogHistogram::planTimes();  ///< wall time of every plan
   std::vector<TrajectorySample> trajectory;
+  std::string error;  ///< outcome Error: what the trial threw (one line)
 };
 
 /// What a batch ran: the identity of its sweep plus where the output came from.
@@ -137,6 +142,8 @@ struct BatchSpec {
   std::string config_text;  ///< copied to DIR/config.yaml
   BatchMeta meta;           ///< config_path, config_hash (filled by runBatch if empty), names, seed, trials, shard
   int jobs = 0;             ///< threads; 0: std::thread::hardware_concurrency()
+  /// What runs trial i; empty: runTrial. A trial that throws becomes an `error` row.
+  std::function<TrialResult(const BatchSpec&, int)> run_trial;
 };
 
 /// A batch's results, run or read back.
@@ -146,6 +153,8 @@ struct BatchResult {
   std::string config_text;
   std::vector<TrialResult> trials;  ///< ordered by trial index
   double elapsed_s = -1.0;          ///< wall clock of the whole batch; < 0 when unknown (merged)
+  bool complete = true;             ///< false: an interrupted batch, `trials` holds the finished ones
+  int resumed = 0;                  ///< trials an earlier, interrupted run had finished (--resume)
 };
 
 struct BatchProgress {
@@ -161,13 +170,30 @@ void checkBatchSpec(const BatchSpec& spec);
 /// Runs one trial of a sweep (what a worker does; exposed for tests).
 TrialResult runTrial(const BatchSpec& spec, int trial);
 
-/// Runs the shard's trials on `spec.jobs` threads. A trial that throws stops
-/// the batch: the error names the trial and its seed.
+/// Runs the shard's trials on `spec.jobs` threads, in memory. A trial that
+/// throws is a row with outcome `error` and its message; the others go on.
 BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress = {});
+
+/// What runBatchToDir does with a folder that holds trials already.
+enum class Resume {
+  Fresh,   ///< start over: the folder's batch files are replaced
+  Same,    ///< keep the finished trials of the same sweep, run the rest; another sweep's folder is a BatchError
+  IfSame,  ///< as Same, but another sweep's folder (or an unreadable one) starts over
+};
+
+/// Runs the shard's trials into `dir`, losing nothing already finished (docs/batch.md):
+/// config.yaml and summary.json (`"complete": false`) first; each finished trial's rows are appended to
+/// trials.csv, histograms.csv and trajectories.csv and flushed (trials.csv last, so a row there means the
+/// trial is whole), in completion order; summary.json is rewritten over the finished trials about once a
+/// second. Once every trial is done the three files are rewritten in trial order and summary.json says
+/// `"complete": true`: the folder is then what writeBatch gives. `stop` > 0 (a signal handler sets it):
+/// no new trials start, the running ones finish, and the result is incomplete.
+BatchResult runBatchToDir(const std::filesystem::path& dir, const BatchSpec& spec, Resume resume,
+                          const ProgressFn& progress = {}, const std::atomic<int>* stop = nullptr);
 
 /// The aggregate of a batch (summary.json's figures).
 struct BatchAggregate {
-  int trials = 0, reached_goal = 0, collisions = 0, timeouts = 0, operator_stopped = 0;
+  int trials = 0, reached_goal = 0, collisions = 0, timeouts = 0, operator_stopped = 0, errors = 0;
   double min_obstacle_distance = 0.0;  ///< min over trials of min λ_o (+inf without trials)
   int min_obstacle_distance_trial = -1;
   double min_obstacle_distance_reached = 0.0;  ///< the same over trials that reached the goal (+inf: none)

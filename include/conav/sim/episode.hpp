@@ -65,7 +65,8 @@ class StandstillTracker {
   double since_ = 0.0, longest_ = 0.0;
 };
 
-enum class Outcome { ReachedGoal, Collided, Timeout, OperatorStopped };
+/// Error: the trial threw (a batch records it as a row with its message and goes on).
+enum class Outcome { ReachedGoal, Collided, Timeout, OperatorStopped, Error };
 const char* toString(Outcome outcome);
 
 struct EpisodeSummary {

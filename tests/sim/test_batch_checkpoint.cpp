@@ -1,0 +1,127 @@
+// `conav batch` interrupted as a long sweep on a shared machine is: SIGINT (Ctrl-C), SIGTERM (a scheduler's
+// pre-emption), SIGKILL (an OOM kill); each time `--resume` completes it to what one uninterrupted run gives,
+// recomputing nothing but the trials that were running. A few seconds of trials each: labelled `sweep`.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path tmp(const std::string& name) {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(testing::TempDir()) / ("conav_checkpoint_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir / name;
+}
+
+/// Exit status of `command` (through the shell), -1 if it did not exit.
+int shell(const std::string& command) {
+  const int s = std::system(command.c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+const std::string kBatch = std::string(CONAV_EXE) + " batch --config " CONAV_SOURCE_DIR
+                           "/configs/paper.yaml --trials 3000 --jobs 2 -q";
+
+/// trials.csv without its wall-clock columns (the last four).
+std::string deterministicTrials(const fs::path& dir) {
+  std::istringstream in(slurp(dir / "trials.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+/// summary.json without what depends on the wall clock or on the run's history.
+json deterministicSummary(const fs::path& dir) {
+  json j = json::parse(slurp(dir / "summary.json"));
+  for (const char* k : {"timing", "replan_time_s", "resumed_trials"}) j.erase(k);
+  j["run"].erase("jobs");
+  return j;
+}
+
+int rows(const fs::path& file) {
+  std::istringstream in(slurp(file));
+  std::string line;
+  int n = -1;  // the header
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+const fs::path& uninterrupted() {
+  static const fs::path dir = [] {
+    const fs::path d = tmp("whole");
+    EXPECT_EQ(shell(kBatch + " --out " + d.string()), 0);
+    return d;
+  }();
+  return dir;
+}
+
+void expectInterruptedThenResumed(const std::string& signal, int expected_exit) {
+  const fs::path dir = tmp("cut-" + signal);
+  const int code = shell("timeout --preserve-status -s " + signal + " 2 " + kBatch + " --out " + dir.string() +
+                         " 2>" + (dir.string() + ".err"));
+  ASSERT_EQ(code, expected_exit) << slurp(dir.string() + ".err");
+  const json partial = json::parse(slurp(dir / "summary.json"));
+  const int kept = rows(dir / "trials.csv");
+  if (signal != "KILL") {
+    EXPECT_FALSE(partial["complete"].get<bool>());
+    EXPECT_EQ(partial["trials"].get<int>(), kept);  // summary.json over exactly the finished trials
+    EXPECT_NE(slurp(dir.string() + ".err").find("--resume"), std::string::npos);
+  }
+  ASSERT_GT(kept, 0) << "nothing finished in 2 s";
+  ASSERT_LT(kept, 3000) << "the batch finished before the signal";
+  ASSERT_EQ(shell(kBatch + " --resume --out " + dir.string()), 0);
+  const json done = json::parse(slurp(dir / "summary.json"));
+  EXPECT_TRUE(done["complete"].get<bool>());
+  // Nothing but the trials in flight was recomputed: every whole row was kept.
+  EXPECT_EQ(done["resumed_trials"].get<int>(), kept);
+  std::printf("%s after 2 s: %d of 3000 trials kept, %d run on --resume\n", signal.c_str(), kept, 3000 - kept);
+  EXPECT_EQ(deterministicTrials(dir), deterministicTrials(uninterrupted()));
+  EXPECT_EQ(slurp(dir / "trajectories.csv"), slurp(uninterrupted() / "trajectories.csv"));
+  EXPECT_EQ(deterministicSummary(dir), deterministicSummary(uninterrupted()));
+}
+
+}  // namespace
+
+TEST(BatchCheckpoint, SigintStopsKeepsTheFinishedTrialsAndResumes) { expectInterruptedThenResumed("INT", 130); }
+TEST(BatchCheckpoint, SigtermStopsKeepsTheFinishedTrialsAndResumes) { expectInterruptedThenResumed("TERM", 143); }
+TEST(BatchCheckpoint, SigkillLosesOnlyTheTrialsInFlight) { expectInterruptedThenResumed("KILL", 128 + 9); }
+
+TEST(BatchCheckpoint, ResumeRefusesAnotherSweepsFolder) {
+  const fs::path dir = tmp("other");
+  ASSERT_EQ(shell(std::string(CONAV_EXE) + " batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --trials 4 -q --out " +
+                  dir.string()),
+            0);
+  const std::string err = dir.string() + ".err";
+  EXPECT_EQ(shell(std::string(CONAV_EXE) + " batch --config " CONAV_SOURCE_DIR
+                  "/configs/paper.yaml --trials 4 --seed 9 -q --resume --out " + dir.string() + " 2>" + err),
+            2);
+  EXPECT_NE(slurp(err).find("another sweep"), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find("seed 0 in the folder, 9 now"), std::string::npos) << slurp(err);
+}
