@@ -230,6 +230,25 @@ std::vector<ParamError> validate(const Params& p) {
   }
   if (!all_finite) return errors;  // the relational rules are meaningless with NaN/inf
 
+  // Physical ranges by unit: far outside them a value is a typo or a unit mistake (mm for m, ms for s).
+  struct Range {
+    const char* unit;
+    double max;
+    const char* why;
+  };
+  static const Range kRanges[] = {
+      {"m", 1000.0, "1 km"},          {"s", 86400.0, "a day"},         {"m/s", 100.0, "100 m/s"},
+      {"m/s^2", 1000.0, "1000 m/s^2"}, {"rad/s", 1000.0, "1000 rad/s"}, {"rad", 2.0 * kPi, "a full turn"},
+      {"1/m", 1.0e4, "a 0.1 mm radius"}, {"1/s", 1.0e4, "1e4 per second"}, {"N", 1000.0, "1 kN"},
+      {"N/m", 1.0e7, "1e7 N/m"},       {"N s/m", 1.0e5, "1e5 N s/m"},   {"-", 1.0e6, "1e6"}};
+  for (const auto& info : paramTable()) {
+    if (info.kind == ParamKind::Choice) continue;
+    for (const Range& r : kRanges)
+      if (std::string(info.unit) == r.unit && std::abs(paramValue(p, info)) > r.max)
+        c.fail(info.key, "must be within +-" + num(r.max) + " " + r.unit + " (" + r.why +
+                             "; a larger value is out of any physical range)");
+  }
+
   for (const char* key : {"control_law.k_phi", "control_law.k_delta", "control_law.lambda", "robot.radius",
                           "robot.v_max", "robot.a_max", "robot.w_max", "guidance.k", "guidance.lambda_a",
                           "guidance.detection_radius", "guidance.angular_gain", "guidance.path_irrelevance",

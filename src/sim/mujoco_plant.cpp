@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace conav::sim {
 
@@ -74,6 +75,23 @@ void MujocoPlant::step(const core::Twist& command, double dt) {
 
   const int n = std::max(1, static_cast<int>(std::lround(dt / m->opt.timestep)));
   for (int i = 0; i < n; ++i) mj_step(m, d);
+  // MuJoCo resets the state and carries on after a bad number or a full contact buffer; for a measurement
+  // that is a wrong result, so it ends the episode as an error (a batch records it as an `error` row).
+  struct Warning {
+    int id;
+    const char* what;
+  };
+  static const Warning kFatal[] = {{mjWARN_BADQPOS, "a bad number in qpos"},
+                                   {mjWARN_BADQVEL, "a bad number in qvel"},
+                                   {mjWARN_BADQACC, "a bad number in qacc (the simulation went unstable)"},
+                                   {mjWARN_BADCTRL, "a bad number in ctrl"},
+                                   {mjWARN_CONTACTFULL, "the contact buffer is full"},
+                                   {mjWARN_CNSTRFULL, "the constraint buffer is full"},
+                                   {mjWARN_INERTIA, "a (near) singular inertia matrix"}};
+  for (const Warning& w : kFatal)
+    if (d->warning[w.id].number > 0)
+      throw MujocoError("MuJoCo warned of " + std::string(w.what) + " at t = " + std::to_string(d->time) +
+                        " s; the episode is an error, not a result (check the model and sim.dt)");
   readState();
 }
 

@@ -104,6 +104,21 @@ std::vector<std::string> checkScenario(const Scenario& s, const core::Params& pa
       problems.push_back("arena: needs xmin < xmax and ymin < ymax");
   }
   if (!problems.empty()) return problems;
+  // Physical ranges: a scene larger than a kilometre or an obstacle larger than 100 m is a typo (or a unit
+  // mistake), and far out of the planner's and the renderer's working range.
+  constexpr double kMaxCoordinate = 1000.0, kMaxRadius = 100.0;
+  auto far = [&](double v) { return std::abs(v) > kMaxCoordinate; };
+  if (far(s.start.x) || far(s.start.y)) problems.push_back("start: x and y must lie within +-1000 m");
+  if (far(s.goal.x) || far(s.goal.y)) problems.push_back("goal: x and y must lie within +-1000 m");
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const auto& c = s.obstacles[i];
+    const std::string name = "obstacles[" + std::to_string(i) + "]";
+    if (far(c.center.x()) || far(c.center.y())) problems.push_back(name + ": x and y must lie within +-1000 m");
+    if (c.radius > kMaxRadius) problems.push_back(name + ".radius = " + num(c.radius) + ": must be <= 100 m");
+  }
+  if (s.arena && (far(s.arena->xmin) || far(s.arena->xmax) || far(s.arena->ymin) || far(s.arena->ymax)))
+    problems.push_back("arena: bounds must lie within +-1000 m");
+  if (!problems.empty()) return problems;
   const double R = params.robot.radius;
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     const auto& c = s.obstacles[i];

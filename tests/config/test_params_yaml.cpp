@@ -196,3 +196,12 @@ TEST(ParamsYaml, EveryKeyIsInTheParametersDoc) {
   for (const auto& info : core::paramTable())
     EXPECT_NE(doc.find("| `" + std::string(info.key) + "` |"), std::string::npos) << info.key;
 }
+
+// Values far outside any physical range (a unit mistake) are named errors.
+TEST(ParamsYaml, OutOfPhysicalRangeIsNamed) {
+  EXPECT_TRUE(mentions(problemsOf("sim:\n  timeout: 1e9\n"), "sim.timeout", "a day"));
+  EXPECT_TRUE(mentions(problemsOf("robot:\n  radius: 5000\n"), "robot.radius", "1 km"));
+  EXPECT_TRUE(mentions(problemsOf("pilot:\n  speed: 1000\n"), "pilot.speed", "100 m/s"));
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  k: 1e9\n"), "guidance.k", "1e+06"));
+  EXPECT_TRUE(problemsOf("sim:\n  timeout: 3600\n").empty());
+}

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "conav/config/params_yaml.hpp"
@@ -125,6 +126,24 @@ TEST(MujocoPlant, WheelKinematicsGiveTheCommandedTwist) {
   EXPECT_NEAR(plant.state().twist.v, 0.3, 0.02);
   EXPECT_NEAR(plant.state().twist.w, 2.0, 0.1);
   EXPECT_NEAR(plant.state().velocity.thetadot, 2.0, 0.1);
+}
+
+// MuJoCo resets a state with a bad number and carries on; the plant makes that an error, never a result.
+TEST(MujocoPlant, AnUnstableSimulationIsAnErrorNotASilentReset) {
+  const core::Params params = paperParams();
+  sim::MujocoPlant plant(emptyScenario(), params);
+  plant.reset({0.0, 0.0, 0.0});
+  for (int i = 0; i < 10; ++i) plant.step({0.5, 0.0}, params.sim.dt);
+  plant.scene().data()->qvel[0] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    plant.step({0.5, 0.0}, params.sim.dt);
+    ADD_FAILURE() << "no error";
+  } catch (const sim::MujocoError& e) {
+    EXPECT_NE(std::string(e.what()).find("qvel"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the episode is an error"), std::string::npos) << e.what();
+  }
+  plant.reset({0.0, 0.0, 0.0});  // a new episode starts clean
+  EXPECT_NO_THROW(plant.step({0.5, 0.0}, params.sim.dt));
 }
 
 TEST(MujocoPlant, RespectsVmaxAndAmax) {

@@ -72,6 +72,16 @@ TEST(Scenario, NegativeRadiusAndNaN) {
   EXPECT_TRUE(mentions(problemsOf("start: [0, zero, 0]\ngoal: [3,0,0]\nobstacles: []\n"), "start[1]", "number"));
 }
 
+TEST(Scenario, OutOfPhysicalRangeIsNamed) {
+  EXPECT_TRUE(mentions(problemsOf("start: [1e300, 0, 0]\ngoal: [3,0,0]\nobstacles: []\n"), "start", "1000 m"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [0, -2000, 0]\nobstacles: []\n"), "goal", "1000 m"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles: [{x: 1, y: 5000, radius: 0.2}]\n"),
+                       "obstacles[0]", "1000 m"));
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles: [{x: 500, y: 500, radius: 150}]\n"),
+                       "obstacles[0].radius = 150", "<= 100 m"));
+  EXPECT_TRUE(problemsOf("start: [-900,0,0]\ngoal: [900,0,0]\nobstacles: [{x: 0, y: 0, radius: 99}]\n").empty());
+}
+
 TEST(Scenario, MalformedYaml) { EXPECT_TRUE(mentions(problemsOf("start: [0, 0"), "not valid YAML")); }
 
 TEST(Scenario, RandomFollowsThePaperProtocol) {
