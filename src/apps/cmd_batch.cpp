@@ -27,8 +27,9 @@ struct BatchArgs {
   std::string config, out, plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
   std::string shard = "0/1";
   std::string protocol;
-  std::vector<std::string> sets;
-  int trials = 100;
+  std::vector<std::string> sets, scenarios;
+  int trials = 100, repeats = 1;
+  bool trials_given = false;
   std::int64_t seed = 0;
   int jobs = 0;
   double trajectory_period = 0.05;
@@ -38,8 +39,12 @@ struct BatchArgs {
 void printOutcome(const char* who, const sim::BatchResult& b, const std::string& out) {
   const sim::BatchAggregate a = sim::aggregate(b);
   const sim::TrialRange r = sim::shardTrials(b.meta.trials, b.meta.shard);
-  std::printf("%s: %s, %s protocol, %s, %s, %s plant, %s operator: %d trials (seeds %llu..%llu%s)\n", who,
-              b.meta.config_path.c_str(), b.meta.protocol.c_str(), b.meta.condition.c_str(), b.meta.planner.c_str(),
+  const std::string scenes = b.meta.scenarios.empty()
+                                 ? b.meta.protocol + " protocol"
+                                 : std::to_string(b.meta.scenarios.size()) + " scenario files x " +
+                                       std::to_string(b.meta.repeats) + " planner seeds";
+  std::printf("%s: %s, %s, %s, %s, %s plant, %s operator: %d trials (seeds %llu..%llu%s)\n", who,
+              b.meta.config_path.c_str(), scenes.c_str(), b.meta.condition.c_str(), b.meta.planner.c_str(),
               b.meta.plant.c_str(), b.meta.op.c_str(), a.trials,
               static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.begin)),
               static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.end - 1)),
@@ -73,7 +78,8 @@ void printOutcome(const char* who, const sim::BatchResult& b, const std::string&
   if (b.elapsed_s >= 0)
     std::printf("  %s wall on %d threads (%.2f trials/s)\n", seconds(b.elapsed_s).c_str(), b.meta.jobs,
                 b.elapsed_s > 0 ? a.trials / b.elapsed_s : 0.0);
-  std::printf("  wrote %s/{trials.csv,histograms.csv,trajectories.csv,config.yaml,summary.json}\n", out.c_str());
+  std::printf("  wrote %s/{trials.csv,histograms.csv,trajectories.csv,scenarios.json,config.yaml,summary.json}\n",
+              out.c_str());
 }
 
 int runBatchCmd(const BatchArgs& args) {
@@ -95,6 +101,16 @@ int runBatchCmd(const BatchArgs& args) {
     spec.params = loadEffectiveParams(args.config, args.protocol, args.sets);
     spec.meta.overrides = overridesText(args.protocol, args.sets);
     spec.config_text = effectiveConfigText(args.config, args.protocol, args.sets, spec.params);
+    if (!args.scenarios.empty()) {
+      if (args.trials_given)
+        throw sim::BatchError("--trials with --scenarios: the trials are the scenario files x --repeats");
+      if (!args.protocol.empty())
+        throw sim::BatchError("--protocol with --scenarios: the scenes come from the files, not a protocol");
+      sim::loadBatchScenarios(spec, args.scenarios, args.repeats);
+      sim::checkBatchSpec(spec);
+    } else if (args.repeats != 1) {
+      throw sim::BatchError("--repeats " + std::to_string(args.repeats) + " needs --scenarios");
+    }
     sim::prepareOutputDir(args.out);  // fail before a long run, not after it
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav batch: %s\n", e.what());
@@ -173,8 +189,16 @@ void addBatchCommands(CLI::App& app, Registry& registry) {
       "Trial i uses seed S + i: `conav run --config F --seed S+i` (same plant, operator, planner, condition) "
       "replays it.\nExample: conav batch --config configs/paper.yaml --trials 100 --out out/paper-kinematic");
   sub->add_option("--config", a->config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
-  sub->add_option("--trials", a->trials, "N: trials in the whole sweep (all shards); paper: 100")
+  auto* trials = sub->add_option("--trials", a->trials, "N: trials in the whole sweep (all shards); paper: 100")
+                     ->capture_default_str();
+  sub->add_option("--scenarios", a->scenarios,
+                  "scenario files or folders of them (*.yaml, sorted by path) instead of random scenes: trial i runs "
+                  "file i / K with planner seed S + i (K: --repeats)")
+      ->type_name("PATH...")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_option("--repeats", a->repeats, "K: planner seeds per scenario file (with --scenarios)")
       ->capture_default_str();
+  sub->final_callback([a, trials]() { a->trials_given = trials->count() > 0; });
   sub->add_option("--plant", a->plant, "kinematic (eq. 8, the paper's model) | mujoco (Jetbot physics)")
       ->capture_default_str();
   sub->add_option("--operator", a->op, "pilot (eq. 9 virtual pilot) | stylus (the pilot's hand on the MuJoCo stylus)")

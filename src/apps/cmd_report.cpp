@@ -289,10 +289,25 @@ std::string outcomeWord(const sim::EpisodeSummary& s) {
   return "?";
 }
 
+/// A scene file without an arena: the box around start, goal and obstacles, with a margin.
+sim::Arena sceneBounds(const sim::Scenario& sc) {
+  sim::Arena a{sc.start.x, sc.start.x, sc.start.y, sc.start.y};
+  auto grow = [&](double x, double y, double r) {
+    a.xmin = std::min(a.xmin, x - r);
+    a.xmax = std::max(a.xmax, x + r);
+    a.ymin = std::min(a.ymin, y - r);
+    a.ymax = std::max(a.ymax, y + r);
+  };
+  grow(sc.goal.x, sc.goal.y, 0.0);
+  for (const auto& o : sc.obstacles) grow(o.center.x(), o.center.y(), o.radius);
+  constexpr double kMargin = 0.5;
+  return {a.xmin - kMargin, a.xmax + kMargin, a.ymin - kMargin, a.ymax + kMargin};
+}
+
 void drawTile(Canvas& c, int x0, int y0, int size, const Loaded& l, const sim::TrialResult& t,
               const std::string& heading) {
-  const sim::Scenario sc = sim::randomScenario(t.summary.seed, l.batch.params);
-  const sim::Arena arena = sc.arena.value_or(sim::Arena{});
+  const sim::Scenario sc = sim::trialScenario(l.batch, t);  // the batch's own record of the scene
+  const sim::Arena arena = sc.arena.value_or(sceneBounds(sc));
   const int top = 22, pad = 4;
   const double span = std::max(arena.xmax - arena.xmin, arena.ymax - arena.ymin);
   const double scale = (size - 2 * pad - top) / span;

@@ -206,13 +206,52 @@ void checkBatchSpec(const BatchSpec& spec) {
   if (!(m.trajectory_period >= 0.0) || !std::isfinite(m.trajectory_period))
     throw BatchError("trajectory period must be a finite number >= 0 (0: no trajectories)");
   if (spec.jobs < 0) throw BatchError("--jobs " + std::to_string(spec.jobs) + ": must be >= 0 (0: all cores)");
+  if (!m.scenarios.empty()) {
+    if (m.repeats < 1) throw BatchError("--repeats " + std::to_string(m.repeats) + ": must be at least 1");
+    if (m.trials != static_cast<int>(m.scenarios.size()) * m.repeats)
+      throw BatchError("trials " + std::to_string(m.trials) + " is not scenario files x repeats = " +
+                       std::to_string(m.scenarios.size()) + " x " + std::to_string(m.repeats));
+    if (spec.scenario_list.size() != m.scenarios.size())
+      throw BatchError("the scenario files are not loaded (sim::loadBatchScenarios)");
+  }
+}
+
+void loadBatchScenarios(BatchSpec& spec, const std::vector<std::string>& paths, int repeats) {
+  if (repeats < 1) throw BatchError("--repeats " + std::to_string(repeats) + ": must be at least 1");
+  std::vector<std::string> files;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::size_t found = 0;
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.is_regular_file() && (e.path().extension() == ".yaml" || e.path().extension() == ".yml")) {
+          files.push_back(e.path().string());
+          ++found;
+        }
+      if (found == 0) throw BatchError("--scenarios " + p + ": a folder without *.yaml scenario files");
+    } else if (fs::exists(p, ec)) {
+      files.push_back(p);
+    } else {
+      throw BatchError("--scenarios " + p + ": no such file or folder");
+    }
+  }
+  if (files.empty()) throw BatchError("--scenarios: give at least one scenario file or folder");
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  spec.scenario_list.clear();
+  for (const auto& f : files) spec.scenario_list.push_back(loadScenario(f, spec.params));
+  spec.meta.scenarios = files;
+  spec.meta.repeats = repeats;
+  spec.meta.trials = static_cast<int>(files.size()) * repeats;
 }
 
 TrialResult runTrial(const BatchSpec& spec, int trial) {
   EpisodeSpec es;
   es.params = spec.params;
   es.seed = trialSeed(spec.meta.seed, trial);
-  es.scenario = randomScenario(es.seed, spec.params);
+  es.scenario = spec.meta.scenarios.empty()
+                    ? randomScenario(es.seed, spec.params)
+                    : spec.scenario_list.at(static_cast<std::size_t>(trial / spec.meta.repeats));
   es.plant = spec.meta.plant;
   es.op = spec.meta.op;
   es.planner = spec.meta.planner;
@@ -244,7 +283,9 @@ TrialResult runTrialOrError(const BatchSpec& spec, int trial) {
     TrialResult r;
     r.trial = trial;
     r.summary.seed = trialSeed(spec.meta.seed, trial);
-    r.summary.scenario = "random seed " + std::to_string(r.summary.seed);
+    r.summary.scenario = spec.meta.scenarios.empty()
+                             ? "random seed " + std::to_string(r.summary.seed)
+                             : spec.meta.scenarios.at(static_cast<std::size_t>(trial / spec.meta.repeats));
     r.summary.outcome = Outcome::Error;
     r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
     r.summary.plant = spec.meta.plant;
@@ -277,6 +318,8 @@ BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
   if (out.meta.config_hash.empty()) out.meta.config_hash = configHash(spec.params);
   out.meta.protocol = core::protocolName(spec.params.protocol);
   out.trials.resize(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < spec.scenario_list.size() && i < spec.meta.scenarios.size(); ++i)
+    out.scenes[spec.meta.scenarios[i]] = spec.scenario_list[i];
 
   std::atomic<int> next{0};
   std::mutex mutex;
@@ -387,7 +430,8 @@ BatchAggregate aggregate(const BatchResult& b) {
 
 std::string replayCommand(const BatchMeta& m, const TrialResult& t) {
   const std::string seed = std::to_string(t.summary.seed);
-  return "conav run --config " + m.config_path + (m.overrides.empty() ? "" : " " + m.overrides) + " --seed " + seed +
+  const std::string scene = m.scenarios.empty() ? "" : " --scenario " + t.summary.scenario;
+  return "conav run --config " + m.config_path + (m.overrides.empty() ? "" : " " + m.overrides) + scene + " --seed " + seed +
          " --plant " + m.plant + " --operator " + m.op + " --planner " + m.planner + " --condition " + m.condition +
          " --out replay-" + seed;
 }
@@ -701,7 +745,9 @@ std::string batchSummaryJson(const BatchResult& b) {
               {"trial_seed", "seed + trial"},
               {"trajectory_period_s", m.trajectory_period},
               {"jobs", m.jobs},
-              {"merged_from", m.merged_from}};
+              {"merged_from", m.merged_from},
+              {"scenarios", m.scenarios},
+              {"repeats", m.repeats}};
   j["timing"] = {{"elapsed_s", b.elapsed_s >= 0 ? json(b.elapsed_s) : json()},
                  {"trial_wall_s_total", a.trial_wall_s},
                  {"trials_per_s", b.elapsed_s > 0 ? json(a.trials / b.elapsed_s) : json()}};
@@ -717,9 +763,66 @@ std::string batchSummaryJson(const BatchResult& b) {
   return j.dump(2) + "\n";
 }
 
+Scenario trialScenario(const BatchResult& b, const TrialResult& t) {
+  const auto it = b.scenes.find(t.summary.scenario);
+  if (it != b.scenes.end()) return it->second;
+  return randomScenario(t.summary.seed, b.params);  // a folder without scenarios.json: random scenes only
+}
+
+namespace {
+
+json sceneJson(const Scenario& s) {
+  auto pose = [](const core::Pose2& p) { return json::array({p.x, p.y, p.theta}); };
+  json obstacles = json::array();
+  for (const auto& c : s.obstacles) obstacles.push_back({{"x", c.center.x()}, {"y", c.center.y()}, {"radius", c.radius}});
+  json j = {{"source", s.source}, {"start", pose(s.start)}, {"goal", pose(s.goal)}, {"obstacles", obstacles}};
+  j["arena"] = s.arena ? json{{"xmin", s.arena->xmin}, {"xmax", s.arena->xmax}, {"ymin", s.arena->ymin},
+                              {"ymax", s.arena->ymax}}
+                       : json();
+  j["protocol"] = s.protocol;
+  return j;
+}
+
+Scenario parseSceneJson(const json& j) {
+  Scenario s;
+  auto pose = [](const json& a) { return core::Pose2{a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; };
+  s.source = j.at("source").get<std::string>();
+  s.start = pose(j.at("start"));
+  s.goal = pose(j.at("goal"));
+  for (const auto& o : j.at("obstacles"))
+    s.obstacles.push_back({core::Vec2(o.at("x").get<double>(), o.at("y").get<double>()), o.at("radius").get<double>()});
+  const json& a = j.at("arena");
+  if (!a.is_null()) s.arena = Arena{a.at("xmin").get<double>(), a.at("xmax").get<double>(), a.at("ymin").get<double>(),
+                                   a.at("ymax").get<double>()};
+  s.protocol = j.value("protocol", std::string());
+  return s;
+}
+
+/// scenarios.json: every distinct scene of the trials, in trial order, with the trials that ran it.
+std::string scenariosJson(const BatchResult& b) {
+  json scenes = json::array();
+  std::map<std::string, std::size_t> at;
+  for (const TrialResult& t : b.trials) {
+    const auto it = at.find(t.summary.scenario);
+    if (it != at.end()) {
+      scenes[it->second]["trials"].push_back(t.trial);
+      continue;
+    }
+    json j = sceneJson(trialScenario(b, t));
+    j["source"] = t.summary.scenario;
+    j["trials"] = json::array({t.trial});
+    at[t.summary.scenario] = scenes.size();
+    scenes.push_back(std::move(j));
+  }
+  return json{{"scenarios", scenes}}.dump(1) + "\n";
+}
+
+}  // namespace
+
 void writeBatch(const fs::path& dir, const BatchResult& b) {
   prepareOutputDir(dir);
   writeFileAtomic(dir / "config.yaml", b.config_text);
+  writeFileAtomic(dir / "scenarios.json", scenariosJson(b));
   writeFileAtomic(dir / "trials.csv", trialsCsv(b.trials));
   writeFileAtomic(dir / "histograms.csv", histogramsCsv(b.trials));
   writeFileAtomic(dir / "trajectories.csv", trajectoriesCsv(b.trials));
@@ -751,6 +854,8 @@ void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
     m.trajectory_period = r.at("trajectory_period_s").get<double>();
     m.jobs = r.at("jobs").get<int>();
     m.merged_from = r.at("merged_from").get<std::vector<std::string>>();
+    m.scenarios = r.value("scenarios", std::vector<std::string>{});
+    m.repeats = r.value("repeats", 1);
     const json& e = j.at("timing").at("elapsed_s");
     b.elapsed_s = e.is_number() ? e.get<double>() : -1.0;
     b.complete = j.value("complete", true);  // folders from before checkpointing were written whole
@@ -821,6 +926,17 @@ BatchResult readBatch(const fs::path& dir) {
     b.trials[static_cast<std::size_t>(trial - range.begin)].trajectory.push_back(
         {p.real(i, "t"), p.real(i, "x"), p.real(i, "y"), p.real(i, "theta")});
   }
+  if (fs::exists(dir / "scenarios.json")) {
+    try {
+      const json all = json::parse(readText(dir / "scenarios.json"));
+      for (const auto& j : all.at("scenarios")) {
+        Scenario sc = parseSceneJson(j);
+        b.scenes[sc.source] = std::move(sc);
+      }
+    } catch (const json::exception& e) {
+      throw BatchError("'" + (dir / "scenarios.json").string() + "': " + e.what());
+    }
+  }
   return b;
 }
 
@@ -853,6 +969,11 @@ BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vecto
     same("seed", std::to_string(m0.seed), std::to_string(m.seed));
     same("trials", std::to_string(m0.trials), std::to_string(m.trials));
     same("trajectory period", num(m0.trajectory_period), num(m.trajectory_period));
+    same("repeats", std::to_string(m0.repeats), std::to_string(m.repeats));
+    std::string a, b;
+    for (const auto& f : m0.scenarios) a += f + " ";
+    for (const auto& f : m.scenarios) b += f + " ";
+    same("scenario files", a.empty() ? "(random)" : a, b.empty() ? "(random)" : b);
   }
 
   const int n = m0.trials;
@@ -907,8 +1028,10 @@ BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vecto
   out.params = parts.front().params;
   out.config_text = parts.front().config_text;
   out.trials.resize(static_cast<std::size_t>(n));
-  for (const BatchResult& p : parts)
+  for (const BatchResult& p : parts) {
     for (const TrialResult& t : p.trials) out.trials[static_cast<std::size_t>(t.trial)] = t;
+    out.scenes.insert(p.scenes.begin(), p.scenes.end());
+  }
   out.elapsed_s = -1.0;
   return out;
 }
@@ -963,7 +1086,9 @@ std::string differentSweep(const BatchMeta& found, const BatchMeta& want) {
                     differs("seed", std::to_string(found.seed), std::to_string(want.seed)) +
                     differs("trials", std::to_string(found.trials), std::to_string(want.trials)) +
                     differs("shard", found.shard.str(), want.shard.str()) +
-                    differs("trajectory period", num(found.trajectory_period), num(want.trajectory_period));
+                    differs("trajectory period", num(found.trajectory_period), num(want.trajectory_period)) +
+                    differs("repeats", std::to_string(found.repeats), std::to_string(want.repeats)) +
+                    (found.scenarios == want.scenarios ? "" : std::string("scenario files; "));
   return why.empty() ? why : why.substr(0, why.size() - 2);
 }
 
@@ -1009,6 +1134,8 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
   if (out.meta.config_hash.empty()) out.meta.config_hash = configHash(spec.params);
   out.meta.protocol = core::protocolName(spec.params.protocol);
   out.complete = false;
+  for (std::size_t i = 0; i < spec.scenario_list.size() && i < spec.meta.scenarios.size(); ++i)
+    out.scenes[spec.meta.scenarios[i]] = spec.scenario_list[i];
 
   // What an earlier run left: the finished trials of the same sweep.
   prepareOutputDir(dir);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -594,4 +595,52 @@ TEST(BatchCli, ProtocolAndSetGoIntoTheRecordAndTheReplays) {
   EXPECT_EQ(s["protocol"], "wide");
   EXPECT_EQ(s["steps"].get<long long>(), b.trials[1].summary.steps);
   EXPECT_DOUBLE_EQ(s["min_obstacle_distance"].get<double>(), b.trials[1].summary.min_obstacle_distance);
+}
+
+// A batch over the user's own scene files: trial i runs file i / K with planner seed S + i, the batch keeps
+// the scenes it ran (scenarios.json), and `conav report` draws them from the batch alone.
+TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
+  const fs::path scenes = tmp("scenes");
+  fs::create_directories(scenes);
+  for (const auto& e : fs::directory_iterator(CONAV_SOURCE_DIR "/tests/sim/scenarios"))
+    fs::copy_file(e.path(), scenes / e.path().filename(), fs::copy_options::overwrite_existing);
+  const fs::path out = tmp("scenes-batch");
+  auto r = run("batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " + scenes.string() +
+               " --repeats 3 --seed 5 -q --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const sim::BatchResult b = sim::readBatch(out);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(scenes)) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(b.trials.size(), files.size() * 3);
+  EXPECT_EQ(b.meta.scenarios, files);
+  EXPECT_EQ(b.meta.repeats, 3);
+  ASSERT_EQ(b.scenes.size(), files.size());
+  for (const auto& t : b.trials) {
+    EXPECT_EQ(t.summary.scenario, files[static_cast<std::size_t>(t.trial / 3)]) << t.trial;
+    EXPECT_EQ(t.summary.seed, 5u + static_cast<std::uint64_t>(t.trial));
+    const sim::Scenario own = sim::loadScenario(t.summary.scenario, b.params);
+    const sim::Scenario kept = sim::trialScenario(b, t);
+    ASSERT_EQ(kept.obstacles.size(), own.obstacles.size());
+    EXPECT_EQ(kept.start.x, own.start.x);
+    EXPECT_EQ(kept.obstacles[0].radius, own.obstacles[0].radius);
+  }
+  EXPECT_NE(sim::replayCommand(b.meta, b.trials[4]).find("--scenario " + files[1] + " --seed 9"), std::string::npos);
+  // Three planner seeds of one scene: the same scene, not (in general) the same run.
+  EXPECT_EQ(b.trials[0].summary.scenario, b.trials[2].summary.scenario);
+
+  fs::remove_all(scenes);  // the report needs nothing but the batch
+  r = run("report " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  EXPECT_GT(fs::file_size(out / "montage-kinematic_proposed.png"), 1000u);
+
+  r = run("batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " + scenes.string() + " -q --out " +
+          tmp("gone").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("no such file or folder"), std::string::npos) << r.output;
+  r = run("batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " CONAV_SOURCE_DIR
+          "/tests/sim/scenarios --trials 5 -q --out " + tmp("both").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--trials with --scenarios"), std::string::npos) << r.output;
 }

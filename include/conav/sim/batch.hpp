@@ -20,6 +20,7 @@
 //                     time of every plan, as sparse LogHistogram bins "b:c;b:c"
 //   trajectories.csv  per trial, the pose every `trajectory_period` seconds
 //                     and at the last step (for montages)
+//   scenarios.json    every scene the trials ran, by their `scenario` name
 //   config.yaml       the parameter file's bytes, for replays
 //   summary.json      what was run, the aggregate, the acceptance checks,
 //                     "complete" (false while running or once interrupted)
@@ -29,12 +30,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "conav/core/params.hpp"
 #include "conav/sim/episode.hpp"
+#include "conav/sim/scenario.hpp"
 
 namespace conav::sim {
 
@@ -131,6 +134,10 @@ struct BatchMeta {
   double trajectory_period = 0.05;
   int jobs = 0;                          ///< threads used (informational)
   std::vector<std::string> merged_from;  ///< shard directories, for merged outputs
+  /// Scenario files (`--scenarios`, sorted by path): trial i runs file ⌊i / repeats⌋ with planner seed
+  /// seed + i. Empty: random scenes of the protocol.
+  std::vector<std::string> scenarios;
+  int repeats = 1;
 };
 
 /// FNV-1a 64 of config::dumpParams(params), as 16 hex digits: equal for equal parameter values.
@@ -144,7 +151,14 @@ struct BatchSpec {
   int jobs = 0;             ///< threads; 0: std::thread::hardware_concurrency()
   /// What runs trial i; empty: runTrial. A trial that throws becomes an `error` row.
   std::function<TrialResult(const BatchSpec&, int)> run_trial;
+  /// meta.scenarios loaded (loadBatchScenarios), in the same order.
+  std::vector<Scenario> scenario_list;
 };
+
+/// Expands files and folders (their *.yaml) into sorted paths and loads them against `params` into
+/// spec.meta.scenarios / spec.scenario_list, with meta.trials = files × repeats. Throws ScenarioError naming
+/// the file, or BatchError (no files, repeats < 1).
+void loadBatchScenarios(BatchSpec& spec, const std::vector<std::string>& paths, int repeats);
 
 /// A batch's results, run or read back.
 struct BatchResult {
@@ -155,7 +169,13 @@ struct BatchResult {
   double elapsed_s = -1.0;          ///< wall clock of the whole batch; < 0 when unknown (merged)
   bool complete = true;             ///< false: an interrupted batch, `trials` holds the finished ones
   int resumed = 0;                  ///< trials an earlier, interrupted run had finished (--resume)
+  /// The scenes the trials ran, by trials.csv's `scenario` (scenarios.json); see trialScenario.
+  std::map<std::string, Scenario> scenes;
 };
+
+/// The scene a trial ran: the batch's own record (scenarios.json), or for a folder without one, the random
+/// scene of its seed.
+Scenario trialScenario(const BatchResult& batch, const TrialResult& trial);
 
 struct BatchProgress {
   int done = 0, total = 0, reached_goal = 0, collisions = 0;
