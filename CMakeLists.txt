@@ -16,11 +16,18 @@ option(CONAV_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(CONAV_BUILD_BENCH "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 option(CONAV_WITH_MUJOCO "Build the MuJoCo plant (sim layer physics)" ON)
 option(CONAV_WITH_ROS "Build the ROS 1 hardware backend (needs roscpp)" OFF)
+option(CONAV_BUILD_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 set(CONAV_SANITIZE "" CACHE STRING "Sanitizers, e.g. 'address,undefined' or 'thread'")
 
 if(CONAV_SANITIZE)
   add_compile_options(-fsanitize=${CONAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CONAV_SANITIZE})
+endif()
+if(CONAV_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CONAV_BUILD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the libraries; the targets link libFuzzer
 endif()
 
 include(GNUInstallDirs)
@@ -59,6 +66,9 @@ add_library(conav_version INTERFACE)
 target_include_directories(conav_version INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 
 add_subdirectory(src)
+if(CONAV_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(CONAV_BUILD_TESTS)
   enable_testing()

@@ -12,7 +12,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libmujoco-dev libqhull-dev \
   libosmesa6-dev libglfw3-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev liblodepng-dev \
-  ffmpeg xvfb python3 \
+  ffmpeg xvfb python3 clang-14 libclang-rt-14-dev \
   libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev ros-geometry-msgs ros-std-msgs \
   libvisualization-msgs-dev libtf2-msgs-dev python3-catkin-pkg python3-roslaunch python3-rosbag python3-yaml \
   python3-genmsg python3-gencpp python3-rosmaster >/dev/null

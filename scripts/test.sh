@@ -3,8 +3,9 @@
 # with the ROS backend and MuJoCo (so the hardware-in-the-loop modes are
 # tested), then the unit tests again under AddressSanitizer +
 # UndefinedBehaviorSanitizer, then the real-time threads' hand-overs under
-# ThreadSanitizer, then the ROS loopback tests against a real ROS master, and
-# last conav-ros alone as a lab PC without MuJoCo builds it.
+# ThreadSanitizer, then the ROS loopback tests against a real ROS master, then
+# every parser under libFuzzer, and last conav-ros alone as a lab PC without
+# MuJoCo builds it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
@@ -32,6 +33,9 @@ done
 # (tests/ros/run_ros_tests.sh: rosmaster on 127.0.0.1, the simulated robot and stylus nodes, conav-ros
 # between them in every mode, hardware in the loop included).
 ctest --test-dir build --output-on-failure -L ros
+
+# Every parser of outside input under libFuzzer, ten seconds each (docs/testing.md#fuzzing).
+bash scripts/fuzz.sh 10
 
 # A lab PC without MuJoCo: conav-ros still configures and builds (the kinematic plant only).
 cmake -S . -B build-ros-nomujoco -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONAV_WITH_ROS=ON -DCONAV_WITH_MUJOCO=OFF \

@@ -220,6 +220,8 @@ int main(int argc, char** argv) {
   conav::sim::Scenario scenario;
   conav::rt::RealtimeRunnerOptions run_opts;
   try {
+    if (!std::isfinite(plant_opts.calibration.yaw_offset) || !std::isfinite(plant_opts.calibration.axle_offset))
+      throw std::invalid_argument("--yaw-offset and --axle-offset must be finite numbers");
     params = conav::config::loadParams(config);
     scenario = conav::sim::loadScenario(scenario_file, params);
     run_opts.mode = conav::sim::parseCondition(condition);

@@ -59,7 +59,13 @@ Vec3 HapticMapping::position(const core::Twist& c) const {
 Vec3 HapticMapping::deviceForce(const core::ForceCommand& f) const {
   if (!std::isfinite(f.v) || !std::isfinite(f.w)) return Vec3::Zero();
   Vec3 F = forward.unit() * (f.v * force_scale / v_at_limit) + left.unit() * (f.w * force_scale / w_at_limit);
-  const double n = F.norm();
+  double n = F.norm();
+  if (!std::isfinite(n)) {
+    // So large that the scaled force overflowed (found by fuzz_ros_conversions): it is clamped to force_max
+    // anyway, so only its direction counts; take that from the inputs scaled down by 2^-600.
+    F = forward.unit() * (std::ldexp(f.v, -600) / v_at_limit) + left.unit() * (std::ldexp(f.w, -600) / w_at_limit);
+    n = F.norm();
+  }
   if (n > force_max) F *= force_max / n;
   return F;
 }

@@ -29,9 +29,14 @@ bool planarPose(const RigidBodyPose& b, const BodyCalibration& c, core::Pose2& o
     return false;
   }
   const double theta = core::wrapAngle(yawOf(b.qx, b.qy, b.qz, b.qw) + c.yaw_offset);
-  out.x = b.px + c.axle_offset * std::cos(theta);
-  out.y = b.py + c.axle_offset * std::sin(theta);
-  out.theta = theta;
+  const core::Pose2 q{b.px + c.axle_offset * std::cos(theta), b.py + c.axle_offset * std::sin(theta), theta};
+  if (!q.isFinite()) {  // a non-finite calibration, or a position so large that the offset overflows it
+    if (why != nullptr && why_size > 0)
+      std::snprintf(why, why_size, "no finite pose: position [%g, %g], calibration yaw %g rad, axle %g m", b.px, b.py,
+                    c.yaw_offset, c.axle_offset);
+    return false;
+  }
+  out = q;
   return true;
 }
 

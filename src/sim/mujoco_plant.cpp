@@ -7,8 +7,18 @@
 
 namespace conav::sim {
 
+namespace {
+
+// MuJoCo's warning text, per thread (batches step plants on several), instead of MUJOCO_LOG.TXT in the
+// working directory: step() ends the episode with it.
+thread_local std::string t_last_warning;
+void keepWarning(const char* text) { t_last_warning = text != nullptr ? text : ""; }
+
+}  // namespace
+
 MujocoPlant::MujocoPlant(const Scenario& scenario, const core::Params& params, const std::string& models_dir)
     : params_(params), scene_(std::make_unique<MujocoScene>(scenario, params, models_dir)) {
+  mju_user_warning = keepWarning;
   reset(scenario.start);
 }
 
@@ -90,8 +100,9 @@ void MujocoPlant::step(const core::Twist& command, double dt) {
                                    {mjWARN_INERTIA, "a (near) singular inertia matrix"}};
   for (const Warning& w : kFatal)
     if (d->warning[w.id].number > 0)
-      throw MujocoError("MuJoCo warned of " + std::string(w.what) + " at t = " + std::to_string(d->time) +
-                        " s; the episode is an error, not a result (check the model and sim.dt)");
+      throw MujocoError("MuJoCo warned of " + std::string(w.what) +
+                        (t_last_warning.empty() ? std::string() : " (\"" + t_last_warning + "\")") + " at t = " +
+                        std::to_string(d->time) + " s; the episode is an error, not a result (check the model and sim.dt)");
   readState();
 }
 

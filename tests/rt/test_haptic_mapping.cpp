@@ -73,6 +73,18 @@ TEST(HapticMapping, ForceAlongTheSameAxesScaledAndClamped) {
   EXPECT_GT(m.command(p).v, 1.0);
 }
 
+// Found by fuzz_ros_conversions: a force so large that its scaled components overflowed gave a NaN device
+// force; it is clamped to force_max along its direction like any other.
+TEST(HapticMapping, AHugeForceIsClampedNotNaN) {
+  HapticMapping m;
+  const Vec3 F = m.deviceForce({1e308, -1e308});
+  ASSERT_TRUE(F.allFinite());
+  EXPECT_NEAR(F.norm(), m.force_max, 1e-9);
+  const Vec3 small = m.deviceForce({1e-3, -1e-3});
+  EXPECT_NEAR(F.normalized().dot(small.normalized()), 1.0, 1e-9);  // the same direction
+  EXPECT_NEAR(m.deviceForce({1e200, 0.0}).norm(), m.force_max, 1e-9);  // components finite, the norm's square not
+}
+
 TEST(HapticMapping, AxesParseAndPrint) {
   EXPECT_EQ(parseAxis("+y").index, 1);
   EXPECT_EQ(parseAxis("-x").sign, -1.0);

@@ -61,3 +61,15 @@ TEST(PoseConversion, NonFiniteValuesAndZeroQuaternionsAreRejectedWithAReason) {
   EXPECT_NE(std::string(why).find("zero quaternion"), std::string::npos) << why;
   EXPECT_FALSE(planarPose(lost, {}, p));  // no reason buffer: fine
 }
+
+// Found by fuzz_ros_conversions: a non-finite calibration (e.g. `--yaw-offset nan`) or a position so large
+// that the axle offset overflows it gave a non-finite q_r; both are rejected with a reason.
+TEST(PoseConversion, NoFinitePoseIsRejected) {
+  Pose2 p{7, 8, 0.1};
+  char why[160] = {};
+  EXPECT_FALSE(planarPose(aboutZ(1, 2, 0), {std::numeric_limits<double>::quiet_NaN(), 0.0}, p, why, sizeof why));
+  EXPECT_NE(std::string(why).find("no finite pose"), std::string::npos) << why;
+  EXPECT_EQ(p.x, 7.0);  // untouched
+  EXPECT_FALSE(planarPose(aboutZ(1.7e308, 0, 0), {0.0, 1.7e308}, p, why, sizeof why));
+  EXPECT_TRUE(planarPose(aboutZ(1, 2, 0), {0.1, 0.05}, p, why, sizeof why));
+}
