@@ -56,6 +56,11 @@ std::string commandLine(const SweepArgs& a) {
   if (a.planner != "nh-rrt") s += " --planner " + a.planner;
   s += " --trials " + std::to_string(a.trials);
   if (a.seed != 0) s += " --seed " + std::to_string(a.seed);
+  if (a.trajectory_period != 0.05) {
+    char period[32];
+    std::snprintf(period, sizeof period, "%g", a.trajectory_period);
+    s += std::string(" --trajectory-period ") + period;
+  }
   return s + " --out " + a.out;
 }
 
@@ -127,6 +132,12 @@ int runSweepCmd(const SweepArgs& a) {
   installStopHandlers();
   try {
     for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (stopRequests().load() > 0) {  // stopped between two cells: the next one is not started
+        writeTables();
+        std::fprintf(stderr, "conav sweep: stopped before %s; the same command goes on from there\n",
+                     cells[i].dir.c_str());
+        return stoppedExitCode();
+      }
       const fs::path dir = fs::path(a.out) / cells[i].dir;
       const std::string who = "conav sweep [" + std::to_string(i + 1) + "/" + std::to_string(cells.size()) + "] " +
                               cells[i].dir.substr(cells[i].dir.find('/') + 1);

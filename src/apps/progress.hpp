@@ -31,7 +31,8 @@ class ProgressBar {
 
   void operator()(const sim::BatchProgress& p) {
     if (quiet_ || p.total == 0) return;
-    const double left = p.done > 0 ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
+    const int ran = p.done - p.resumed;  // the rate of this run only: resumed trials took no time here
+    const double left = ran > 0 ? p.elapsed_s / ran * (p.total - p.done) : 0.0;
     char stats[160];
     std::snprintf(stats, sizeof stats, "%d/%d trials, %d reached the goal, %d collided, %s elapsed, ~%s left", p.done,
                   p.total, p.reached_goal, p.collisions, seconds(p.elapsed_s).c_str(), seconds(left).c_str());
@@ -72,6 +73,7 @@ inline volatile sig_atomic_t& stopSignal() {
 }
 inline void installStopHandlers() {
   struct sigaction sa {};
+  sa.sa_flags = SA_RESTART;  // a write interrupted by the first signal goes on
   sa.sa_handler = [](int sig) {
     stopSignal() = sig;
     if (stopRequests().fetch_add(1) >= 1) _exit(128 + sig);

@@ -760,7 +760,8 @@ std::string batchSummaryJson(const BatchResult& b) {
                 {"reached_goal", 100},
                 {"min_obstacle_distance", 0.19},
                 {"max_final_goal_distance", 0.25}};
-  return j.dump(2) + "\n";
+  // Bad UTF-8 in a path or an error text is replaced, never a throw that would stop the batch.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 Scenario trialScenario(const BatchResult& b, const TrialResult& t) {
@@ -814,7 +815,7 @@ std::string scenariosJson(const BatchResult& b) {
     at[t.summary.scenario] = scenes.size();
     scenes.push_back(std::move(j));
   }
-  return json{{"scenarios", scenes}}.dump(1) + "\n";
+  return json{{"scenarios", scenes}}.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace
@@ -1046,10 +1047,15 @@ namespace {
 std::map<int, TrialResult> finishedTrials(const fs::path& dir, const BatchMeta& meta) {
   std::map<int, TrialResult> done;
   const TrialRange range = shardTrials(meta.trials, meta.shard);
+  if (!fs::exists(dir / "trials.csv") || !fs::exists(dir / "histograms.csv") || !fs::exists(dir / "trajectories.csv"))
+    return done;  // stopped before the first rows were written
   const CsvReader t(dir / "trials.csv", kTrialsHeader, true);
   for (std::size_t i = 0; i < t.rows(); ++i) {
     TrialResult r = parseTrialRow(t, i, meta.seed);
     if (r.trial < range.begin || r.trial >= range.end) t.fail(i, "trial " + std::to_string(r.trial) + " is not in this shard");
+    // The rows name the condition as the sweep does (plants and planners name themselves in their own words).
+    if (r.summary.condition != meta.condition)
+      t.fail(i, "a row of another sweep (condition " + r.summary.condition + ", the sweep's is " + meta.condition + ")");
     done[r.trial] = std::move(r);
   }
   std::map<int, bool> has_histogram;
@@ -1146,7 +1152,11 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
       readSummaryMeta(dir / "summary.json", found);
       const std::string why = differentSweep(found.meta, out.meta);
       if (!why.empty()) throw BatchError("'" + dir.string() + "' holds another sweep (" + why + ")");
-      if (found.complete) return readBatch(dir);  // nothing left to run: the folder stays as it is
+      if (found.complete) {  // nothing left to run: the folder stays as it is
+        BatchResult b = readBatch(dir);
+        b.resumed = static_cast<int>(b.trials.size());
+        return b;
+      }
       done = finishedTrials(dir, found.meta);
     } catch (const BatchError&) {
       if (resume == Resume::Same) throw;
@@ -1156,19 +1166,26 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
   out.resumed = static_cast<int>(done.size());
 
   // The folder as the finished trials make it, rewritten whole; then rows are appended to it.
-  auto snapshot = [&]() {
+  // `with_trajectories` false: what summary.json needs, without copying every trial's poses each second.
+  auto snapshot = [&](bool with_trajectories) {
     BatchResult b = out;
-    for (const auto& [trial, r] : done) b.trials.push_back(r);
+    b.trials.reserve(done.size());
+    for (const auto& [trial, r] : done) {
+      b.trials.push_back(with_trajectories ? r : TrialResult{r.trial, r.summary, r.plan_time_median_s,
+                                                             r.plan_time_p99_s, r.plan_time_max_s, r.force,
+                                                             r.plan_time, {}, r.error});
+    }
     b.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return b;
   };
   {
-    const BatchResult b = snapshot();
-    writeFileAtomic(dir / "config.yaml", b.config_text);
-    writeFileAtomic(dir / "summary.json", batchSummaryJson(b));  // "complete": false until the end
+    // The rows first, then summary.json: a folder never pairs one sweep's summary with another's rows.
+    const BatchResult b = snapshot(true);
     writeFileAtomic(dir / "trajectories.csv", trajectoriesCsv(b.trials));
     writeFileAtomic(dir / "histograms.csv", histogramsCsv(b.trials));
     writeFileAtomic(dir / "trials.csv", trialsCsv(b.trials));
+    writeFileAtomic(dir / "config.yaml", b.config_text);
+    writeFileAtomic(dir / "summary.json", batchSummaryJson(b));  // "complete": false until the end
   }
   Appender trajectories(dir / "trajectories.csv"), histograms(dir / "histograms.csv"), trials(dir / "trials.csv");
 
@@ -1182,7 +1199,7 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
   std::exception_ptr write_error;
   BatchProgress p;
   p.total = n;
-  p.done = static_cast<int>(done.size());
+  p.done = p.resumed = static_cast<int>(done.size());
   for (const auto& [trial, r] : done) {
     p.reached_goal += r.summary.reached_goal ? 1 : 0;
     p.collisions += r.summary.collided ? 1 : 0;
@@ -1225,7 +1242,7 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
       if (wake.wait_for(lock, std::chrono::seconds(1), [&] { return running == 0; })) break;
       if (write_error) continue;
       try {
-        writeFileAtomic(dir / "summary.json", batchSummaryJson(snapshot()));
+        writeFileAtomic(dir / "summary.json", batchSummaryJson(snapshot(false)));
       } catch (...) {
         write_error = std::current_exception();
       }
@@ -1234,7 +1251,7 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
   for (auto& t : pool) t.join();
   if (write_error) std::rethrow_exception(write_error);
 
-  BatchResult b = snapshot();
+  BatchResult b = snapshot(true);
   b.complete = static_cast<int>(b.trials.size()) == n;
   if (b.complete) {
     writeBatch(dir, b);  // trial order; summary.json last

@@ -232,7 +232,8 @@ std::string sweepManifestJson(const SweepManifest& m) {
   for (const auto& c : m.cells)
     j["cells"].push_back({{"index", c.index}, {"labels", c.labels}, {"sets", c.sets}, {"plant", c.plant},
                           {"condition", c.condition}, {"dir", c.dir}});
-  return j.dump(2) + "\n";
+  // Bad UTF-8 in a path or an error text is replaced, never a throw that would stop the batch.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 bool isSweepDir(const fs::path& dir) { return fs::exists(dir / "sweep.json"); }

@@ -179,6 +179,7 @@ Scenario trialScenario(const BatchResult& batch, const TrialResult& trial);
 
 struct BatchProgress {
   int done = 0, total = 0, reached_goal = 0, collisions = 0;
+  int resumed = 0;  ///< of `done`, the trials an earlier run had finished (not timed by elapsed_s)
   double elapsed_s = 0.0;
 };
 /// Called after every finished trial, serialised (never two at once), from a worker thread.
