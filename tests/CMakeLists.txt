@@ -14,6 +14,7 @@ endfunction()
 function(conav_sweep_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   # The sanitizer builds skip them (-LE no-sanitizer); `ctest -L sweep` runs them alone.

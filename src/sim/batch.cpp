@@ -299,16 +299,11 @@ TrialResult runTrialOrError(const BatchSpec& spec, int trial) {
   }
 }
 
-}  // namespace
-
-BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
-  checkBatchSpec(spec);
-  const auto wall0 = std::chrono::steady_clock::now();
-  const TrialRange range = shardTrials(spec.meta.trials, spec.meta.shard);
-  const int n = range.size();
+/// A batch's result before any trial: the spec's identity with the threads it runs on (at most one per
+/// trial), the config hash and protocol filled in, and the scenes of its scenario files.
+BatchResult emptyResult(const BatchSpec& spec, int trials_in_shard) {
   int jobs = spec.jobs > 0 ? spec.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::max(1, std::min(jobs, n));
-
+  jobs = std::max(1, std::min(jobs, trials_in_shard));
   BatchResult out;
   out.meta = spec.meta;
   out.meta.jobs = jobs;
@@ -317,9 +312,21 @@ BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
   out.config_text = spec.config_text;
   if (out.meta.config_hash.empty()) out.meta.config_hash = configHash(spec.params);
   out.meta.protocol = core::protocolName(spec.params.protocol);
-  out.trials.resize(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < spec.scenario_list.size() && i < spec.meta.scenarios.size(); ++i)
     out.scenes[spec.meta.scenarios[i]] = spec.scenario_list[i];
+  return out;
+}
+
+}  // namespace
+
+BatchResult runBatch(const BatchSpec& spec, const ProgressFn& progress) {
+  checkBatchSpec(spec);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const TrialRange range = shardTrials(spec.meta.trials, spec.meta.shard);
+  const int n = range.size();
+  BatchResult out = emptyResult(spec, n);
+  const int jobs = out.meta.jobs;
+  out.trials.resize(static_cast<std::size_t>(n));
 
   std::atomic<int> next{0};
   std::mutex mutex;
@@ -1128,20 +1135,9 @@ BatchResult runBatchToDir(const fs::path& dir, const BatchSpec& spec, Resume res
   const auto wall0 = std::chrono::steady_clock::now();
   const TrialRange range = shardTrials(spec.meta.trials, spec.meta.shard);
   const int n = range.size();
-  int jobs = spec.jobs > 0 ? spec.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::max(1, std::min(jobs, n));
-
-  BatchResult out;
-  out.meta = spec.meta;
-  out.meta.jobs = jobs;
-  out.meta.merged_from.clear();
-  out.params = spec.params;
-  out.config_text = spec.config_text;
-  if (out.meta.config_hash.empty()) out.meta.config_hash = configHash(spec.params);
-  out.meta.protocol = core::protocolName(spec.params.protocol);
+  BatchResult out = emptyResult(spec, n);
+  const int jobs = out.meta.jobs;
   out.complete = false;
-  for (std::size_t i = 0; i < spec.scenario_list.size() && i < spec.meta.scenarios.size(); ++i)
-    out.scenes[spec.meta.scenarios[i]] = spec.scenario_list[i];
 
   // What an earlier run left: the finished trials of the same sweep.
   prepareOutputDir(dir);

@@ -21,9 +21,12 @@
 #include "conav/sim/batch.hpp"
 #include "conav/sim/scenario.hpp"
 #include "support/conav_cli.hpp"
+#include "support/files.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
+using conav::test::deterministicTrials;
+using conav::test::slurp;
 using nlohmann::json;
 
 namespace {
@@ -32,12 +35,6 @@ using Result = conav::test::CliResult;
 
 Result run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Per process, so that `ctest -j` can run these tests side by side.
 fs::path tmp(const std::string& name) {
@@ -72,16 +69,6 @@ std::string batchArgs(const std::string& extra, const fs::path& out) {
          " --out " + out.string();
 }
 
-/// trials.csv without its wall-clock columns (the last four), the only ones that may differ between runs.
-std::string deterministicTrials(const fs::path& dir) {
-  std::istringstream in(slurp(dir / "trials.csv"));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
 
 /// histograms.csv without the plan-time column (wall clock).
 std::string deterministicHistograms(const fs::path& dir) {

@@ -15,17 +15,15 @@
 #include <sstream>
 #include <string>
 
+#include "support/files.hpp"
+
 using nlohmann::json;
 namespace fs = std::filesystem;
+using conav::test::deterministicTrials;
+using conav::test::slurp;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path tmp(const std::string& name) {
   static const fs::path dir = [] {
@@ -46,16 +44,6 @@ int shell(const std::string& command) {
 const std::string kBatch = std::string(CONAV_EXE) + " batch --config " CONAV_SOURCE_DIR
                            "/configs/paper.yaml --trials 3000 --jobs 2 -q";
 
-/// trials.csv without its wall-clock columns (the last four).
-std::string deterministicTrials(const fs::path& dir) {
-  std::istringstream in(slurp(dir / "trials.csv"));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
 
 /// summary.json without what depends on the wall clock or on the run's history.
 json deterministicSummary(const fs::path& dir) {

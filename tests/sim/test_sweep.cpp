@@ -16,20 +16,17 @@
 #include "conav/sim/batch.hpp"
 #include "conav/sim/sweep.hpp"
 #include "support/conav_cli.hpp"
+#include "support/files.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
+using conav::test::deterministicTrials;
+using conav::test::slurp;
 
 namespace {
 
 conav::test::CliResult run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path tmp(const std::string& name) {
   static const fs::path dir = [] {
@@ -41,16 +38,6 @@ fs::path tmp(const std::string& name) {
   return dir / name;
 }
 
-/// trials.csv without its wall-clock columns (the last four).
-std::string deterministicTrials(const fs::path& dir) {
-  std::istringstream in(slurp(dir / "trials.csv"));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
 
 std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
   std::istringstream in(slurp(file));
