@@ -2,6 +2,7 @@
 #pragma once
 
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -61,8 +62,9 @@ class ProgressBar {
   std::chrono::steady_clock::time_point last_draw_{};
 };
 
-/// SIGINT and SIGTERM for long work: the first asks it to stop between trials (stopRequests() > 0), the
-/// second exits at once with 128 + the signal (what the folder holds stays consistent: rows are whole).
+/// SIGINT and SIGTERM for long work: the first asks it to stop between trials (stopRequests() > 0), another
+/// more than a second later exits at once with 128 + the signal (what the folder holds stays consistent: rows
+/// are whole).
 inline std::atomic<int>& stopRequests() {
   static std::atomic<int> requests{0};
   return requests;
@@ -71,12 +73,27 @@ inline volatile sig_atomic_t& stopSignal() {
   static volatile sig_atomic_t sig = 0;
   return sig;
 }
+/// Seconds on the monotonic clock (async-signal-safe).
+inline double monotonicSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 inline void installStopHandlers() {
   struct sigaction sa {};
   sa.sa_flags = SA_RESTART;  // a write interrupted by the first signal goes on
   sa.sa_handler = [](int sig) {
+    // One request often arrives twice (`timeout` signals the process and its group; a scheduler may signal
+    // both the job and the step): a repeat within a second is the same request, a later one abandons the run.
+    static volatile double first = 0.0;
+    const double now = monotonicSeconds();
     stopSignal() = sig;
-    if (stopRequests().fetch_add(1) >= 1) _exit(128 + sig);
+    if (stopRequests().load() == 0) {
+      first = now;
+      stopRequests().store(1);
+    } else if (now - first > 1.0) {
+      _exit(128 + sig);
+    }
   };
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/episode_step.hpp"
@@ -110,11 +111,8 @@ EpisodeSummary EpisodeRunner::run() {
   StepLimits limits;
   limits.max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
   EpisodeStep step(params_, plant_, operator_, scenario_, options_.mode, limits);
-  // With a planning latency the plan lands L later, when the skip rule's answer at its start says nothing.
-  const bool delayed = params_.latency.planModel();
-  DeterministicPlans schedule(params_, planner_, options_.seed, options_.skip_discarded_plans && !delayed);
-  DelayedPlans late(schedule, params_.latency, dt, options_.seed);
-  PlanSource& plans = delayed ? static_cast<PlanSource&>(late) : schedule;
+  const std::unique_ptr<PlanSource> plans =
+      deterministicPlans(params_, planner_, options_.seed, options_.skip_discarded_plans);
 
   EpisodeSummary identity;
   identity.seed = options_.seed;
@@ -132,7 +130,7 @@ EpisodeSummary EpisodeRunner::run() {
   in.obstacles = core::Span<core::Circle>(scenario_.obstacles);
   for (;;) {
     in.t = plant_.state().t;
-    if (!step.tick(in, &plans)) break;
+    if (!step.tick(in, plans.get())) break;
     if (const core::PlanResult* plan = step.plan())
       for (auto* o : observers_) o->onPlan(*plan, in.t);
     for (auto* o : observers_) o->onStep(step.record(), step.guidance());

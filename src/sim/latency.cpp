@@ -119,4 +119,11 @@ const core::PlanResult* DelayedPlans::take(std::int64_t step, const core::PlantS
   return out;
 }
 
+std::unique_ptr<PlanSource> deterministicPlans(const core::Params& params, core::LocalPlanner& planner,
+                                               std::uint64_t seed, bool skip_discarded) {
+  if (!params.latency.planModel()) return std::make_unique<DeterministicPlans>(params, planner, seed, skip_discarded);
+  return std::make_unique<DelayedPlans>(std::make_unique<DeterministicPlans>(params, planner, seed, false),
+                                        params.latency, params.sim.dt, seed);
+}
+
 }  // namespace conav::sim

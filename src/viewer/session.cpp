@@ -220,12 +220,9 @@ void Session::makeRealtimePlanner() {
 }
 
 void Session::makePlanSource() {
-  if (config_.schedule == Schedule::Deterministic) {
-    const core::Params& p = config_.params;  // conav run's schedule and planning latency, per episode
-    plans_ = std::make_unique<sim::DeterministicPlans>(p, *planner_, seed_, !p.latency.planModel());
-    if (p.latency.planModel())
-      plans_ = std::make_unique<sim::DelayedPlans>(std::move(plans_), p.latency, p.sim.dt, seed_);
-  } else
+  if (config_.schedule == Schedule::Deterministic)
+    plans_ = sim::deterministicPlans(config_.params, *planner_, seed_);  // conav run's, per episode
+  else
     plans_ = std::make_unique<sim::RealtimePlans>(*rt_);
 }
 

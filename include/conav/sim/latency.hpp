@@ -112,4 +112,10 @@ class DelayedPlans final : public PlanSource {
   std::int64_t started_ = 0, due_ = 0;
 };
 
+/// The deterministic schedule (DeterministicPlans) as every simulated runner uses it: behind DelayedPlans when
+/// params.latency plans with a latency, and then without the skip rule, since the answer it gives when a plan
+/// starts says nothing of the path that lands L later.
+std::unique_ptr<PlanSource> deterministicPlans(const core::Params& params, core::LocalPlanner& planner,
+                                               std::uint64_t seed, bool skip_discarded = true);
+
 }  // namespace conav::sim
