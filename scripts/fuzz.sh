@@ -6,9 +6,12 @@
 # 1 s; the failing input is left in build-fuzz/findings/<target>/.
 #   scripts/fuzz.sh 10          # what CI runs
 #   scripts/fuzz.sh 3600        # an hour each, corpora kept in build-fuzz/corpus/ between runs
+# FUZZ_SEED (default 1) fixes libFuzzer's mutation sequence so that a CI failure replays locally;
+# FUZZ_SEED=0 draws a fresh one per run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-10}
+FUZZ_SEED=${FUZZ_SEED:-1}
 JOBS=${JOBS:-2}
 CC=${CC:-clang-14}
 CXX=${CXX:-clang++-14}
@@ -38,7 +41,7 @@ for exe in build-fuzz/fuzz/fuzz_*; do
     "$exe" -timeout=1 tests/fuzz/regressions/"$short"/* >"$findings/regressions.log" 2>&1 ||
       { echo "fuzz: $name fails on a regression input (see $findings/regressions.log)"; failed=1; continue; }
   fi
-  if "$exe" -max_total_time="$SECONDS_EACH" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+  if "$exe" -max_total_time="$SECONDS_EACH" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 -seed="$FUZZ_SEED" \
       -artifact_prefix="$findings/" "$corpus" >"$findings/run.log" 2>&1; then
     echo "fuzz: $name: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$findings/run.log" | grep -o '[0-9]*$') inputs in ${SECONDS_EACH} s, no failure"
   else

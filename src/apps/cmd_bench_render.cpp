@@ -71,7 +71,7 @@ int benchRender(const BenchRenderArgs& a) {
     // 1. Replay: simulate once, render from the files R times.
     {
       sim::CsvLogWriter log(work / "log.csv");
-      sim::PathLogWriter paths(work / "paths.csv");
+      sim::PathLogWriter paths(work);
       sim::writeFileAtomic(work / "scenario.yaml", sim::dumpScenario(spec.scenario));
       const sim::EpisodeSummary s = sim::runEpisode(spec, {&log, &paths});
       sim::writeFileAtomic(work / "summary.json", sim::summaryJson(s));
@@ -98,8 +98,9 @@ int benchRender(const BenchRenderArgs& a) {
     sim::EpisodeSummary es;
     render::RenderStats ev;
     {
-      sim::CsvLogWriter log(work / "slow_log.csv");
-      sim::PathLogWriter paths(work / "slow_paths.csv");
+      sim::prepareOutputDir(work / "slow");
+      sim::CsvLogWriter log(work / "slow" / "log.csv");
+      sim::PathLogWriter paths(work / "slow");
       render::VideoRecorder video(slow.scenario, slow.params, options, work / "slow.mp4", work / "slow.png");
       es = sim::runEpisode(slow, {&log, &paths, &video});
       ev = video.renderer().stats();

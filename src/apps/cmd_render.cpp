@@ -1,5 +1,5 @@
 // `conav render --log DIR`: re-renders a finished episode from its files
-// (log.csv, paths.csv, scenario.yaml) without re-simulating; the same frames
+// (log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml) without re-simulating; the same frames
 // as `conav run ... --video` rendered live. `conav render --update-goldens`
 // rewrites the golden keyframes in renders/ on purpose.
 // Also the video options `conav run --video` shares (addVideoOptions).
@@ -105,7 +105,7 @@ int renderLog(const RenderArgs& a) {
     return kExitBadInput;
   }
   if (!files.has_paths)
-    std::fprintf(stderr, "conav render: note: %s has no paths.csv; rendering without the planned paths\n",
+    std::fprintf(stderr, "conav render: note: %s has no plans.csv and paths.csv; rendering without the planned paths\n",
                  dir.c_str());
   try {
     const render::RenderStats s = render::renderEpisodeFiles(files, options, video, summary);
@@ -125,11 +125,11 @@ int renderLog(const RenderArgs& a) {
 void addRenderCommand(CLI::App& app, Registry& registry) {
   auto a = std::make_shared<RenderArgs>();
   auto* sub = app.add_subcommand(
-      "render", "Re-render a finished episode (DIR/log.csv, paths.csv, scenario.yaml) to DIR/episode.mp4 and "
+      "render", "Re-render a finished episode (DIR/log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml) to DIR/episode.mp4 and "
                 "DIR/summary.png without re-simulating, or rewrite the golden keyframes (--update-goldens)");
   auto* log = sub->add_option("--log", a->log, "episode folder written by `conav run --out DIR`");
   sub->add_option("--config", a->config,
-                  "parameters to render with (default: the ones recorded in DIR/paths.csv)");
+                  "parameters to render with (default: the ones recorded in DIR/config.yaml)");
   sub->add_option("--out", a->out, "video file (default DIR/episode.mp4)");
   sub->add_option("--summary", a->summary, "summary still (default DIR/summary.png)");
   sub->add_flag("--no-summary", a->no_summary, "do not write the summary still");

@@ -148,9 +148,9 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
                                                       fs::path(out) / "episode.mp4", fs::path(out) / "summary.png");
 #endif
     sim::CsvLogWriter log(fs::path(out) / "log.csv", sim::logExtras(spec.params));
-    sim::PathLogWriter paths(fs::path(out) / "paths.csv");  // what `conav render --log` needs besides log.csv
+    sim::PathLogWriter paths(out);  // what `conav render --log` needs besides log.csv
     std::vector<sim::EpisodeObserver*> observers{&log, &paths};
-    std::string wrote = "log.csv,paths.csv,summary.json,scenario.yaml";
+    std::string wrote = "log.csv,plans.csv,paths.csv,config.yaml,summary.json,scenario.yaml";
 #ifdef CONAV_WITH_RENDER
     if (video) {
       observers.push_back(video.get());
@@ -191,7 +191,8 @@ void addRunCommand(CLI::App& app, Registry& registry) {
   auto args = std::make_shared<EpisodeArgs>();
   auto run = std::make_shared<RunArgs>();
   auto* sub = app.add_subcommand(
-      "run", "Run one episode and write log.csv, paths.csv, summary.json and scenario.yaml (and with --video "
+      "run", "Run one episode and write log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml and summary.json "
+             "(docs/outputs.md; with --video also "
              "episode.mp4 and summary.png)");
   addEpisodeOptions(sub, *args);
   sub->add_option("--out", run->out, "output directory (created if missing)")->required();

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--speed", o.speed, "sim seconds per wall second (+/- change it), in (0, 16]")->capture_default_str();
   app.add_option("--timeout", o.timeout, "episode time limit in sim seconds (0: none)")->check(CLI::NonNegativeNumber);
-  app.add_option("--record", o.record, "record the first episode into DIR (log.csv, paths.csv, summary.json, scenario.yaml)");
+  app.add_option("--record", o.record, "record the first episode into DIR (the files of `conav run`: log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml, summary.json)");
   app.add_option("--record-dir", o.record_dir, "where the R key puts recordings")->capture_default_str();
   app.add_option("--camera", o.camera, "top, chase, stylus or free (C cycles)")
       ->check(CLI::IsMember({"top", "chase", "stylus", "free"}))

@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "conav/config/yaml_key.hpp"
+
 namespace conav::config {
 
 namespace {
@@ -97,7 +99,11 @@ core::Params parseParams(const std::string& text, const std::string& source, con
   if (!root.IsMap()) throw ConfigError(source, {"the top level must be a map of parameter groups"});
 
   for (const auto& group : root) {
-    const std::string gname = group.first.as<std::string>();
+    std::string gname, why;
+    if (!scalarKey(group.first, gname, why)) {
+      problems.push_back(why);
+      continue;
+    }
     if (!isGroup(gname)) {
       problems.push_back("unknown group '" + gname + "'" + lineOf(group.first) + suggestion(gname + "."));
       continue;
@@ -107,7 +113,12 @@ core::Params parseParams(const std::string& text, const std::string& source, con
       continue;
     }
     for (const auto& item : group.second) {
-      const std::string key = gname + "." + item.first.as<std::string>();
+      std::string name;
+      if (!scalarKey(item.first, name, why)) {
+        problems.push_back(gname + ": " + why);
+        continue;
+      }
+      const std::string key = gname + "." + name;
       const core::ParamInfo* info = core::findParam(key);
       if (info == nullptr) {
         problems.push_back("unknown key '" + key + "'" + lineOf(item.first) + suggestion(key));

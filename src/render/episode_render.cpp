@@ -100,14 +100,14 @@ VideoRecorder::VideoRecorder(const sim::Scenario& scenario, const core::Params& 
     : renderer_(scenario, params, std::move(options), std::move(video), std::move(summary_png)) {}
 
 void VideoRecorder::onPlan(const core::PlanResult& result, double t) {
-  // Through the text of paths.csv: the live frames equal `conav render --log`.
-  renderer_.plan(sim::parsePlanLine(sim::formatPlanLine(next_step_, t, result)));
+  // Through the text of plans.csv and paths.csv: the live frames equal `conav render --log`.
+  renderer_.plan(sim::parsePlanRow(sim::formatPlanRow(next_step_, t, result)));
   planned_ = true;
 }
 
 void VideoRecorder::onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) {
   if (tracker_.changed(guidance.path(), planned_))
-    renderer_.path(sim::parsePathLine(sim::formatPathLine(record.step, record.t, guidance.path())));
+    renderer_.path(sim::parsePathRows(sim::formatPathRows(record.step, record.t, guidance.path())));
   planned_ = false;
   next_step_ = record.step + 1;
   renderer_.step(sim::quantizeRecord(record));
@@ -127,10 +127,10 @@ EpisodeFiles readEpisodeFiles(const fs::path& dir, const std::optional<core::Par
   if (!fs::exists(f.log))
     throw RenderError("--log " + dir.string() + ": no log.csv in it (an unfinished run leaves log.csv.partial; "
                       "run `conav run ... --out " + dir.string() + "` again)");
-  const fs::path paths = dir / "paths.csv";
   try {
-    if (fs::exists(paths)) {
-      f.paths = sim::readPathLog(paths);
+    sim::checkRunFormat(dir);
+    if (fs::exists(dir / "plans.csv") && fs::exists(dir / "paths.csv")) {
+      f.paths = sim::readPathLog(dir);
       f.has_paths = true;
     }
   } catch (const sim::LogError& e) {
@@ -141,7 +141,7 @@ EpisodeFiles readEpisodeFiles(const fs::path& dir, const std::optional<core::Par
   } else if (f.has_paths && f.paths.has_params) {
     f.params = f.paths.params;
   } else {
-    throw RenderError("--log " + dir.string() + ": no paths.csv with the parameters of the run; give them with "
+    throw RenderError("--log " + dir.string() + ": no config.yaml with the parameters of the run; give them with "
                       "--config FILE (e.g. --config configs/paper.yaml), or re-run the episode with this conav");
   }
   const fs::path scenario = dir / "scenario.yaml";

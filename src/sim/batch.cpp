@@ -64,9 +64,12 @@ TrialRange shardTrials(int trials, Shard shard) {
 
 std::uint64_t trialSeed(std::uint64_t base, int trial) { return base + static_cast<std::uint64_t>(trial); }
 
-std::string configHash(const core::Params& params) {
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
-  for (const unsigned char c : config::dumpParams(params)) {
+namespace {
+
+/// FNV-1a 64 of `text` as 16 hex digits: an identity check, not a cryptographic one.
+std::string fnv1a(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ull;
   }
@@ -74,6 +77,10 @@ std::string configHash(const core::Params& params) {
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
+
+}  // namespace
+
+std::string configHash(const core::Params& params) { return fnv1a(config::dumpParams(params)); }
 
 // ---- LogHistogram -----------------------------------------------------------
 
@@ -121,32 +128,20 @@ double LogHistogram::percentile(double p) const {
   return lo_ * std::pow(10.0, (static_cast<double>(b) - 0.5) / per_decade_);
 }
 
-std::string LogHistogram::encode() const {
-  std::string s;
-  for (std::size_t b = 0; b < bins_.size(); ++b) {
-    if (bins_[b] == 0) continue;
-    if (!s.empty()) s += ';';
-    s += std::to_string(b) + ':' + std::to_string(bins_[b]);
-  }
-  return s;
+double LogHistogram::binLo(std::size_t b) const {
+  return b == 0 ? 0.0 : lo_ * std::pow(10.0, static_cast<double>(b - 1) / per_decade_);
 }
 
-void LogHistogram::decode(const std::string& text) {
-  std::fill(bins_.begin(), bins_.end(), 0);
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    auto end = text.find(';', pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(pos, end - pos);
-    const auto colon = item.find(':');
-    long long b = 0, c = 0;
-    if (colon == std::string::npos || !parseInt(item.substr(0, colon), b) || !parseInt(item.substr(colon + 1), c) ||
-        b < 0 || static_cast<std::size_t>(b) >= bins_.size() || c < 0)
-      throw BatchError("bad histogram bin '" + item + "' (expected BIN:COUNT with BIN < " +
-                       std::to_string(bins_.size()) + ")");
-    bins_[static_cast<std::size_t>(b)] += c;
-    pos = end + 1;
-  }
+double LogHistogram::binHi(std::size_t b) const {
+  return b + 1 >= bins_.size() ? std::numeric_limits<double>::infinity()
+                               : lo_ * std::pow(10.0, static_cast<double>(b) / per_decade_);
+}
+
+void LogHistogram::addToBin(long long b, long long count) {
+  if (b < 0 || static_cast<std::size_t>(b) >= bins_.size() || count < 0)
+    throw BatchError("histogram bin " + std::to_string(b) + " with count " + std::to_string(count) +
+                     " (bins are 0.." + std::to_string(bins_.size() - 1) + ", counts 0 or more)");
+  bins_[static_cast<std::size_t>(b)] += count;
 }
 
 // ---- running ----------------------------------------------------------------
@@ -241,6 +236,9 @@ void loadBatchScenarios(BatchSpec& spec, const std::vector<std::string>& paths, 
   spec.scenario_list.clear();
   for (const auto& f : files) spec.scenario_list.push_back(loadScenario(f, spec.params));
   spec.meta.scenarios = files;
+  std::string scenes;
+  for (const Scenario& s : spec.scenario_list) scenes += dumpScenario(s) + "---\n";
+  spec.meta.scenarios_hash = fnv1a(scenes);  // an edited file is another sweep, though its path is the same
   spec.meta.repeats = repeats;
   spec.meta.trials = static_cast<int>(files.size()) * repeats;
 }
@@ -502,8 +500,10 @@ const char* const kTrialsHeaderWritten =
     "duration_s,steps,plans,plan_failures,max_force,longest_standstill_s,supervised_steps,plant,operator,planner,"
     "condition,error,"
     "wall_s,plan_time_median_s,plan_time_p99_s,plan_time_max_s";
-const char* const kHistogramsHeader = "trial,force_bins,plan_time_bins";
+const char* const kHistogramsHeader = "trial,quantity,bin,lo,hi,count";
 const char* const kTrajectoriesHeader = "trial,t,x,y,theta";
+const char* const kForceQuantity = "force";
+const char* const kPlanTimeQuantity = "plan_time_s";
 
 Outcome parseOutcome(const std::string& s) {
   for (const Outcome o :
@@ -641,8 +641,37 @@ std::string trialRow(const TrialResult& t) {
          num(t.plan_time_p99_s) + ',' + num(t.plan_time_max_s) + '\n';
 }
 
+/// Long form: one row per non-empty bin of |f| (`force`) and of the plans' wall time (`plan_time_s`).
 std::string histogramRow(const TrialResult& t) {
-  return std::to_string(t.trial) + ',' + t.force.encode() + ',' + t.plan_time.encode() + '\n';
+  std::string s;
+  for (const auto& [name, h] : {std::pair<const char*, const LogHistogram*>{kForceQuantity, &t.force},
+                                {kPlanTimeQuantity, &t.plan_time}}) {
+    const std::vector<std::int64_t>& bins = h->bins();
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+      if (bins[b] == 0) continue;
+      char edges[64];
+      std::snprintf(edges, sizeof edges, "%.6g,%.6g", h->binLo(b), h->binHi(b));
+      s += std::to_string(t.trial) + ',' + name + ',' + std::to_string(b) + ',' + edges + ',' +
+           std::to_string(bins[b]) + '\n';
+    }
+  }
+  return s;
+}
+
+/// Adds histograms.csv's row i to its trial (found by `trial_of`, nullptr: not a trial of interest).
+template <class Find>
+void addHistogramRow(const CsvReader& h, std::size_t i, Find&& trial_of) {
+  TrialResult* t = trial_of(h.integer(i, "trial"));
+  if (t == nullptr) return;
+  const std::string& q = h.str(i, "quantity");
+  LogHistogram* hist = q == kForceQuantity ? &t->force : q == kPlanTimeQuantity ? &t->plan_time : nullptr;
+  if (hist == nullptr)
+    h.fail(i, "quantity '" + q + "' (expected " + kForceQuantity + " or " + kPlanTimeQuantity + ")");
+  try {
+    hist->addToBin(h.integer(i, "bin"), h.integer(i, "count"));
+  } catch (const BatchError& e) {
+    h.fail(i, e.what());
+  }
 }
 
 std::string trajectoryRows(const TrialResult& t) {
@@ -677,6 +706,7 @@ std::string batchSummaryJson(const BatchResult& b) {
   const BatchMeta& m = b.meta;
   const TrialRange range = shardTrials(m.trials, m.shard);
   json j;
+  j["format_version"] = kBatchFormatVersion;
   j["trials"] = a.trials;
   j["reached_goal"] = a.reached_goal;
   j["collisions"] = a.collisions;
@@ -754,6 +784,7 @@ std::string batchSummaryJson(const BatchResult& b) {
               {"jobs", m.jobs},
               {"merged_from", m.merged_from},
               {"scenarios", m.scenarios},
+              {"scenarios_hash", m.scenarios_hash},
               {"repeats", m.repeats}};
   j["timing"] = {{"elapsed_s", b.elapsed_s >= 0 ? json(b.elapsed_s) : json()},
                  {"trial_wall_s_total", a.trial_wall_s},
@@ -846,6 +877,11 @@ void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
   json j;
   try {
     j = json::parse(readText(summary_path));
+    const auto version = j.find("format_version");
+    if (version == j.end() || !version->is_number_integer() || version->get<long long>() != kBatchFormatVersion)
+      throw BatchError("format_version " + (version == j.end() ? std::string("missing") : version->dump()) +
+                       "; this conav reads batch folders of format " + std::to_string(kBatchFormatVersion) +
+                       " (docs/outputs.md): run the batch again with this conav, into a new folder");
     const json& r = j.at("run");
     BatchMeta& m = b.meta;
     m.config_path = r.at("config").get<std::string>();
@@ -863,6 +899,7 @@ void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
     m.jobs = r.at("jobs").get<int>();
     m.merged_from = r.at("merged_from").get<std::vector<std::string>>();
     m.scenarios = r.value("scenarios", std::vector<std::string>{});
+    m.scenarios_hash = r.value("scenarios_hash", std::string());
     m.repeats = r.value("repeats", 1);
     const json& e = j.at("timing").at("elapsed_s");
     b.elapsed_s = e.is_number() ? e.get<double>() : -1.0;
@@ -914,18 +951,11 @@ BatchResult readBatch(const fs::path& dir) {
   }
 
   const CsvReader h(dir / "histograms.csv", kHistogramsHeader);
-  if (h.rows() != t.rows())
-    throw BatchError("'" + (dir / "histograms.csv").string() + "' has " + std::to_string(h.rows()) +
-                     " rows, trials.csv " + std::to_string(t.rows()));
-  for (std::size_t i = 0; i < h.rows(); ++i) {
-    if (h.integer(i, "trial") != b.trials[i].trial) h.fail(i, "trial does not match trials.csv's row");
-    try {
-      b.trials[i].force.decode(h.str(i, "force_bins"));
-      b.trials[i].plan_time.decode(h.str(i, "plan_time_bins"));
-    } catch (const BatchError& e) {
-      h.fail(i, e.what());
-    }
-  }
+  for (std::size_t i = 0; i < h.rows(); ++i)
+    addHistogramRow(h, i, [&](long long trial) {
+      if (trial < range.begin || trial >= range.end) h.fail(i, "trial " + std::to_string(trial) + " is not in this shard");
+      return &b.trials[static_cast<std::size_t>(trial - range.begin)];
+    });
 
   const CsvReader p(dir / "trajectories.csv", kTrajectoriesHeader);
   for (std::size_t i = 0; i < p.rows(); ++i) {
@@ -982,6 +1012,7 @@ BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vecto
     for (const auto& f : m0.scenarios) a += f + " ";
     for (const auto& f : m.scenarios) b += f + " ";
     same("scenario files", a.empty() ? "(random)" : a, b.empty() ? "(random)" : b);
+    same("scenarios_hash", m0.scenarios_hash, m.scenarios_hash);
   }
 
   const int n = m0.trials;
@@ -1049,8 +1080,8 @@ BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vecto
 
 namespace {
 
-/// The finished trials of an interrupted batch in `dir`: rows of trials.csv whose histograms.csv row is there
-/// too (a write cut short leaves a partial last line, which is dropped), with their trajectories.
+/// The finished trials of an interrupted batch in `dir`: the rows of trials.csv (a write cut short leaves a
+/// partial last line, which is dropped), with their histogram and trajectory rows.
 std::map<int, TrialResult> finishedTrials(const fs::path& dir, const BatchMeta& meta) {
   std::map<int, TrialResult> done;
   const TrialRange range = shardTrials(meta.trials, meta.shard);
@@ -1065,20 +1096,14 @@ std::map<int, TrialResult> finishedTrials(const fs::path& dir, const BatchMeta& 
       t.fail(i, "a row of another sweep (condition " + r.summary.condition + ", the sweep's is " + meta.condition + ")");
     done[r.trial] = std::move(r);
   }
-  std::map<int, bool> has_histogram;
+  // A trial's histogram and trajectory rows are appended before its trials.csv row, so a trial with a row
+  // there has all of them; rows of a trial without one (cut short) are left out.
   const CsvReader h(dir / "histograms.csv", kHistogramsHeader, true);
-  for (std::size_t i = 0; i < h.rows(); ++i) {
-    const auto it = done.find(static_cast<int>(h.integer(i, "trial")));
-    if (it == done.end()) continue;
-    try {
-      it->second.force.decode(h.str(i, "force_bins"));
-      it->second.plan_time.decode(h.str(i, "plan_time_bins"));
-    } catch (const BatchError& e) {
-      h.fail(i, e.what());
-    }
-    has_histogram[it->first] = true;
-  }
-  for (auto it = done.begin(); it != done.end();) it = has_histogram.count(it->first) ? std::next(it) : done.erase(it);
+  for (std::size_t i = 0; i < h.rows(); ++i)
+    addHistogramRow(h, i, [&](long long trial) -> TrialResult* {
+      const auto it = done.find(static_cast<int>(trial));
+      return it == done.end() ? nullptr : &it->second;
+    });
   const CsvReader p(dir / "trajectories.csv", kTrajectoriesHeader, true);
   for (std::size_t i = 0; i < p.rows(); ++i) {
     const auto it = done.find(static_cast<int>(p.integer(i, "trial")));
@@ -1101,7 +1126,8 @@ std::string differentSweep(const BatchMeta& found, const BatchMeta& want) {
                     differs("shard", found.shard.str(), want.shard.str()) +
                     differs("trajectory period", num(found.trajectory_period), num(want.trajectory_period)) +
                     differs("repeats", std::to_string(found.repeats), std::to_string(want.repeats)) +
-                    (found.scenarios == want.scenarios ? "" : std::string("scenario files; "));
+                    (found.scenarios == want.scenarios ? "" : std::string("scenario files; ")) +
+                    (found.scenarios_hash == want.scenarios_hash ? "" : std::string("scenario contents (a file was edited); "));
   return why.empty() ? why : why.substr(0, why.size() - 2);
 }
 

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "conav/config/params_yaml.hpp"
 
@@ -198,9 +201,15 @@ std::vector<LogRow> readLog(const fs::path& path) {
   return rows;
 }
 
-std::string formatPlanLine(std::int64_t step, double t, const core::PlanResult& plan) {
+const char* plansCsvHeader() {
+  return "step,t,status,predicted_x,predicted_y,predicted_theta,goal_x,goal_y,goal_theta,t_ahead,extensions,points";
+}
+
+const char* pathsCsvHeader() { return "step,t,n,i,x,y,theta"; }
+
+std::string formatPlanRow(std::int64_t step, double t, const core::PlanResult& plan) {
   char head[96];
-  std::snprintf(head, sizeof head, "plan,%lld,%.6f,%s", static_cast<long long>(step), t, core::toString(plan.status));
+  std::snprintf(head, sizeof head, "%lld,%.6f,%s", static_cast<long long>(step), t, core::toString(plan.status));
   std::string s = head;
   const core::GoalPrediction& g = plan.goal;
   for (double v : {g.predicted.x, g.predicted.y, g.predicted.theta, g.goal.x, g.goal.y, g.goal.theta, g.t_ahead})
@@ -209,96 +218,166 @@ std::string formatPlanLine(std::int64_t step, double t, const core::PlanResult& 
   return s;
 }
 
-std::string formatPathLine(std::int64_t step, double t, const core::Path& path) {
+std::string formatPathRows(std::int64_t step, double t, const core::Path& path) {
   char head[96];
-  std::snprintf(head, sizeof head, "path,%lld,%.6f,%zu", static_cast<long long>(step), t, path.size());
-  std::string s = head;
-  s.reserve(s.size() + path.size() * 48);
+  std::snprintf(head, sizeof head, "%lld,%.6f,%zu,", static_cast<long long>(step), t, path.size());
+  if (path.empty()) return std::string(head) + ",,,\n";  // P cleared: one row without a pose
+  std::string s;
+  s.reserve(path.size() * 72);
+  std::size_t i = 0;
   for (const core::Pose2& p : path.poses()) {
+    s += head;
+    s += std::to_string(i++);
     append9(s, p.x);
     append9(s, p.y);
     append9(s, p.theta);
+    s += '\n';
   }
   return s;
 }
 
-PlanEvent parsePlanLine(const std::string& line, const std::string& source, std::int64_t line_no) {
+PlanEvent parsePlanRow(const std::string& line, const std::string& source, std::int64_t line_no) {
   const std::vector<std::string> f = splitCommas(line);
-  if (f.size() != 13 || f[0] != "plan")
-    throw LogError(where(source, line_no) + ": a plan line has 13 fields (plan,STEP,T,STATUS,PX,PY,PTH,GX,GY,GTH,"
-                                            "T_AHEAD,EXTENSIONS,POINTS), this one " +
+  if (f.size() != 12)
+    throw LogError(where(source, line_no) + ": a plans.csv row has 12 columns (" + plansCsvHeader() + "), this one " +
                    std::to_string(f.size()));
   PlanEvent e;
-  e.step = integer(f[1], "step", source, line_no);
-  e.t = number(f[2], "t", source, line_no);
-  e.status = parseStatus(f[3], source, line_no);
-  e.predicted = {number(f[4], "px", source, line_no), number(f[5], "py", source, line_no),
-                 number(f[6], "ptheta", source, line_no)};
-  e.goal = {number(f[7], "gx", source, line_no), number(f[8], "gy", source, line_no),
-            number(f[9], "gtheta", source, line_no)};
-  e.t_ahead = number(f[10], "t_ahead", source, line_no);
-  e.extensions = static_cast<int>(integer(f[11], "extensions", source, line_no));
-  e.points = integer(f[12], "points", source, line_no);
+  e.step = integer(f[0], "step", source, line_no);
+  e.t = number(f[1], "t", source, line_no);
+  e.status = parseStatus(f[2], source, line_no);
+  e.predicted = {number(f[3], "predicted_x", source, line_no), number(f[4], "predicted_y", source, line_no),
+                 number(f[5], "predicted_theta", source, line_no)};
+  e.goal = {number(f[6], "goal_x", source, line_no), number(f[7], "goal_y", source, line_no),
+            number(f[8], "goal_theta", source, line_no)};
+  e.t_ahead = number(f[9], "t_ahead", source, line_no);
+  e.extensions = static_cast<int>(integer(f[10], "extensions", source, line_no));
+  e.points = integer(f[11], "points", source, line_no);
   return e;
 }
 
-PathEvent parsePathLine(const std::string& line, const std::string& source, std::int64_t line_no) {
-  const std::vector<std::string> f = splitCommas(line);
-  if (f.size() < 4 || f[0] != "path")
-    throw LogError(where(source, line_no) + ": a path line is path,STEP,T,N,X0,Y0,TH0,...");
-  PathEvent e;
-  e.step = integer(f[1], "step", source, line_no);
-  e.t = number(f[2], "t", source, line_no);
-  const std::int64_t n = integer(f[3], "n", source, line_no);
-  if (n < 0 || f.size() != 4 + 3 * static_cast<std::size_t>(n))
-    throw LogError(where(source, line_no) + ": path line says " + f[3] + " poses but has " +
-                   std::to_string(f.size() - 4) + " numbers after N (expected 3 per pose)");
-  e.poses.resize(static_cast<std::size_t>(n));
-  for (std::size_t i = 0; i < e.poses.size(); ++i)
-    e.poses[i] = {number(f[4 + 3 * i], "x", source, line_no), number(f[5 + 3 * i], "y", source, line_no),
-                  number(f[6 + 3 * i], "theta", source, line_no)};
-  return e;
-}
+namespace {
 
-PathLog readPathLog(const fs::path& path) {
-  if (!fs::exists(path))
-    throw LogError(path.string() + ": no such path log (episodes run by `conav run` write DIR/paths.csv; re-run "
-                                   "the episode to get one)");
+/// Groups paths.csv rows into PathEvents: the row i = 0 of a P starts one, rows 1 .. n−1 append its poses.
+class PathRows {
+ public:
+  explicit PathRows(std::vector<PathEvent>& events) : events_(events) {}
+
+  void add(const std::string& line, const std::string& source, std::int64_t line_no) {
+    const std::vector<std::string> f = splitCommas(line);
+    if (f.size() != 7)
+      throw LogError(where(source, line_no) + ": a paths.csv row has 7 columns (" + pathsCsvHeader() +
+                     "), this one " + std::to_string(f.size()));
+    const std::int64_t step = integer(f[0], "step", source, line_no);
+    const double t = number(f[1], "t", source, line_no);
+    const std::int64_t n = integer(f[2], "n", source, line_no);
+    if (n < 0) throw LogError(where(source, line_no) + ": column 'n' is " + f[2] + " (poses in P: 0 or more)");
+    const std::int64_t i = n == 0 ? 0 : integer(f[3], "i", source, line_no);
+    if (i == 0) finish(source);
+    if (n == 0) {
+      if (!f[3].empty() || !f[4].empty() || !f[5].empty() || !f[6].empty())
+        throw LogError(where(source, line_no) + ": a row with n = 0 (P cleared) has empty i, x, y, theta");
+      events_.push_back({step, t, {}});
+      return;
+    }
+    if (i == 0) {
+      events_.push_back({step, t, {}});
+      expected_ = n;
+    } else if (events_.empty() || events_.back().step != step || expected_ != n ||
+               static_cast<std::int64_t>(events_.back().poses.size()) != i) {
+      throw LogError(where(source, line_no) + ": pose i = " + f[3] + " of step " + f[0] +
+                     " does not follow the row before it (the rows of one P are i = 0 .. n-1 in order, with one "
+                     "step and n)");
+    }
+    if (i >= n) throw LogError(where(source, line_no) + ": pose i = " + f[3] + " of a P with n = " + f[2]);
+    events_.back().poses.push_back({number(f[4], "x", source, line_no), number(f[5], "y", source, line_no),
+                                    number(f[6], "theta", source, line_no)});
+  }
+
+  /// Throws LogError if the last P has fewer rows than its n.
+  void finish(const std::string& source) {
+    if (!events_.empty() && static_cast<std::int64_t>(events_.back().poses.size()) != expected_)
+      throw LogError(source + ": the path of step " + std::to_string(events_.back().step) + " has " +
+                     std::to_string(events_.back().poses.size()) + " of its " + std::to_string(expected_) + " poses");
+    expected_ = 0;
+  }
+
+ private:
+  std::vector<PathEvent>& events_;
+  std::int64_t expected_ = 0;
+};
+
+/// Each data line of a CSV file with `header` (LogError if the first line differs).
+template <class F>
+void forEachRow(const fs::path& path, const char* header, const char* what, F&& row) {
   std::FILE* file = std::fopen(path.c_str(), "r");
   if (file == nullptr) throw LogError(path.string() + ": cannot read: " + std::strerror(errno));
-  PathLog log;
-  std::string line, params_yaml;
+  std::string line;
   std::int64_t line_no = 0;
   try {
     while (!std::feof(file)) {
       readLine(file, line);
       ++line_no;
-      if (line.empty()) continue;
       if (line_no == 1) {
-        if (line != "# conav paths v1")
-          throw LogError(path.string() + ":1: not a conav paths.csv (expected '# conav paths v1', got '" +
+        if (line != header)
+          throw LogError(path.string() + ":1: not a conav " + what + " (expected the header '" + header + "', got '" +
                          line.substr(0, 80) + "')");
         continue;
       }
-      if (line.rfind("# params ", 0) == 0) {
-        params_yaml += line.substr(9) + "\n";
-        continue;
-      }
-      if (line[0] == '#') continue;
-      if (line.rfind("plan,", 0) == 0) log.plans.push_back(parsePlanLine(line, path.string(), line_no));
-      else if (line.rfind("path,", 0) == 0) log.paths.push_back(parsePathLine(line, path.string(), line_no));
-      else
-        throw LogError(path.string() + ":" + std::to_string(line_no) + ": a line starts with '" +
-                       line.substr(0, 20) + "', expected 'plan,' or 'path,'");
+      if (!line.empty()) row(line, line_no);
     }
   } catch (...) {
     std::fclose(file);
     throw;
   }
   std::fclose(file);
-  if (!params_yaml.empty()) {
+}
+
+}  // namespace
+
+PathEvent parsePathRows(const std::string& rows, const std::string& source) {
+  std::vector<PathEvent> events;
+  PathRows parser(events);
+  std::istringstream in(rows);
+  std::int64_t line_no = 0;
+  for (std::string line; std::getline(in, line);) parser.add(line, source, ++line_no);
+  parser.finish(source);
+  if (events.size() != 1) throw LogError(source + ": expected the rows of one path, got " + std::to_string(events.size()));
+  return std::move(events.front());
+}
+
+void checkRunFormat(const fs::path& dir) {
+  const fs::path summary = dir / "summary.json";
+  if (!fs::exists(summary)) return;  // an episode still running has none yet
+  std::ifstream in(summary);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object())
+    throw LogError(summary.string() + ": not valid JSON (re-run the episode with this conav)");
+  const auto it = j.find("format_version");
+  const bool ok = it != j.end() && it->is_number_integer() && it->get<long long>() == kRunFormatVersion;
+  if (!ok)
+    throw LogError(summary.string() + ": format_version " + (it == j.end() ? std::string("missing") : it->dump()) +
+                   "; this conav reads run folders of format " + std::to_string(kRunFormatVersion) +
+                   " (docs/outputs.md): re-run the episode with this conav");
+}
+
+PathLog readPathLog(const fs::path& dir) {
+  const fs::path plans = dir / "plans.csv", paths = dir / "paths.csv", config = dir / "config.yaml";
+  if (!fs::exists(plans) || !fs::exists(paths))
+    throw LogError(dir.string() + ": no plans.csv and paths.csv (episodes run by `conav run` write them; re-run "
+                                  "the episode to get them)");
+  checkRunFormat(dir);
+  PathLog log;
+  forEachRow(plans, plansCsvHeader(), "plans.csv", [&](const std::string& line, std::int64_t line_no) {
+    log.plans.push_back(parsePlanRow(line, plans.string(), line_no));
+  });
+  PathRows parser(log.paths);
+  forEachRow(paths, pathsCsvHeader(), "paths.csv", [&](const std::string& line, std::int64_t line_no) {
+    parser.add(line, paths.string(), line_no);
+  });
+  parser.finish(paths.string());
+  if (fs::exists(config)) {
     try {
-      log.params = config::parseParams(params_yaml, path.string() + " (# params lines)");
+      log.params = config::loadParams(config.string());
       log.has_params = true;
     } catch (const config::ConfigError& e) {
       throw LogError(e.what());
@@ -322,35 +401,40 @@ bool PathChangeTracker::changed(const core::Path& path, bool planned) {
   return true;
 }
 
-PathLogWriter::PathLogWriter(fs::path path) : out_(std::move(path)) {
-  std::fprintf(out_.get(), "# conav paths v1\n");
+PathLogWriter::PathLogWriter(const fs::path& dir)
+    : plans_(dir / "plans.csv"), paths_(dir / "paths.csv"), config_(dir / "config.yaml") {
+  std::fprintf(plans_.get(), "%s\n", plansCsvHeader());
+  std::fprintf(paths_.get(), "%s\n", pathsCsvHeader());
 }
 
-PathLogWriter::~PathLogWriter() = default;  // unfinished: only the .partial file remains
+PathLogWriter::~PathLogWriter() = default;  // unfinished: only the .partial files remain
 
 void PathLogWriter::onStart(const Scenario& /*scenario*/, const core::Params& params) {
-  std::istringstream yaml(config::dumpParams(params));
-  std::string l;
-  while (std::getline(yaml, l)) std::fprintf(out_.get(), "# params %s\n", l.c_str());
+  const std::string yaml = config::dumpParams(params);
+  std::fwrite(yaml.data(), 1, yaml.size(), config_.get());
   next_step_ = 0;
   planned_ = false;
 }
 
 void PathLogWriter::onPlan(const core::PlanResult& result, double t) {
-  line_ = formatPlanLine(next_step_, t, result);
-  std::fprintf(out_.get(), "%s\n", line_.c_str());
+  line_ = formatPlanRow(next_step_, t, result);
+  std::fprintf(plans_.get(), "%s\n", line_.c_str());
   planned_ = true;
 }
 
 void PathLogWriter::onStep(const StepRecord& record, const core::GuidanceController& guidance) {
   if (tracker_.changed(guidance.path(), planned_)) {
-    line_ = formatPathLine(record.step, record.t, guidance.path());
-    std::fprintf(out_.get(), "%s\n", line_.c_str());
+    line_ = formatPathRows(record.step, record.t, guidance.path());
+    std::fwrite(line_.data(), 1, line_.size(), paths_.get());
   }
   planned_ = false;
   next_step_ = record.step + 1;
 }
 
-void PathLogWriter::onEnd(const EpisodeSummary& /*summary*/) { out_.commit(); }
+void PathLogWriter::onEnd(const EpisodeSummary& /*summary*/) {
+  plans_.commit();
+  paths_.commit();
+  config_.commit();
+}
 
 }  // namespace conav::sim

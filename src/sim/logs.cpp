@@ -87,6 +87,7 @@ void CsvLogWriter::onEnd(const EpisodeSummary& /*summary*/) { out_.commit(); }
 std::string summaryJson(const EpisodeSummary& s) {
   auto finite = [](double v) -> nlohmann::json { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   nlohmann::json j;
+  j["format_version"] = kRunFormatVersion;
   j["outcome"] = toString(s.outcome);
   j["reached_goal"] = s.reached_goal;
   j["collided"] = s.collided;

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "conav/config/yaml_key.hpp"
 #include "conav/core/random.hpp"
 
 namespace conav::sim {
@@ -47,7 +48,11 @@ bool readNumber(const YAML::Node& n, double& out) {
 void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where,
                std::vector<std::string>& problems) {
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    std::string k, why;
+    if (!config::scalarKey(kv.first, k, why)) {
+      problems.push_back(where + why);
+      continue;
+    }
     if (!allowed.count(k)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "conav/config/yaml_key.hpp"
 #include "conav/sim/logs.hpp"
 
 namespace fs = std::filesystem;
@@ -84,21 +85,25 @@ std::vector<SweepAxis> readVariants(const fs::path& file) {
   std::vector<SweepAxis> axes;
   for (const auto& a : root) {
     SweepAxis axis;
-    axis.name = a.first.as<std::string>();
+    std::string why;
+    if (!config::scalarKey(a.first, axis.name, why)) throw BatchError(file.string() + ": " + why);
     if (!a.second.IsMap() || a.second.size() == 0)
       throw BatchError(file.string() + ": axis '" + axis.name + "': expected a mapping of variant names to {KEY: VALUE, ...}");
     for (const auto& v : a.second) {
       SweepVariant variant;
-      variant.label = v.first.as<std::string>();
+      if (!config::scalarKey(v.first, variant.label, why)) throw BatchError(file.string() + ": " + axis.name + ": " + why);
       if (!v.second.IsNull() && !v.second.IsMap())
         throw BatchError(file.string() + ": " + axis.name + "." + variant.label +
                          ": expected {KEY: VALUE, ...} or {} (the base config)");
       if (v.second.IsMap())
         for (const auto& kv : v.second) {
+          std::string key;
+          if (!config::scalarKey(kv.first, key, why))
+            throw BatchError(file.string() + ": " + axis.name + "." + variant.label + ": " + why);
           if (!kv.second.IsScalar())
-            throw BatchError(file.string() + ": " + axis.name + "." + variant.label + "." + kv.first.as<std::string>() +
+            throw BatchError(file.string() + ": " + axis.name + "." + variant.label + "." + key +
                              ": expected a single value");
-          variant.sets.push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+          variant.sets.push_back(key + "=" + kv.second.Scalar());
         }
       axis.variants.push_back(std::move(variant));
     }
@@ -221,6 +226,7 @@ std::string sweepMarkdown(const std::vector<SweepAxis>& axes, const std::vector<
 
 std::string sweepManifestJson(const SweepManifest& m) {
   json j;
+  j["format_version"] = kBatchFormatVersion;  // a sweep folder is batch folders and this manifest
   j["command"] = m.command;
   j["axes"] = json::array();
   for (const auto& a : m.axes) {
@@ -245,6 +251,10 @@ SweepManifest readSweepManifest(const fs::path& dir) {
   SweepManifest m;
   try {
     const json j = json::parse(in);
+    if (j.value("format_version", -1) != kBatchFormatVersion)
+      throw BatchError(file.string() + ": format_version " + (j.contains("format_version") ? j["format_version"].dump() : "missing") +
+                       "; this conav reads sweep folders of format " + std::to_string(kBatchFormatVersion) +
+                       " (docs/outputs.md): run the sweep again with this conav, into a new folder");
     m.command = j.at("command").get<std::string>();
     for (const auto& a : j.at("axes")) {
       SweepAxis axis;

@@ -9,7 +9,7 @@ Recorder::Recorder(std::filesystem::path dir, const sim::Scenario& scenario, con
   sim::prepareOutputDir(dir_);
   sim::writeFileAtomic(dir_ / "scenario.yaml", sim::dumpScenario(scenario));
   log_ = std::make_unique<sim::CsvLogWriter>(dir_ / "log.csv", sim::logExtras(params));
-  paths_ = std::make_unique<sim::PathLogWriter>(dir_ / "paths.csv");
+  paths_ = std::make_unique<sim::PathLogWriter>(dir_);
   log_->onStart(scenario, params);
   paths_->onStart(scenario, params);
 }

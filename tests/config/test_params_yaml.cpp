@@ -72,6 +72,8 @@ TEST(ParamsYaml, UnknownKeyIsAnErrorWithSuggestion) {
 
 TEST(ParamsYaml, UnknownGroupIsAnError) {
   EXPECT_TRUE(mentions(problemsOf("guidence:\n  k: 3.0\n"), "unknown group 'guidence'"));
+  EXPECT_TRUE(mentions(problemsOf("{robot: 1}: 2\n"), "a key must be a plain name, not a map", "line 1"));
+  EXPECT_TRUE(mentions(problemsOf("guidance:\n  [k, d]: 3.0\n"), "guidance: a key must be a plain name, not a list"));
 }
 
 TEST(ParamsYaml, NonNumberIsAnError) {

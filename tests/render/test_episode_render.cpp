@@ -55,7 +55,7 @@ struct LiveRun {
 LiveRun runLive(const sim::EpisodeSpec& spec, const fs::path& dir, const render::RenderOptions& o) {
   LiveRun run;
   sim::CsvLogWriter log(dir / "log.csv");
-  sim::PathLogWriter paths(dir / "paths.csv");
+  sim::PathLogWriter paths(dir);
   render::VideoRecorder video(spec.scenario, spec.params, o, dir / "episode.mp4", dir / "summary.png");
   video.renderer().setFrameHook(
       [&](std::int64_t, const render::OffscreenRenderer& r) { run.frames.push_back(r.image()); });
@@ -154,7 +154,7 @@ TEST(EpisodeRender, FrameCountFollowsTheFrameRate) {
   const sim::EpisodeSpec spec = showcase("showcase_slalom");
   {
     sim::CsvLogWriter log(dir / "log.csv");
-    sim::PathLogWriter paths(dir / "paths.csv");
+    sim::PathLogWriter paths(dir);
     sim::writeFileAtomic(dir / "scenario.yaml", sim::dumpScenario(spec.scenario));
     sim::runEpisode(spec, {&log, &paths});
   }
@@ -197,6 +197,6 @@ TEST(EpisodeRender, MissingFilesAreNamed) {
   EXPECT_NE(message(dir / "nope", std::nullopt).find("no such episode folder"), std::string::npos);
   EXPECT_NE(message(dir, std::nullopt).find("no log.csv"), std::string::npos);
   std::ofstream(dir / "log.csv") << sim::logCsvHeader() << "\n";
-  EXPECT_NE(message(dir, std::nullopt).find("--config"), std::string::npos);  // no paths.csv: parameters unknown
+  EXPECT_NE(message(dir, std::nullopt).find("--config"), std::string::npos);  // no config.yaml: parameters unknown
   EXPECT_NE(message(dir, core::Params{}).find("no scenario.yaml"), std::string::npos);
 }

@@ -1,9 +1,10 @@
-// sim::log_reader: log.csv and paths.csv read back exactly as written, and the
+// sim::log_reader: log.csv, plans.csv and paths.csv read back exactly as written, and the
 // live side's quantization equals reading the file (the renderer's "same
 // frames live and from the log" rests on it). Lives with the render tests
 // because the renderer is its user.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -88,7 +89,7 @@ TEST(LogReader, QuantizedRecordsEqualTheWrittenLogBitForBit) {
   EXPECT_TRUE(std::isinf(rows[0].lambda_o));
 }
 
-TEST(LogReader, PlanAndPathLinesRoundTrip) {
+TEST(LogReader, PlanAndPathRowsRoundTrip) {
   core::PlanResult plan;
   plan.status = core::PlanStatus::Found;
   plan.goal.predicted = {1.0 / 3.0, -2.0, 0.5};
@@ -96,7 +97,7 @@ TEST(LogReader, PlanAndPathLinesRoundTrip) {
   plan.goal.t_ahead = 1.3;
   plan.goal.extensions = 3;
   plan.path = core::Path({{0, 0, 0}, {0.1, 0.01, 0.1}, {0.2, 0.03, 0.2}});
-  const sim::PlanEvent e = sim::parsePlanLine(sim::formatPlanLine(12, 0.012, plan));
+  const sim::PlanEvent e = sim::parsePlanRow(sim::formatPlanRow(12, 0.012, plan));
   EXPECT_EQ(e.step, 12);
   EXPECT_DOUBLE_EQ(e.t, 0.012);
   EXPECT_EQ(e.status, core::PlanStatus::Found);
@@ -106,14 +107,19 @@ TEST(LogReader, PlanAndPathLinesRoundTrip) {
   EXPECT_EQ(e.points, 3);
 
   plan.status = core::PlanStatus::GoalBlocked;
-  EXPECT_EQ(sim::parsePlanLine(sim::formatPlanLine(1, 0.0, plan)).status, core::PlanStatus::GoalBlocked);
-  EXPECT_EQ(sim::parsePlanLine(sim::formatPlanLine(1, 0.0, plan)).points, 0);  // not found: no path
+  EXPECT_EQ(sim::parsePlanRow(sim::formatPlanRow(1, 0.0, plan)).status, core::PlanStatus::GoalBlocked);
+  EXPECT_EQ(sim::parsePlanRow(sim::formatPlanRow(1, 0.0, plan)).points, 0);  // not found: no path
 
-  const sim::PathEvent p = sim::parsePathLine(sim::formatPathLine(99, 0.099, plan.path));
+  const std::string rows = sim::formatPathRows(99, 0.099, plan.path);
+  // Long form: one row per pose, each with its step, t, n and index.
+  EXPECT_EQ(rows.substr(0, rows.find('\n')), "99,0.099000,3,0,0,0,0");
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 3);
+  const sim::PathEvent p = sim::parsePathRows(rows);
   EXPECT_EQ(p.step, 99);
   ASSERT_EQ(p.poses.size(), 3u);
   EXPECT_DOUBLE_EQ(p.poses[2].y, 0.03);
-  EXPECT_TRUE(sim::parsePathLine(sim::formatPathLine(5, 0.005, core::Path())).poses.empty());
+  EXPECT_EQ(sim::formatPathRows(5, 0.005, core::Path()), "5,0.005000,0,,,,\n");  // P cleared
+  EXPECT_TRUE(sim::parsePathRows(sim::formatPathRows(5, 0.005, core::Path())).poses.empty());
 }
 
 TEST(LogReader, MalformedInputNamesFileLineAndColumn) {
@@ -143,11 +149,35 @@ TEST(LogReader, MalformedInputNamesFileLineAndColumn) {
     EXPECT_NE(m.find("'theta'"), std::string::npos) << m;
     EXPECT_NE(m.find("x3"), std::string::npos) << m;
   }
-  EXPECT_THROW(sim::parsePathLine("path,1,0.001,2,0,0,0"), sim::LogError);  // says 2 poses, has 1
-  EXPECT_THROW(sim::parsePlanLine("plan,1,0.0,flying,0,0,0,0,0,0,1,0,0"), sim::LogError);
-  EXPECT_THROW(sim::readPathLog(dir / "missing_paths.csv"), sim::LogError);
+  EXPECT_THROW(sim::parsePathRows("1,0.001,2,0,0,0,0\n"), sim::LogError);                   // says 2 poses, has 1
+  EXPECT_THROW(sim::parsePathRows("1,0.001,2,0,0,0,0\n1,0.001,2,2,0,0,0\n"), sim::LogError);  // i skips 1
+  EXPECT_THROW(sim::parsePathRows("1,0.001,0,0,0,0,0\n"), sim::LogError);  // cleared P with a pose
+  EXPECT_THROW(sim::parsePlanRow("1,0.0,flying,0,0,0,0,0,0,1,0,0"), sim::LogError);
+  EXPECT_THROW(sim::readPathLog(dir / "no_such_run"), sim::LogError);
+  std::ofstream(dir / "plans.csv") << sim::plansCsvHeader() << "\n";
   std::ofstream(dir / "paths.csv") << "# conav paths v1\nbogus,1\n";
-  EXPECT_THROW(sim::readPathLog(dir / "paths.csv"), sim::LogError);
+  EXPECT_THROW(sim::readPathLog(dir), sim::LogError);  // not the header
+  std::ofstream(dir / "paths.csv") << sim::pathsCsvHeader() << "\n1,0.001,2,0,0,0,0\n";
+  try {
+    sim::readPathLog(dir);
+    FAIL() << "no error for a path cut short";
+  } catch (const sim::LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("1 of its 2 poses"), std::string::npos) << e.what();
+  }
+  // A folder of another format is refused by its summary.json's format_version.
+  std::ofstream(dir / "paths.csv") << sim::pathsCsvHeader() << "\n";
+  EXPECT_NO_THROW(sim::readPathLog(dir));
+  std::ofstream(dir / "summary.json") << R"({"outcome": "reached_goal"})";
+  try {
+    sim::readPathLog(dir);
+    FAIL() << "no error for a folder without format_version";
+  } catch (const sim::LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("format_version missing"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "summary.json") << R"({"format_version": 1})";
+  EXPECT_THROW(sim::readPathLog(dir), sim::LogError);
+  std::ofstream(dir / "summary.json") << R"({"format_version": 2})";
+  EXPECT_NO_THROW(sim::readPathLog(dir));
 }
 
 // An observer that keeps the guidance's path at every step, to check the
@@ -165,12 +195,12 @@ TEST(LogReader, PathLogReplaysTheGuidancePathAtEveryStep) {
   sim::EpisodeSpec spec;
   spec.params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
   spec.scenario = sim::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml", spec.params);
-  sim::PathLogWriter paths(dir / "paths.csv");
+  sim::PathLogWriter paths(dir);
   PathSpy spy;
   const sim::EpisodeSummary s = sim::runEpisode(spec, {&paths, &spy});
   ASSERT_TRUE(fs::exists(dir / "paths.csv"));
   EXPECT_FALSE(fs::exists(dir / "paths.csv.partial"));
-  const sim::PathLog log = sim::readPathLog(dir / "paths.csv");
+  const sim::PathLog log = sim::readPathLog(dir);
   ASSERT_TRUE(log.has_params);
   EXPECT_EQ(config::dumpParams(log.params), config::dumpParams(spec.params));
   EXPECT_EQ(static_cast<int>(log.plans.size()), s.plans);
@@ -195,9 +225,11 @@ TEST(LogReader, PathLogReplaysTheGuidancePathAtEveryStep) {
 TEST(LogReader, UnfinishedPathLogLeavesOnlyThePartialFile) {
   const fs::path dir = tempDir("unfinished");
   {
-    sim::PathLogWriter paths(dir / "paths.csv");
+    sim::PathLogWriter paths(dir);
     paths.onStart({}, core::Params{});
   }
-  EXPECT_FALSE(fs::exists(dir / "paths.csv"));
-  EXPECT_TRUE(fs::exists(dir / "paths.csv.partial"));
+  for (const char* f : {"plans.csv", "paths.csv", "config.yaml"}) {
+    EXPECT_FALSE(fs::exists(dir / f)) << f;
+    EXPECT_TRUE(fs::exists(dir / (std::string(f) + ".partial"))) << f;
+  }
 }

@@ -19,6 +19,7 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/batch.hpp"
+#include "conav/sim/log_reader.hpp"
 #include "conav/sim/scenario.hpp"
 #include "support/conav_cli.hpp"
 #include "support/files.hpp"
@@ -70,11 +71,12 @@ std::string batchArgs(const std::string& extra, const fs::path& out) {
 }
 
 
-/// histograms.csv without the plan-time column (wall clock).
+/// histograms.csv without the plan-time rows (wall clock).
 std::string deterministicHistograms(const fs::path& dir) {
   std::istringstream in(slurp(dir / "histograms.csv"));
   std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  while (std::getline(in, line))
+    if (line.find(",plan_time_s,") == std::string::npos) out += line + "\n";
   return out;
 }
 
@@ -154,7 +156,7 @@ TEST(BatchHistogram, PercentilesWithinABinAndMergeable) {
     all.add(v);
   }
   a.merge(b);
-  EXPECT_EQ(a.encode(), all.encode());
+  EXPECT_EQ(a.bins(), all.bins());
   EXPECT_EQ(a.count(), 20000);
   EXPECT_EQ(a.countBelowLo(), 4000);
   for (const double p : {10.0, 50.0, 90.0, 99.0}) {
@@ -163,10 +165,18 @@ TEST(BatchHistogram, PercentilesWithinABinAndMergeable) {
     else EXPECT_NEAR(a.percentile(p) / exact, 1.0, 0.06) << p;
   }
   sim::LogHistogram back = sim::LogHistogram::forces();
-  back.decode(a.encode());
-  EXPECT_EQ(back.encode(), a.encode());
-  EXPECT_THROW(back.decode("1:2;x"), sim::BatchError);
-  EXPECT_THROW(back.decode("100000:1"), sim::BatchError);
+  for (std::size_t bin = 0; bin < a.bins().size(); ++bin) back.addToBin(static_cast<long long>(bin), a.bins()[bin]);
+  EXPECT_EQ(back.bins(), a.bins());
+  EXPECT_THROW(back.addToBin(-1, 1), sim::BatchError);
+  EXPECT_THROW(back.addToBin(100000, 1), sim::BatchError);
+  EXPECT_THROW(back.addToBin(3, -1), sim::BatchError);
+  // Bin edges: bin 0 is [0, lo), bin b is [lo·10^{(b−1)/m}, lo·10^{b/m}), the last is [lo·10^decades, inf).
+  EXPECT_EQ(back.binLo(0), 0.0);
+  EXPECT_DOUBLE_EQ(back.binHi(0), 1e-4);
+  EXPECT_DOUBLE_EQ(back.binLo(41), 1e-3);
+  EXPECT_DOUBLE_EQ(back.binHi(40), 1e-3);
+  EXPECT_DOUBLE_EQ(back.binLo(back.bins().size() - 1), 1e2);
+  EXPECT_TRUE(std::isinf(back.binHi(back.bins().size() - 1)));
   EXPECT_THROW(back.merge(sim::LogHistogram::planTimes()), sim::BatchError);
   back.add(1e9);  // overflow bin
   EXPECT_EQ(back.percentile(100), 100.0);
@@ -289,7 +299,7 @@ TEST(BatchLibrary, StoppedThenResumedEqualsOneRun) {
   EXPECT_EQ(slurp(cut / "trajectories.csv"), slurp(whole / "trajectories.csv"));
   const sim::BatchResult back = sim::readBatch(cut);
   EXPECT_EQ(back.resumed, 5);
-  for (std::size_t i = 0; i < back.trials.size(); ++i) EXPECT_EQ(back.trials[i].force.encode(), one.trials[i].force.encode());
+  for (std::size_t i = 0; i < back.trials.size(); ++i) EXPECT_EQ(back.trials[i].force.bins(), one.trials[i].force.bins());
 
   // A complete folder is left as it is.
   const std::string before = slurp(cut / "summary.json");
@@ -616,6 +626,24 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
   // Three planner seeds of one scene: the same scene, not (in general) the same run.
   EXPECT_EQ(b.trials[0].summary.scenario, b.trials[2].summary.scenario);
 
+  // The sweep's identity is the scenes' contents, not only their paths: an edited file is another sweep.
+  const std::string resume = "batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " + scenes.string() +
+                             " --repeats 3 --seed 5 -q --resume --out " + out.string();
+  r = run(resume);
+  EXPECT_EQ(r.code, 0) << r.output;  // complete: nothing to do
+  {
+    std::string text = slurp(files[0]);
+    std::ofstream(files[0]) << text << "\n";  // the same scene, written differently
+  }
+  r = run(resume);
+  EXPECT_EQ(r.code, 0) << r.output;
+  sim::Scenario edited = sim::loadScenario(files[0], b.params);
+  edited.start.x += 0.01;
+  std::ofstream(files[0]) << sim::dumpScenario(edited);
+  r = run(resume);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("scenario contents"), std::string::npos) << r.output;
+
   fs::remove_all(scenes);  // the report needs nothing but the batch
   r = run("report " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -630,4 +658,52 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
           "/tests/sim/scenarios --trials 5 -q --out " + tmp("both").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--trials with --scenarios"), std::string::npos) << r.output;
+}
+
+// docs/outputs.md documents every column of every CSV conav writes, and the folders carry their format
+// version in summary.json.
+TEST(Outputs, EveryColumnIsInTheOutputsDoc) {
+  const std::string doc = slurp(CONAV_SOURCE_DIR "/docs/outputs.md");
+  auto header = [](const std::string& csv) { return csv.substr(0, csv.find('\n')); };
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"log.csv", std::string(sim::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta"},
+      {"plans.csv", sim::plansCsvHeader()},
+      {"paths.csv", sim::pathsCsvHeader()},
+      {"trials.csv", header(sim::trialsCsv({}))},
+      {"histograms.csv", header(sim::histogramsCsv({}))},
+      {"trajectories.csv", header(sim::trajectoriesCsv({}))}};
+  for (const auto& [file, columns] : files) {
+    EXPECT_NE(doc.find("`" + file + "`"), std::string::npos) << file;
+    std::istringstream in(columns);
+    for (std::string c; std::getline(in, c, ',');)
+      EXPECT_NE(doc.find("`" + c + "`"), std::string::npos) << file << " column " << c << " is not in docs/outputs.md";
+  }
+  EXPECT_NE(doc.find("| 2 |"), std::string::npos);
+  EXPECT_EQ(sim::kRunFormatVersion, 2);  // the table in docs/outputs.md says which version each folder has
+  EXPECT_EQ(sim::kBatchFormatVersion, 2);
+}
+
+TEST(Outputs, ReadersRefuseAFolderOfAnotherFormat) {
+  sim::BatchSpec spec;
+  spec.params = config::loadParams(testConfig().string());
+  spec.config_text = config::dumpParams(spec.params);
+  spec.meta.trials = 1;
+  spec.jobs = 1;
+  const fs::path dir = tmp("format");
+  fs::remove_all(dir);
+  sim::writeBatch(dir, sim::runBatch(spec));
+  EXPECT_NO_THROW(sim::readBatch(dir));
+  json j = json::parse(slurp(dir / "summary.json"));
+  EXPECT_EQ(j["format_version"], sim::kBatchFormatVersion);
+  j["format_version"] = 1;
+  std::ofstream(dir / "summary.json") << j.dump(2);
+  try {
+    sim::readBatch(dir);
+    FAIL() << "a folder of format 1 was read";
+  } catch (const sim::BatchError& e) {
+    EXPECT_NE(std::string(e.what()).find("format_version 1"), std::string::npos) << e.what();
+  }
+  j.erase("format_version");
+  std::ofstream(dir / "summary.json") << j.dump(2);
+  EXPECT_THROW(sim::readBatch(dir), sim::BatchError);
 }

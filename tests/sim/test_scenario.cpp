@@ -57,6 +57,10 @@ TEST(Scenario, UnknownKeys) {
   EXPECT_TRUE(mentions(problemsOf(std::string(kGood) + "goals: [1, 1, 0]\n"), "unknown key 'goals'"));
   EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles: [{x: 1, y: 1, r: 0.2, radius: 0.2}]\n"),
                        "obstacles[0]", "unknown key 'r'"));
+  // A map or a list where a key belongs is legal YAML and gets the same kind of problem, not an exception.
+  EXPECT_TRUE(mentions(problemsOf("start: [0,0,0]\ngoal: [3,0,0]\nobstacles:\n  - {x: 1, y: 1, radius}:\n"),
+                       "obstacles[0]", "a key must be a plain name, not a map"));
+  EXPECT_TRUE(mentions(problemsOf(std::string(kGood) + "[a, b]: 1\n"), "not a list"));
 }
 
 TEST(Scenario, StartInsideObstacle) {

@@ -107,6 +107,8 @@ TEST(Sweep, VariantsFileAxes) {
   EXPECT_THROW(sim::readVariants(file), sim::BatchError);
   std::ofstream(file) << "departures:\n  x: {guidance.k: [1, 2]}\n";
   EXPECT_THROW(sim::readVariants(file), sim::BatchError);
+  std::ofstream(file) << "departures:\n  x: {{guidance.k: 1}: 2}\n";
+  EXPECT_THROW(sim::readVariants(file), sim::BatchError);
 }
 
 // The acceptance check: a 2 x 2 grid of 20 trials; each cell is the batch that `conav batch --set` gives.

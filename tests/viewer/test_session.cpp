@@ -75,7 +75,7 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
   sim::EpisodeSummary expected;
   {
     sim::CsvLogWriter log(a / "log.csv");
-    sim::PathLogWriter paths(a / "paths.csv");
+    sim::PathLogWriter paths(a);
     sim::EpisodeSpec spec;
     spec.params = p;
     spec.scenario = sc;
@@ -102,7 +102,8 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
   EXPECT_EQ(got.operator_name, "pilot");
   ASSERT_TRUE(fs::exists(b / "log.csv"));
   EXPECT_TRUE(slurp(a / "log.csv") == slurp(b / "log.csv")) << "log.csv differs from conav run's";
-  EXPECT_TRUE(slurp(a / "paths.csv") == slurp(b / "paths.csv")) << "paths.csv differs from conav run's";
+  for (const char* f : {"plans.csv", "paths.csv", "config.yaml"})
+    EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f << " differs from conav run's";
   EXPECT_EQ(slurp(b / "scenario.yaml"), sim::dumpScenario(sc));
   const auto j = nlohmann::json::parse(slurp(b / "summary.json"));
   EXPECT_EQ(j["outcome"], sim::toString(expected.outcome));
@@ -209,7 +210,7 @@ TEST(Session, StoppedRecordingIsCompleteAndMarksOperatorStopped) {
   EXPECT_EQ(static_cast<std::int64_t>(rows.size()), j["steps"].get<std::int64_t>());
   ASSERT_FALSE(rows.empty());
   EXPECT_DOUBLE_EQ(rows.front().t, 0.0);  // a recording starts its own episode
-  EXPECT_TRUE(fs::exists(dir / "rec" / "paths.csv"));
+  for (const char* f : {"plans.csv", "paths.csv", "config.yaml"}) EXPECT_TRUE(fs::exists(dir / "rec" / f)) << f;
   EXPECT_TRUE(fs::exists(dir / "rec" / "scenario.yaml"));
 }
 

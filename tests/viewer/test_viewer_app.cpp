@@ -334,7 +334,7 @@ TEST(Pilot, ReachesTheGoalOfShowcaseGapWithoutCollisionInRealTime) {
   EXPECT_GT(j["wall_s"].get<double>(), 0.95 * j["duration_s"].get<double>());
   EXPECT_LT(j["wall_s"].get<double>(), 1.10 * j["duration_s"].get<double>() + 0.5);
   EXPECT_TRUE(fs::exists(dir / "rec" / "log.csv"));
-  EXPECT_TRUE(fs::exists(dir / "rec" / "paths.csv"));
+  for (const char* f : {"plans.csv", "paths.csv", "config.yaml"}) EXPECT_TRUE(fs::exists(dir / "rec" / f)) << f;
   EXPECT_TRUE(fs::exists(dir / "rec" / "scenario.yaml"));
   // The live session replays off-screen from its recording.
   const auto replay = runProcess({CONAV_EXE, "render", "--log", (dir / "rec").string(), "--fps", "10", "--width",
@@ -373,8 +373,8 @@ TEST(Pilot, DeterministicScheduleRecordsConavRunsLogByteForByte) {
   ASSERT_EQ(run.exit_code, 0) << describe(run);
   EXPECT_TRUE(slurp(dir / "view" / "log.csv") == slurp(dir / "run" / "log.csv"));
   EXPECT_EQ(slurp(dir / "view" / "scenario.yaml"), slurp(dir / "run" / "scenario.yaml"));
-  if (fs::exists(dir / "run" / "paths.csv"))  // once `conav run` writes it
-    EXPECT_TRUE(slurp(dir / "view" / "paths.csv") == slurp(dir / "run" / "paths.csv"));
+  for (const char* f : {"plans.csv", "paths.csv", "config.yaml"})
+    EXPECT_TRUE(slurp(dir / "view" / f) == slurp(dir / "run" / f)) << f;
 }
 
 // ---- bad input --------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 // Episodes to videos and stills: live (an EpisodeObserver: it watches, it
 // never drives) or from a finished episode's files (`conav render --log DIR`).
-// Both go through the same text as log.csv / paths.csv, so they give the same
+// Both go through the same text as log.csv / plans.csv / paths.csv, so they give the same
 // frames.
 #pragma once
 
@@ -106,12 +106,12 @@ class VideoRecorder final : public sim::EpisodeObserver {
   std::int64_t next_step_ = 0;
 };
 
-/// A finished episode's files: DIR/scenario.yaml, DIR/log.csv, DIR/paths.csv
+/// A finished episode's files: DIR/scenario.yaml, DIR/log.csv, DIR/plans.csv + paths.csv + config.yaml
 /// (paths and the parameters as run), DIR/summary.json (caption).
 struct EpisodeFiles {
   sim::Scenario scenario;
   core::Params params;
-  sim::PathLog paths;     ///< empty without paths.csv
+  sim::PathLog paths;     ///< empty without plans.csv and paths.csv
   bool has_paths = false;
   std::string caption;
   std::filesystem::path log;

@@ -1,5 +1,5 @@
-// The overlay state of an episode as it unfolds, built from what log.csv and
-// paths.csv hold. A live episode feeds it through the same text (see
+// The overlay state of an episode as it unfolds, built from what log.csv,
+// plans.csv and paths.csv hold. A live episode feeds it through the same text (see
 // sim::quantizeRecord), so a live render and `conav render --log DIR` show the
 // same frames. Also the frame clock: which log rows become video frames.
 #pragma once

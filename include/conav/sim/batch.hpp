@@ -90,9 +90,13 @@ class LogHistogram {
   std::int64_t countBelowLo() const { return bins_.front(); }
   double percentile(double p) const;  ///< p in [0, 100]; 0 when empty
 
-  /// Sparse "b:c;b:c" of the non-empty bins ("" when empty), and back (BatchError on bad text).
-  std::string encode() const;
-  void decode(const std::string& text);
+  /// The counts, bin 0 (below lo) to n+1 (overflow).
+  const std::vector<std::int64_t>& bins() const { return bins_; }
+  /// Bin b's range [binLo(b), binHi(b)): 0 for bin 0's lower edge, +inf for the overflow bin's upper one.
+  double binLo(std::size_t b) const;
+  double binHi(std::size_t b) const;
+  /// Adds `count` values to bin `b`; BatchError unless 0 <= b < bins().size() and count >= 0.
+  void addToBin(long long b, long long count);
 
   double lo() const { return lo_; }
   int decades() const { return decades_; }
@@ -137,8 +141,13 @@ struct BatchMeta {
   /// Scenario files (`--scenarios`, sorted by path): trial i runs file ⌊i / repeats⌋ with planner seed
   /// seed + i. Empty: random scenes of the protocol.
   std::vector<std::string> scenarios;
+  std::string scenarios_hash;  ///< FNV-1a 64 of the loaded scenarios' text (loadBatchScenarios); "" for random scenes
   int repeats = 1;
 };
+
+/// The format of a batch folder (trials.csv, histograms.csv, trajectories.csv, scenarios.json, config.yaml,
+/// summary.json), recorded as summary.json's `format_version` and checked by every reader (docs/outputs.md).
+inline constexpr int kBatchFormatVersion = 2;
 
 /// FNV-1a 64 of config::dumpParams(params), as 16 hex digits: equal for equal parameter values.
 std::string configHash(const core::Params& params);

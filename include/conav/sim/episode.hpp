@@ -136,7 +136,7 @@ struct EpisodeOptions {
   core::GuidanceMode mode = core::GuidanceMode::Proposed;
   std::string condition = "proposed";
   /// DeterministicPlanSchedule's `skip_discarded`: the episode is the same
-  /// either way; only `plans`, `plan_failures` and paths.csv's plan rows shrink.
+  /// either way; only `plans`, `plan_failures` and plans.csv's rows shrink.
   bool skip_discarded_plans = true;
 };
 

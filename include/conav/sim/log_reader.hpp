@@ -1,19 +1,14 @@
-// Episode logs read back (DIR/log.csv), and the path log DIR/paths.csv that
-// `conav run` writes next to it so that an episode can be re-rendered without
-// re-simulating (`conav render --log DIR`).
+// Episode logs read back (DIR/log.csv), and the plan and path logs that `conav run` writes next to it so
+// that an episode can be re-rendered without re-simulating (`conav render --log DIR`):
 //
-// paths.csv is line oriented:
+//     plans.csv    one row per plan (Algorithm 1): step, t, status, the predicted goal (eq. 4 at the
+//                  nominal look-ahead), the goal used (extended out of obstacles), t_ahead, extensions, points
+//     paths.csv    one row per pose of the guidance's P each time it changes (long form, see pathsCsvHeader)
+//     config.yaml  the parameters as run (config::dumpParams), loadable with --config
 //
-//     # conav paths v1                        first line
-//     # params <line of configs/*.yaml>       the parameters as run (config::dumpParams), one line each
-//     plan,STEP,T,STATUS,PX,PY,PTH,GX,GY,GTH,T_AHEAD,EXTENSIONS,POINTS   every plan (Algorithm 1)
-//     path,STEP,T,N,X0,Y0,TH0,...,XN-1,YN-1,THN-1                      the guidance's P changed (N = 0: cleared)
-//
-// STEP is the force-loop step (the row index of log.csv); a `plan` line is
-// written before the step's log row is processed, a `path` line during it.
-// P (predicted goal, eq. 4 at the nominal look-ahead), G (the goal actually
-// used, extended out of obstacles as in Algorithm 1). Numbers use the same
-// formatting as log.csv (%.9g, time %.6f).
+// `step` is the force-loop step (the row index of log.csv); a plan row is written before the step's log row
+// is processed, the path rows during it. Numbers use log.csv's formatting (%.9g, time %.6f). Every column
+// is in docs/outputs.md; the folder's format version is summary.json's `format_version`.
 //
 // Replaying a log and watching a live episode must give the same frames, so
 // the live side passes its values through the same text (`quantize...`).
@@ -104,22 +99,32 @@ struct PathEvent {
   std::vector<core::Pose2> poses;  ///< empty: P cleared
 };
 
-/// Everything paths.csv holds.
+/// The plans and paths of one episode: DIR/plans.csv, DIR/paths.csv and DIR/config.yaml.
 struct PathLog {
-  core::Params params;   ///< as run
+  core::Params params;   ///< as run (DIR/config.yaml)
   bool has_params = false;
   std::vector<PlanEvent> plans;
   std::vector<PathEvent> paths;
 };
 
-/// The lines of paths.csv (without the newline), and back.
-std::string formatPlanLine(std::int64_t step, double t, const core::PlanResult& plan);
-std::string formatPathLine(std::int64_t step, double t, const core::Path& path);
-PlanEvent parsePlanLine(const std::string& line, const std::string& source = "<line>", std::int64_t line_no = 0);
-PathEvent parsePathLine(const std::string& line, const std::string& source = "<line>", std::int64_t line_no = 0);
+/// The headers of plans.csv (one row per plan) and paths.csv (one row per pose of each new P, long form:
+/// rows i = 0 .. n−1 of a P share step, t and n; a cleared P is one row with n = 0 and empty pose columns).
+const char* plansCsvHeader();
+const char* pathsCsvHeader();
 
-/// Reads paths.csv. Throws LogError.
-PathLog readPathLog(const std::filesystem::path& path);
+/// A row of plans.csv (without the newline), and back.
+std::string formatPlanRow(std::int64_t step, double t, const core::PlanResult& plan);
+PlanEvent parsePlanRow(const std::string& line, const std::string& source = "<line>", std::int64_t line_no = 0);
+/// The rows of paths.csv for one P (each ending in a newline), and back. Throws LogError.
+std::string formatPathRows(std::int64_t step, double t, const core::Path& path);
+PathEvent parsePathRows(const std::string& rows, const std::string& source = "<rows>");
+
+/// Throws LogError unless DIR/summary.json, where present, has format_version kRunFormatVersion.
+void checkRunFormat(const std::filesystem::path& dir);
+
+/// Reads DIR/plans.csv and DIR/paths.csv, and DIR/config.yaml where present (has_params); checks the
+/// folder's format (checkRunFormat). Throws LogError.
+PathLog readPathLog(const std::filesystem::path& dir);
 
 /// Tells when the guidance controller's path P changed since the last call:
 /// P changes only on a tick that brought a plan (swap) or when it runs out (clear).
@@ -132,10 +137,11 @@ class PathChangeTracker {
   std::vector<core::Pose2> last_;
 };
 
-/// Writes DIR/paths.csv as the episode runs (under a .partial name, renamed in onEnd).
+/// Writes DIR/plans.csv, DIR/paths.csv and DIR/config.yaml (the parameters as run) as the episode runs,
+/// under .partial names renamed in onEnd.
 class PathLogWriter final : public EpisodeObserver {
  public:
-  explicit PathLogWriter(std::filesystem::path path);
+  explicit PathLogWriter(const std::filesystem::path& dir);
   ~PathLogWriter() override;
   PathLogWriter(const PathLogWriter&) = delete;
   PathLogWriter& operator=(const PathLogWriter&) = delete;
@@ -145,7 +151,7 @@ class PathLogWriter final : public EpisodeObserver {
   void onEnd(const EpisodeSummary& summary) override;
 
  private:
-  PartialFile out_;
+  PartialFile plans_, paths_, config_;
   PathChangeTracker tracker_;
   bool planned_ = false;
   std::int64_t next_step_ = 0;

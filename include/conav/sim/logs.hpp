@@ -37,6 +37,10 @@ class PartialFile {
   std::FILE* file_ = nullptr;
 };
 
+/// The format of a run folder (log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml, summary.json),
+/// recorded as summary.json's `format_version` (docs/outputs.md).
+inline constexpr int kRunFormatVersion = 2;
+
 /// Writes `text` to `path` atomically (temporary file, then rename).
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 

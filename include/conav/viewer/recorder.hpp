@@ -1,6 +1,6 @@
 // Recording a live session in `conav run`'s format: DIR/log.csv (one row per
-// force-loop tick), DIR/paths.csv (every plan and every change of P, for
-// `conav render --log DIR`), DIR/scenario.yaml and, at the end, DIR/summary.json.
+// force-loop tick), DIR/plans.csv and DIR/paths.csv (every plan and every change of P, for
+// `conav render --log DIR`), DIR/config.yaml, DIR/scenario.yaml and, at the end, DIR/summary.json.
 // Fed from the force-loop thread; files appear under their final names only
 // when complete (sim::CsvLogWriter, sim::PathLogWriter, sim::writeFileAtomic).
 #pragma once
@@ -23,7 +23,7 @@ class Recorder {
     log_->onStep(record, guidance);
     paths_->onStep(record, guidance);
   }
-  /// Completes log.csv and paths.csv and writes summary.json.
+  /// Completes log.csv, plans.csv, paths.csv and config.yaml and writes summary.json.
   void finish(const sim::EpisodeSummary& summary);
   const std::filesystem::path& dir() const { return dir_; }
 
