@@ -4,6 +4,7 @@ add_subdirectory(sim)
 add_subdirectory(rt)  # the real-time loop, ROS-free
 if(CONAV_WITH_MUJOCO)
   add_subdirectory(render)  # OSMesa off-screen renderer, video, overlays (needs MuJoCo)
+  add_subdirectory(suite)   # regression suites and their side-by-side videos
 endif()
 add_subdirectory(apps)
 if(CONAV_WITH_ROS)

@@ -27,6 +27,7 @@ add_subdirectory(sim)
 add_subdirectory(rt)
 if(TARGET conav_render)
   add_subdirectory(render)  # off-screen renderer, video, golden keyframes
+  add_subdirectory(suite)   # regression suites
 endif()
 if(CONAV_WITH_ROS)
   add_subdirectory(ros)

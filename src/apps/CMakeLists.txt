@@ -6,7 +6,8 @@ target_link_libraries(conav PRIVATE ${CONAV_LODEPNG})
 # `conav render`, `conav bench render`, `conav run --video`: off-screen, never GLFW.
 target_sources(conav PRIVATE cmd_render.cpp cmd_bench_render.cpp)
 if(TARGET conav_render)
-  target_link_libraries(conav PRIVATE conav_render)
+  target_sources(conav PRIVATE cmd_suite.cpp)  # `conav suite run|compare|accept`
+  target_link_libraries(conav PRIVATE conav_render conav_suite)
   target_compile_definitions(conav PRIVATE CONAV_WITH_RENDER=1)
 endif()
 conav_warnings(conav)

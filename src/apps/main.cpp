@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   conav::app::addBatchCommands(app, registry);
   conav::app::addSweepCommand(app, registry);
   conav::app::addReportCommand(app, registry);
+#ifdef CONAV_WITH_RENDER
+  conav::app::addSuiteCommand(app, registry);
+#endif
   auto* bench = app.add_subcommand("bench", "Measure conav's own speed (medians and p99)");
   bench->require_subcommand(1);
   conav::app::addBenchCommands(*bench, registry);

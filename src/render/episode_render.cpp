@@ -78,6 +78,8 @@ void EpisodeRenderer::step(const sim::LogRow& row) {
   }
 }
 
+void EpisodeRenderer::setCaption(const std::string& caption) { trace_.mutableState().caption = caption; }
+
 void EpisodeRenderer::finish(const std::string& caption) {
   if (!started_) t0_ = now();
   if (writer_) {
@@ -167,26 +169,120 @@ EpisodeFiles readEpisodeFiles(const fs::path& dir, const std::optional<core::Par
   return f;
 }
 
-RenderStats renderEpisodeFiles(const EpisodeFiles& files, const RenderOptions& options, const fs::path& video,
-                               const fs::path& summary_png) {
-  EpisodeRenderer r(files.scenario, files.params, options, video, summary_png);
+EpisodeReplay::EpisodeReplay(const EpisodeFiles& files, const RenderOptions& options, const fs::path& video,
+                             const fs::path& summary_png)
+    : files_(files), renderer_(files.scenario, files.params, options, video, summary_png), log_([&] {
+        try {
+          return sim::LogReader(files.log);
+        } catch (const sim::LogError& e) {
+          throw RenderError(e.what());
+        }
+      }()) {}
+
+bool EpisodeReplay::advance() {
+  sim::LogRow row;
   try {
-    sim::LogReader log(files.log);
-    std::size_t plan = 0, path = 0;
-    const auto& plans = files.paths.plans;
-    const auto& paths = files.paths.paths;
-    sim::LogRow row;
-    while (log.next(row)) {
-      // Episode order for step s: its plan, its path change, its row.
-      while (plan < plans.size() && plans[plan].step <= row.step) r.plan(plans[plan++]);
-      while (path < paths.size() && paths[path].step <= row.step) r.path(paths[path++]);
-      r.step(row);
-    }
+    if (!log_.next(row)) return false;
   } catch (const sim::LogError& e) {
     throw RenderError(e.what());
   }
-  r.finish(files.caption);
-  return r.stats();
+  // Episode order for step s: its plan, its path change, its row.
+  const auto& plans = files_.paths.plans;
+  const auto& paths = files_.paths.paths;
+  while (plan_ < plans.size() && plans[plan_].step <= row.step) renderer_.plan(plans[plan_++]);
+  while (path_ < paths.size() && paths[path_].step <= row.step) renderer_.path(paths[path_++]);
+  renderer_.step(row);
+  return true;
+}
+
+RenderStats renderEpisodeFiles(const EpisodeFiles& files, const RenderOptions& options, const fs::path& video,
+                               const fs::path& summary_png) {
+  EpisodeReplay replay(files, options, video, summary_png);
+  while (replay.advance()) {
+  }
+  replay.renderer().finish(files.caption);
+  return replay.renderer().stats();
+}
+
+namespace {
+
+/// Rows bottom to top, as OpenGL reads them and VideoWriter takes them: `left` and `right` (each w × h)
+/// side by side with a 2-pixel dark divider in the middle.
+void composeBottomUp(const std::vector<std::uint8_t>& left, const std::vector<std::uint8_t>& right, int w, int h,
+                     std::vector<std::uint8_t>& out) {
+  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  out.resize(row * 2 * static_cast<std::size_t>(h));
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* dst = out.data() + static_cast<std::size_t>(y) * 2 * row;
+    std::copy_n(left.data() + static_cast<std::size_t>(y) * row, row, dst);
+    std::copy_n(right.data() + static_cast<std::size_t>(y) * row, row, dst + row);
+    for (int k = -3; k < 3; ++k) dst[row + static_cast<std::size_t>(k)] = 40;
+  }
+}
+
+}  // namespace
+
+RenderStats renderSideBySide(const EpisodeFiles& left, const std::string& left_caption, const EpisodeFiles& right,
+                             const std::string& right_caption, const RenderOptions& half, const fs::path& video,
+                             const fs::path& still) {
+  checkRenderOptions(half);
+  const int w = half.video.width, h = half.video.height;
+  EpisodeReplay a(left, half, {}, {}), b(right, half, {}, {});
+  a.renderer().setCaption(left_caption);
+  b.renderer().setCaption(right_caption);
+  std::vector<std::uint8_t> frame_a(static_cast<std::size_t>(w) * h * 3, 0), frame_b = frame_a, both;
+  a.renderer().setFrameHook([&](std::int64_t, const OffscreenRenderer& r) {
+    std::copy_n(r.pixelsBottomUp(), frame_a.size(), frame_a.data());
+  });
+  b.renderer().setFrameHook([&](std::int64_t, const OffscreenRenderer& r) {
+    std::copy_n(r.pixelsBottomUp(), frame_b.size(), frame_b.data());
+  });
+  std::unique_ptr<VideoWriter> writer;
+  if (!video.empty()) {
+    VideoOptions o = half.video;
+    o.width = 2 * w;
+    writer = std::make_unique<VideoWriter>(video, o);
+  }
+  const double t0 = now();
+  RenderStats stats;
+  bool more_a = true, more_b = true;
+  for (std::int64_t k = 0;; ++k) {
+    // Frame k of the shared clock: each side advances until it has drawn frame k (or its log ends).
+    while (more_a && a.renderer().stats().frames <= k) more_a = a.advance();
+    while (more_b && b.renderer().stats().frames <= k) more_b = b.advance();
+    const bool drawn = a.renderer().stats().frames > k || b.renderer().stats().frames > k;
+    if (!drawn) break;
+    composeBottomUp(frame_a, frame_b, w, h, both);
+    if (writer) writer->addFrameBottomUp(both.data());
+    ++stats.frames;
+  }
+  a.renderer().finish(left_caption);
+  b.renderer().finish(right_caption);
+  if (writer) {
+    writer->finish();
+    stats.encoder = writer->encoderName();
+    stats.encode_s = writer->encodeSeconds();
+  }
+  if (!still.empty()) {
+    const Image& sa = a.renderer().summaryImage();
+    const Image& sb = b.renderer().summaryImage();
+    Image s;
+    s.width = sa.width + sb.width;
+    s.height = std::max(sa.height, sb.height);
+    s.rgb.assign(static_cast<std::size_t>(s.width) * s.height * 3, 255);
+    for (int y = 0; y < s.height; ++y) {
+      if (y < sa.height)
+        std::copy_n(sa.rgb.data() + static_cast<std::size_t>(y) * sa.width * 3, static_cast<std::size_t>(sa.width) * 3,
+                    s.rgb.data() + static_cast<std::size_t>(y) * s.width * 3);
+      if (y < sb.height)
+        std::copy_n(sb.rgb.data() + static_cast<std::size_t>(y) * sb.width * 3, static_cast<std::size_t>(sb.width) * 3,
+                    s.rgb.data() + (static_cast<std::size_t>(y) * s.width + sa.width) * 3);
+    }
+    writePng(still, s);
+  }
+  stats.render_s = a.renderer().stats().render_s + b.renderer().stats().render_s;
+  stats.wall_s = now() - t0;
+  return stats;
 }
 
 }  // namespace conav::render

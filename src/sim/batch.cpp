@@ -64,10 +64,7 @@ TrialRange shardTrials(int trials, Shard shard) {
 
 std::uint64_t trialSeed(std::uint64_t base, int trial) { return base + static_cast<std::uint64_t>(trial); }
 
-namespace {
-
-/// FNV-1a 64 of `text` as 16 hex digits: an identity check, not a cryptographic one.
-std::string fnv1a(const std::string& text) {
+std::string textHash(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;
   for (const unsigned char c : text) {
     h ^= c;
@@ -78,9 +75,7 @@ std::string fnv1a(const std::string& text) {
   return buf;
 }
 
-}  // namespace
-
-std::string configHash(const core::Params& params) { return fnv1a(config::dumpParams(params)); }
+std::string configHash(const core::Params& params) { return textHash(config::dumpParams(params)); }
 
 // ---- LogHistogram -----------------------------------------------------------
 
@@ -238,7 +233,7 @@ void loadBatchScenarios(BatchSpec& spec, const std::vector<std::string>& paths, 
   spec.meta.scenarios = files;
   std::string scenes;
   for (const Scenario& s : spec.scenario_list) scenes += dumpScenario(s) + "---\n";
-  spec.meta.scenarios_hash = fnv1a(scenes);  // an edited file is another sweep, though its path is the same
+  spec.meta.scenarios_hash = textHash(scenes);  // an edited file is another sweep, though its path is the same
   spec.meta.repeats = repeats;
   spec.meta.trials = static_cast<int>(files.size()) * repeats;
 }
@@ -254,14 +249,19 @@ TrialResult runTrial(const BatchSpec& spec, int trial) {
   es.op = spec.meta.op;
   es.planner = spec.meta.planner;
   es.condition = spec.meta.condition;
+  return recordTrial(trial, es, spec.meta.trajectory_period);
+}
 
+TrialResult recordTrial(int trial, const EpisodeSpec& es, double trajectory_period,
+                        const std::vector<EpisodeObserver*>& observers) {
   TrialResult r;
   r.trial = trial;
-  const std::int64_t every = spec.meta.trajectory_period > 0.0
-                                 ? std::max<std::int64_t>(1, std::llround(spec.meta.trajectory_period / spec.params.sim.dt))
-                                 : 0;
+  const std::int64_t every =
+      trajectory_period > 0.0 ? std::max<std::int64_t>(1, std::llround(trajectory_period / es.params.sim.dt)) : 0;
   TrialRecorder recorder(r, every);
-  r.summary = runEpisode(es, {&recorder});
+  std::vector<EpisodeObserver*> all{&recorder};
+  all.insert(all.end(), observers.begin(), observers.end());
+  r.summary = runEpisode(es, all);
   const auto& times = r.summary.plan_times_s;
   r.plan_time_median_s = percentile(times, 50);
   r.plan_time_p99_s = percentile(times, 99);
@@ -586,12 +586,14 @@ class CsvReader {
 };
 
 /// One row of trials.csv, its seed checked against the sweep's.
-TrialResult parseTrialRow(const CsvReader& t, std::size_t i, std::uint64_t sweep_seed) {
+/// `meta`: the seed rule (a suite's cases have seeds of their own).
+TrialResult parseTrialRow(const CsvReader& t, std::size_t i, const BatchMeta& meta) {
+  const std::uint64_t sweep_seed = meta.seed;
   TrialResult r;
   EpisodeSummary& s = r.summary;
   r.trial = static_cast<int>(t.integer(i, "trial"));
   s.seed = static_cast<std::uint64_t>(t.integer(i, "seed"));
-  if (s.seed != trialSeed(sweep_seed, r.trial))
+  if (meta.suite.empty() && s.seed != trialSeed(sweep_seed, r.trial))
     t.fail(i, "seed " + std::to_string(s.seed) + " is not run.seed + trial = " +
                   std::to_string(trialSeed(sweep_seed, r.trial)));
   s.scenario = t.str(i, "scenario");
@@ -785,6 +787,7 @@ std::string batchSummaryJson(const BatchResult& b) {
               {"merged_from", m.merged_from},
               {"scenarios", m.scenarios},
               {"scenarios_hash", m.scenarios_hash},
+              {"suite", m.suite},
               {"repeats", m.repeats}};
   j["timing"] = {{"elapsed_s", b.elapsed_s >= 0 ? json(b.elapsed_s) : json()},
                  {"trial_wall_s_total", a.trial_wall_s},
@@ -900,6 +903,7 @@ void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
     m.merged_from = r.at("merged_from").get<std::vector<std::string>>();
     m.scenarios = r.value("scenarios", std::vector<std::string>{});
     m.scenarios_hash = r.value("scenarios_hash", std::string());
+    m.suite = r.value("suite", std::string());
     m.repeats = r.value("repeats", 1);
     const json& e = j.at("timing").at("elapsed_s");
     b.elapsed_s = e.is_number() ? e.get<double>() : -1.0;
@@ -944,7 +948,7 @@ BatchResult readBatch(const fs::path& dir) {
   b.trials.resize(t.rows());
   for (std::size_t i = 0; i < t.rows(); ++i) {
     TrialResult& r = b.trials[i];
-    r = parseTrialRow(t, i, b.meta.seed);
+    r = parseTrialRow(t, i, b.meta);
     if (r.trial != range.begin + static_cast<int>(i))
       t.fail(i, "trial " + std::to_string(r.trial) + ", expected " + std::to_string(range.begin + static_cast<int>(i)) +
                     " (rows of shard " + b.meta.shard.str() + " in order)");
@@ -1089,10 +1093,10 @@ std::map<int, TrialResult> finishedTrials(const fs::path& dir, const BatchMeta& 
     return done;  // stopped before the first rows were written
   const CsvReader t(dir / "trials.csv", kTrialsHeader, true);
   for (std::size_t i = 0; i < t.rows(); ++i) {
-    TrialResult r = parseTrialRow(t, i, meta.seed);
+    TrialResult r = parseTrialRow(t, i, meta);
     if (r.trial < range.begin || r.trial >= range.end) t.fail(i, "trial " + std::to_string(r.trial) + " is not in this shard");
     // The rows name the condition as the sweep does (plants and planners name themselves in their own words).
-    if (r.summary.condition != meta.condition)
+    if (meta.suite.empty() && r.summary.condition != meta.condition)
       t.fail(i, "a row of another sweep (condition " + r.summary.condition + ", the sweep's is " + meta.condition + ")");
     done[r.trial] = std::move(r);
   }
@@ -1126,8 +1130,9 @@ std::string differentSweep(const BatchMeta& found, const BatchMeta& want) {
                     differs("shard", found.shard.str(), want.shard.str()) +
                     differs("trajectory period", num(found.trajectory_period), num(want.trajectory_period)) +
                     differs("repeats", std::to_string(found.repeats), std::to_string(want.repeats)) +
+                    differs("suite", found.suite, want.suite) +
                     (found.scenarios == want.scenarios ? "" : std::string("scenario files; ")) +
-                    (found.scenarios_hash == want.scenarios_hash ? "" : std::string("scenario contents (a file was edited); "));
+                    (found.scenarios_hash == want.scenarios_hash ? "" : std::string("scenario contents (a scenario file or a suite case was edited); "));
   return why.empty() ? why : why.substr(0, why.size() - 2);
 }
 

@@ -106,7 +106,8 @@ def main():
     # The subcommands each program has (help text is checked for the options).
     subcommands = {
         "conav": {"validate": {}, "run": {}, "render": {}, "batch": {}, "merge": {}, "sweep": {}, "report": {},
-                  "bench": {"sim": {}, "planner": {}, "render": {}}},
+                  "bench": {"sim": {}, "planner": {}, "render": {}},
+                  "suite": {"run": {}, "compare": {}, "accept": {}}},
     }
     docs = [os.path.join(a.root, "README.md")]
     docs_dir = os.path.join(a.root, "docs")

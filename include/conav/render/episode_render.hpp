@@ -63,8 +63,10 @@ class EpisodeRenderer {
   /// with `caption` (top right). Throws RenderError.
   void finish(const std::string& caption);
 
-  /// Called after each rendered video frame (golden tests, benchmarks).
+  /// Called after each rendered video frame (golden tests, benchmarks, side-by-side videos).
   void setFrameHook(FrameHook hook) { hook_ = std::move(hook); }
+  /// A line drawn top right on every video frame (empty: none); finish() draws its own on the still.
+  void setCaption(const std::string& caption);
   const RenderStats& stats() const { return stats_; }
   const EpisodeTrace& trace() const { return trace_; }
   OffscreenRenderer& renderer() { return renderer_; }
@@ -124,5 +126,31 @@ EpisodeFiles readEpisodeFiles(const std::filesystem::path& dir, const std::optio
 /// Re-renders a finished episode without re-simulating.
 RenderStats renderEpisodeFiles(const EpisodeFiles& files, const RenderOptions& options,
                                const std::filesystem::path& video, const std::filesystem::path& summary_png);
+
+/// Feeds a finished episode's files into an EpisodeRenderer one log row at a time (its plans and path
+/// changes first, in episode order).
+class EpisodeReplay {
+ public:
+  /// Throws RenderError (options, outputs, an unreadable log).
+  EpisodeReplay(const EpisodeFiles& files, const RenderOptions& options, const std::filesystem::path& video,
+                const std::filesystem::path& summary_png);
+  /// Feeds the next row; false (nothing fed) at the end of the log. Throws RenderError on a malformed row.
+  bool advance();
+  EpisodeRenderer& renderer() { return renderer_; }
+
+ private:
+  const EpisodeFiles& files_;
+  EpisodeRenderer renderer_;
+  sim::LogReader log_;
+  std::size_t plan_ = 0, path_ = 0;
+};
+
+/// Two finished episodes on one clock: `left` in the left half and `right` in the right, each
+/// `half.video.width` × `half.video.height` with its caption top right, into one H.264 video twice as wide
+/// (the shorter episode holds its last frame) and a side-by-side still of the two summary stills.
+/// Either output may be empty. Throws RenderError.
+RenderStats renderSideBySide(const EpisodeFiles& left, const std::string& left_caption, const EpisodeFiles& right,
+                             const std::string& right_caption, const RenderOptions& half,
+                             const std::filesystem::path& video, const std::filesystem::path& still);
 
 }  // namespace conav::render

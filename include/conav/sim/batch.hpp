@@ -37,6 +37,7 @@
 
 #include "conav/core/params.hpp"
 #include "conav/sim/episode.hpp"
+#include "conav/sim/episode_setup.hpp"
 #include "conav/sim/scenario.hpp"
 
 namespace conav::sim {
@@ -141,7 +142,10 @@ struct BatchMeta {
   /// Scenario files (`--scenarios`, sorted by path): trial i runs file ⌊i / repeats⌋ with planner seed
   /// seed + i. Empty: random scenes of the protocol.
   std::vector<std::string> scenarios;
-  std::string scenarios_hash;  ///< FNV-1a 64 of the loaded scenarios' text (loadBatchScenarios); "" for random scenes
+  std::string scenarios_hash;  ///< FNV-1a 64 of the loaded scenarios' text (loadBatchScenarios), or of a suite's cases
+  /// The suite file whose cases the trials are (`conav suite run`); empty for a batch. A suite's trials each
+  /// have their own plant, operator, planner and condition; the names above are only the defaults.
+  std::string suite;
   int repeats = 1;
 };
 
@@ -199,6 +203,14 @@ void checkBatchSpec(const BatchSpec& spec);
 
 /// Runs one trial of a sweep (what a worker does; exposed for tests).
 TrialResult runTrial(const BatchSpec& spec, int trial);
+
+/// Runs `episode` as trial `trial` and keeps what a batch keeps of it (|f| and plan-time histograms, the
+/// trajectory every `trajectory_period` s); `observers` watch it too (a suite's case writes its run folder).
+TrialResult recordTrial(int trial, const EpisodeSpec& episode, double trajectory_period,
+                        const std::vector<EpisodeObserver*>& observers = {});
+
+/// FNV-1a 64 of `text` as 16 hex digits: an identity check (config, scenes, suite cases), not a cryptographic one.
+std::string textHash(const std::string& text);
 
 /// Runs the shard's trials on `spec.jobs` threads, in memory. A trial that
 /// throws is a row with outcome `error` and its message; the others go on.

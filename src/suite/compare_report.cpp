@@ -1,0 +1,235 @@
+// `conav suite compare`'s outputs: compare.md, compare.html, compare.json and the videos of the changed cases.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <optional>
+
+#include "conav/render/episode_render.hpp"
+#include "conav/sim/logs.hpp"
+#include "conav/suite/suite.hpp"
+
+namespace conav::suite {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+std::string html(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string md(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string caption(const char* who, const CaseMetrics& m) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s: %s after %.2f s", who, m.outcome.c_str(), m.duration_s);
+  return buf;
+}
+
+/// The run folder of a case, when the result has it.
+std::optional<fs::path> runFolder(const SuiteResult& r, const CaseMetrics* m) {
+  if (m == nullptr || r.root.empty() || m->dir.empty()) return std::nullopt;
+  const fs::path d = r.root / m->dir;
+  std::error_code ec;
+  if (!fs::exists(d / "log.csv", ec)) return std::nullopt;
+  return d;
+}
+
+struct Media {
+  std::string video, still;  ///< relative to the comparison folder; empty: none
+  std::string note;          ///< why there is none, or what it shows
+};
+
+const char* section(Change c) {
+  switch (c) {
+    case Change::Regression: return "Regressions";
+    case Change::Missing: return "Missing cases";
+    case Change::Improvement: return "Improvements";
+    case Change::Added: return "Added cases";
+    case Change::Unchanged: return "Unchanged";
+  }
+  return "Unchanged";
+}
+
+/// "0.2301 → 0.1950 (worse)" for a changed metric, the value alone otherwise.
+std::string cell(const MetricChange& m) {
+  if (m.baseline == m.now) return m.now;
+  return m.baseline + " → " + m.now + (m.worse ? " (worse)" : m.better ? " (better)" : "");
+}
+
+}  // namespace
+
+void writeComparison(const fs::path& dir, const Comparison& comparison, const SuiteResult& baseline,
+                     const SuiteResult& now, const CompareOptions& options,
+                     const std::function<void(const std::string&)>& log) {
+  sim::prepareOutputDir(dir);
+  std::vector<Media> media(comparison.cases.size());
+  render::RenderOptions half;
+  half.video.width = options.width;
+  half.video.height = options.height;
+  half.video.fps = options.fps;
+  if (options.videos) render::checkRenderOptions(half);
+  for (std::size_t i = 0; i < comparison.cases.size(); ++i) {
+    const CaseComparison& c = comparison.cases[i];
+    if (c.change != Change::Regression && c.change != Change::Improvement) continue;
+    Media& m = media[i];
+    if (!options.videos) continue;
+    const auto after = runFolder(now, c.now);
+    if (!after) {
+      m.note = "no video: the new result has no run folder for this case";
+      continue;
+    }
+    sim::prepareOutputDir(dir / "videos");
+    const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
+    const render::EpisodeFiles b_files = render::readEpisodeFiles(*after, std::nullopt);
+    if (const auto before = runFolder(baseline, c.baseline)) {
+      const render::EpisodeFiles a_files = render::readEpisodeFiles(*before, std::nullopt);
+      const render::RenderStats s = render::renderSideBySide(a_files, caption("baseline", *c.baseline), b_files,
+                                                             caption("new", *c.now), half, video, still);
+      m.note = "baseline left, new right";
+      if (log) log(c.name + ": side-by-side video, " + std::to_string(s.frames) + " frames");
+    } else {
+      render::RenderOptions one = half;
+      render::EpisodeReplay replay(b_files, one, video, still);
+      replay.renderer().setCaption(caption("new", *c.now));
+      while (replay.advance()) {
+      }
+      replay.renderer().finish(caption("new", *c.now));
+      m.note = "the new run (the baseline holds metrics only)";
+      if (log) log(c.name + ": video of the new run, " + std::to_string(replay.renderer().stats().frames) + " frames");
+    }
+    m.video = "videos/" + c.name + ".mp4";
+    m.still = "videos/" + c.name + ".png";
+  }
+
+  // compare.md
+  char head[256];
+  std::snprintf(head, sizeof head, "%d regressions, %d improvements, %d unchanged, %d added, %d missing",
+                comparison.regressions, comparison.improvements, comparison.unchanged, comparison.added,
+                comparison.missing);
+  std::string text = "# Suite comparison\n\nBaseline: `" + md(baseline.suite) + "`" +
+                     (baseline.root.empty() ? " (metrics only)" : " (" + md(baseline.root.string()) + ")") +
+                     "\n\nNew: `" + md(now.suite) + "` (" + md(now.root.string()) + ")\n\n**" + head + "**\n";
+  char tol[256];
+  std::snprintf(tol, sizeof tol,
+                "\nTolerances: time to goal %g s, closest approach %g m, final goal distance %g m, max |f| %g, "
+                "plan failures %d.\n",
+                now.tolerances.time_to_goal_s, now.tolerances.closest_approach_m,
+                now.tolerances.final_goal_distance_m, now.tolerances.max_force, now.tolerances.plan_failures);
+  text += tol;
+  const char* current = nullptr;
+  for (std::size_t i = 0; i < comparison.cases.size(); ++i) {
+    const CaseComparison& c = comparison.cases[i];
+    if (current == nullptr || std::string(current) != section(c.change)) {
+      current = section(c.change);
+      text += std::string("\n## ") + current + "\n\n";
+      if (c.change != Change::Added && c.change != Change::Missing)
+        text += "| case | outcome | time to goal (s) | closest approach (m) | final goal distance (m) | max \\|f\\| | "
+                "plan failures | video |\n|---|---|---|---|---|---|---|---|\n";
+    }
+    if (c.change == Change::Added || c.change == Change::Missing) {
+      const CaseMetrics& m = c.change == Change::Added ? *c.now : *c.baseline;
+      text += "- `" + md(c.name) + "` (" + md(m.scene) + ", " + m.plant + "): " + m.outcome + "\n";
+      continue;
+    }
+    text += "| `" + md(c.name) + "` |";
+    for (const MetricChange& m : c.metrics) text += " " + md(cell(m)) + " |";
+    text += media[i].video.empty() ? " " + md(media[i].note) + " |\n" : " [video](" + media[i].video + ") |\n";
+  }
+  sim::writeFileAtomic(dir / "compare.md", text);
+
+  // compare.html: one file, the media by relative path, so that a browser opens it from disk.
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>conav suite comparison</title>\n"
+                  "<style>body{font-family:DejaVu Sans,sans-serif;margin:2em;color:#222}table{border-collapse:collapse}"
+                  "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.worse{color:#b00020;font-weight:bold}"
+                  ".better{color:#0a7a2f;font-weight:bold}video,img{max-width:100%;margin:0.5em 0}"
+                  "h2{margin-top:1.5em}</style></head><body>\n<h1>Suite comparison</h1>\n";
+  h += "<p>Baseline: <code>" + html(baseline.suite) + "</code>" +
+       (baseline.root.empty() ? " (metrics only)" : " (" + html(baseline.root.string()) + ")") + "<br>New: <code>" +
+       html(now.suite) + "</code> (" + html(now.root.string()) + ")</p>\n<p><b>" + html(head) + "</b></p>\n<p>" +
+       html(std::string(tol).substr(1)) + "</p>\n";
+  current = nullptr;
+  bool open_table = false;
+  for (std::size_t i = 0; i < comparison.cases.size(); ++i) {
+    const CaseComparison& c = comparison.cases[i];
+    if (current == nullptr || std::string(current) != section(c.change)) {
+      if (open_table) h += "</table>\n";
+      open_table = false;
+      current = section(c.change);
+      h += std::string("<h2>") + current + "</h2>\n";
+    }
+    if (c.change == Change::Added || c.change == Change::Missing) {
+      const CaseMetrics& m = c.change == Change::Added ? *c.now : *c.baseline;
+      h += "<p><code>" + html(c.name) + "</code> (" + html(m.scene) + ", " + html(m.plant) + "): " + html(m.outcome) +
+           "</p>\n";
+      continue;
+    }
+    const bool changed = c.change == Change::Regression || c.change == Change::Improvement;
+    if (changed) {
+      h += "<h3><code>" + html(c.name) + "</code> — " + html(c.now->scene) + ", " + html(c.now->plant) + "</h3>\n<table><tr>";
+      for (const MetricChange& m : c.metrics) h += "<th>" + html(m.metric) + "</th>";
+      h += "</tr><tr>";
+      for (const MetricChange& m : c.metrics)
+        h += std::string("<td") + (m.worse ? " class=\"worse\"" : m.better ? " class=\"better\"" : "") + ">" +
+             html(cell(m)) + "</td>";
+      h += "</tr></table>\n";
+      if (!media[i].video.empty())
+        h += "<p>" + html(media[i].note) + "</p>\n<video controls loop muted src=\"" + html(media[i].video) +
+             "\"></video>\n<br><img alt=\"" + html(c.name) + "\" src=\"" + html(media[i].still) + "\">\n";
+      else if (!media[i].note.empty())
+        h += "<p>" + html(media[i].note) + "</p>\n";
+    } else {
+      if (!open_table) {
+        h += "<table><tr><th>case</th>";
+        for (const MetricChange& m : c.metrics) h += "<th>" + html(m.metric) + "</th>";
+        h += "</tr>\n";
+        open_table = true;
+      }
+      h += "<tr><td><code>" + html(c.name) + "</code></td>";
+      for (const MetricChange& m : c.metrics) h += "<td>" + html(cell(m)) + "</td>";
+      h += "</tr>\n";
+    }
+  }
+  if (open_table) h += "</table>\n";
+  h += "</body></html>\n";
+  sim::writeFileAtomic(dir / "compare.html", h);
+
+  // compare.json, for a lab's own CI scripts.
+  json j;
+  j["regressions"] = comparison.regressions;
+  j["improvements"] = comparison.improvements;
+  j["unchanged"] = comparison.unchanged;
+  j["added"] = comparison.added;
+  j["missing"] = comparison.missing;
+  j["exit_code"] = comparison.exitCode();
+  j["cases"] = json::array();
+  for (std::size_t i = 0; i < comparison.cases.size(); ++i) {
+    const CaseComparison& c = comparison.cases[i];
+    json metrics = json::object();
+    for (const MetricChange& m : c.metrics)
+      metrics[m.metric] = {{"baseline", m.baseline}, {"new", m.now}, {"worse", m.worse}, {"better", m.better}};
+    j["cases"].push_back({{"name", c.name},
+                          {"change", toString(c.change)},
+                          {"metrics", metrics},
+                          {"video", media[i].video},
+                          {"still", media[i].still}});
+  }
+  sim::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+}
+
+}  // namespace conav::suite

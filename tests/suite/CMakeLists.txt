@@ -1,0 +1,14 @@
+# conav::suite: suite files, the comparison's rules, and `conav suite run | compare | accept` end to end
+# (side-by-side videos read back with libavformat), and the repository's suite against its baseline.
+conav_test(test_suite test_suite.cpp)
+target_link_libraries(test_suite PRIVATE conav_suite conav_render)
+target_compile_definitions(test_suite PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
+add_dependencies(test_suite conav)
+
+# configs/suites/regression.yaml against configs/suites/regression.baseline.json, as a lab's CI would gate on it.
+# Exit 1 (a regression) prints the changed cases; compare.html under the build tree shows them side by side.
+add_test(NAME suite.repository_baseline
+  COMMAND ${CMAKE_COMMAND} -DCONAV=$<TARGET_FILE:conav> -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/repository -P ${CMAKE_CURRENT_SOURCE_DIR}/repository_baseline.cmake)
+# The baseline was accepted from a Release build; the sanitizer builds compile with other optimisations.
+set_tests_properties(suite.repository_baseline PROPERTIES LABELS "no-sanitizer;suite" TIMEOUT 600)
