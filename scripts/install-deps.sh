@@ -11,7 +11,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libmujoco-dev libqhull-dev \
-  libosmesa6-dev libglfw3-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev liblodepng-dev \
+  libosmesa6-dev libglfw3-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev liblodepng-dev libcairo2-dev fonts-dejavu-core \
   ffmpeg xvfb python3 clang-14 libclang-rt-14-dev \
   libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev ros-geometry-msgs ros-std-msgs \
   libvisualization-msgs-dev libtf2-msgs-dev python3-catkin-pkg python3-roslaunch python3-rosbag python3-yaml \

@@ -2,6 +2,7 @@ add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(rt)  # the real-time loop, ROS-free
+add_subdirectory(plot)  # cairo figures
 if(CONAV_WITH_MUJOCO)
   add_subdirectory(render)  # OSMesa off-screen renderer, video, overlays (needs MuJoCo)
   add_subdirectory(suite)   # regression suites and their side-by-side videos

@@ -25,6 +25,7 @@ add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(rt)
+add_subdirectory(plot)  # cairo figures
 if(TARGET conav_render)
   add_subdirectory(render)  # off-screen renderer, video, golden keyframes
   add_subdirectory(suite)   # regression suites

@@ -1,18 +1,14 @@
-// `conav report DIR... [--out DIR]`: report.md and PNG plots from batch
-// outputs: the outcome table per plant and condition (the paper's row for
-// comparison), histograms of the minimum obstacle distance with the
-// Proposition 3 bound marked, trajectory montages, and the three conditions
-// side by side on the same scenarios. Plots are drawn into an RGB buffer with
-// a built-in 5×7 font and saved with lodepng.
-#include <lodepng.h>
-
+// `conav report DIR... [--out DIR]`: report.md and its figures from batch outputs: the outcome table per
+// plant and condition (the paper's row for comparison) and outcome bars, histograms of the closest approach
+// with the Proposition 3 bound marked, trajectory montages, and the conditions side by side on the same
+// scenarios. Every figure is drawn with cairo (conav::plot) and written as PNG and PDF.
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -20,6 +16,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "conav/plot/plot.hpp"
 #include "conav/sim/batch.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/sim/scenario.hpp"
@@ -31,152 +28,19 @@ namespace conav::app {
 
 namespace {
 
-// ---- raster -----------------------------------------------------------------
-
-struct Rgb {
-  unsigned char r, g, b;
-};
-constexpr Rgb kWhite{255, 255, 255}, kBlack{0, 0, 0}, kGrid{225, 225, 225}, kAxis{60, 60, 60},
-    kBar{70, 120, 180}, kBarBad{210, 60, 50}, kBound{200, 30, 30}, kPaper{30, 110, 40}, kRobot{120, 120, 120},
-    kObstacle{150, 150, 150}, kActivation{228, 228, 228}, kPath{30, 90, 200}, kStart{20, 150, 40},
-    kGoal{200, 40, 40}, kArena{90, 90, 90};
-
-/// 5×7 glyphs, one byte per row (bit 4 = leftmost column). Lower case prints as upper case.
-const std::array<unsigned char, 7>* glyph(char c) {
-  static const std::map<char, std::array<unsigned char, 7>> font = {
-      {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}}, {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-      {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}}, {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
-      {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}}, {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
-      {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}}, {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
-      {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}}, {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
-      {'A', {0x0E, 0x11, 0x11, 0x11, 0x1F, 0x11, 0x11}}, {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
-      {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}}, {'D', {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C}},
-      {'E', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}}, {'F', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10}},
-      {'G', {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}}, {'H', {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-      {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}}, {'J', {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C}},
-      {'K', {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}}, {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
-      {'M', {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}}, {'N', {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11}},
-      {'O', {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}}, {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
-      {'Q', {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}}, {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}},
-      {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}}, {'T', {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-      {'U', {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}}, {'V', {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04}},
-      {'W', {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}}, {'X', {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11}},
-      {'Y', {0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04}}, {'Z', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F}},
-      {' ', {0, 0, 0, 0, 0, 0, 0}},                      {'.', {0, 0, 0, 0, 0, 0x0C, 0x0C}},
-      {',', {0, 0, 0, 0, 0x0C, 0x04, 0x08}},             {'-', {0, 0, 0, 0x1F, 0, 0, 0}},
-      {'+', {0, 0x04, 0x04, 0x1F, 0x04, 0x04, 0}},       {':', {0, 0x0C, 0x0C, 0, 0x0C, 0x0C, 0}},
-      {'/', {0, 0x01, 0x02, 0x04, 0x08, 0x10, 0}},       {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
-      {')', {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08}}, {'=', {0, 0, 0x1F, 0, 0x1F, 0, 0}},
-      {'%', {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03}}, {'_', {0, 0, 0, 0, 0, 0, 0x1F}},
-      {'<', {0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02}}, {'>', {0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08}},
-      {'|', {0x04, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}}, {'#', {0x0A, 0x0A, 0x1F, 0x0A, 0x1F, 0x0A, 0x0A}},
-      {'?', {0x0E, 0x11, 0x01, 0x02, 0x04, 0, 0x04}},    {'!', {0x04, 0x04, 0x04, 0x04, 0x04, 0, 0x04}},
-      {'[', {0x0E, 0x08, 0x08, 0x08, 0x08, 0x08, 0x0E}}, {']', {0x0E, 0x02, 0x02, 0x02, 0x02, 0x02, 0x0E}},
-      {'*', {0, 0x04, 0x15, 0x0E, 0x15, 0x04, 0}},       {'\'', {0x0C, 0x04, 0x08, 0, 0, 0, 0}},
-  };
-  const char u = (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c;
-  const auto it = font.find(u);
-  return it == font.end() ? &font.at('?') : &it->second;
-}
-
-class Canvas {
- public:
-  Canvas(int w, int h, Rgb bg = kWhite)
-      : w_(w), h_(h), rgb_(static_cast<std::size_t>(w * h * 3)), clip_{0, 0, w, h} {
-    rect(0, 0, w, h, bg);
-  }
-  int width() const { return w_; }
-  int height() const { return h_; }
-
-  /// Drawing outside [x0, x1) × [y0, y1) is dropped; clip() with no arguments resets it.
-  void clip(int x0 = 0, int y0 = 0, int x1 = -1, int y1 = -1) {
-    clip_ = {x0, y0, x1 < 0 ? w_ : x1, y1 < 0 ? h_ : y1};
-  }
-  void px(int x, int y, Rgb c) {
-    if (x < std::max(0, clip_[0]) || y < std::max(0, clip_[1]) || x >= std::min(w_, clip_[2]) ||
-        y >= std::min(h_, clip_[3]))
-      return;
-    auto* p = &rgb_[static_cast<std::size_t>((y * w_ + x) * 3)];
-    p[0] = c.r;
-    p[1] = c.g;
-    p[2] = c.b;
-  }
-  void rect(int x0, int y0, int x1, int y1, Rgb c) {  // filled, [x0, x1) × [y0, y1)
-    for (int y = std::max(0, y0); y < std::min(h_, y1); ++y)
-      for (int x = std::max(0, x0); x < std::min(w_, x1); ++x) px(x, y, c);
-  }
-  void frame(int x0, int y0, int x1, int y1, Rgb c) {
-    line(x0, y0, x1, y0, c);
-    line(x1, y0, x1, y1, c);
-    line(x1, y1, x0, y1, c);
-    line(x0, y1, x0, y0, c);
-  }
-  void line(double x0, double y0, double x1, double y1, Rgb c, int thick = 1, int dash = 0) {
-    const double len = std::hypot(x1 - x0, y1 - y0);
-    const int n = std::max(1, static_cast<int>(std::ceil(len * 2)));
-    for (int i = 0; i <= n; ++i) {
-      const double t = static_cast<double>(i) / n;
-      if (dash > 0 && static_cast<int>(t * len / dash) % 2 == 1) continue;
-      const int x = static_cast<int>(std::lround(x0 + t * (x1 - x0))), y = static_cast<int>(std::lround(y0 + t * (y1 - y0)));
-      rect(x - thick / 2, y - thick / 2, x - thick / 2 + thick, y - thick / 2 + thick, c);
-    }
-  }
-  void disc(double cx, double cy, double r, Rgb c) {
-    for (int y = static_cast<int>(std::floor(cy - r)); y <= static_cast<int>(std::ceil(cy + r)); ++y)
-      for (int x = static_cast<int>(std::floor(cx - r)); x <= static_cast<int>(std::ceil(cx + r)); ++x)
-        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) px(x, y, c);
-  }
-  void ring(double cx, double cy, double r, Rgb c) {
-    const int n = std::max(24, static_cast<int>(2 * M_PI * r * 1.5));
-    for (int i = 0; i < n; ++i) {
-      const double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n;
-      line(cx + r * std::cos(a0), cy + r * std::sin(a0), cx + r * std::cos(a1), cy + r * std::sin(a1), c);
-    }
-  }
-  static int textWidth(const std::string& s, int scale = 1) { return static_cast<int>(s.size()) * 6 * scale; }
-  void text(int x, int y, const std::string& s, Rgb c, int scale = 1) {  // top-left; 7·scale high
-    for (const char ch : s) {
-      const auto& g = *glyph(ch);
-      for (int row = 0; row < 7; ++row)
-        for (int col = 0; col < 5; ++col)
-          if (g[static_cast<std::size_t>(row)] & (0x10 >> col)) rect(x + col * scale, y + row * scale, x + (col + 1) * scale, y + (row + 1) * scale, c);
-      x += 6 * scale;
-    }
-  }
-  void save(const fs::path& path) const {
-    unsigned char* png = nullptr;
-    std::size_t size = 0;
-    const unsigned err =
-        lodepng_encode24(&png, &size, rgb_.data(), static_cast<unsigned>(w_), static_cast<unsigned>(h_));
-    if (err != 0) {
-      std::free(png);
-      throw sim::OutputError("cannot encode '" + path.string() + "': " + lodepng_error_text(err));
-    }
-    const std::string bytes(reinterpret_cast<const char*>(png), size);
-    std::free(png);
-    sim::writeFileAtomic(path, bytes);
-  }
-
- private:
-  int w_, h_;
-  std::vector<unsigned char> rgb_;
-  std::array<int, 4> clip_;
-};
-
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
 
-/// A "nice" tick step (1, 2 or 5 × 10^k) giving at most `max_ticks` ticks over `range`.
-double niceStep(double range, int max_ticks) {
-  if (!(range > 0)) return 1.0;
-  const double raw = range / max_ticks;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
+/// PNG (1.5 px per point) and PDF of one figure; a plotting failure is an output error.
+void figure(const fs::path& stem, double w, double h, const std::function<void(plot::Painter&)>& draw) {
+  try {
+    plot::writeFigure(stem, w, h, draw, {plot::Format::Png, plot::Format::Pdf}, 1.5);
+  } catch (const plot::PlotError& e) {
+    throw sim::OutputError(e.what());
+  }
 }
 
 // ---- the batches -----------------------------------------------------------
@@ -192,152 +56,66 @@ int conditionRank(const std::string& c) {
   return c == "proposed" ? 0 : c == "collision-only" ? 1 : c == "none" ? 2 : 3;
 }
 
-std::string upper(std::string s) {
-  for (char& c : s)
-    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  return s;
-}
+// ---- figures -----------------------------------------------------------------
 
-// ---- histogram of the minimum obstacle distance -----------------------------
-
-/// Bins of 1 cm on [0, x_max); larger distances count in the last bin.
-void drawHistogram(const Loaded& l, double x_max, const fs::path& path) {
-  constexpr int W = 640, H = 420, L = 60, R = 20, T = 58, B = 52;
-  constexpr double kBin = 0.01;
-  Canvas c(W, H);
-  const int bins = static_cast<int>(std::ceil(x_max / kBin - 1e-9));
-  std::vector<int> ok(static_cast<std::size_t>(bins), 0), bad(static_cast<std::size_t>(bins), 0);
-  int beyond = 0, y_max = 1;
+plot::OutcomeRow outcomeRow(const Loaded& l) {
+  plot::OutcomeRow r;
+  r.label = l.label;
   for (const auto& t : l.batch.trials) {
-    const double d = std::max(0.0, t.summary.min_obstacle_distance);
-    beyond += d >= x_max ? 1 : 0;
-    const auto b = static_cast<std::size_t>(std::min(bins - 1, static_cast<int>(d / kBin)));
-    (t.summary.reached_goal ? ok : bad)[b] += 1;
-    y_max = std::max(y_max, ok[b] + bad[b]);
+    switch (t.summary.outcome) {
+      case sim::Outcome::ReachedGoal: ++r.reached; break;
+      case sim::Outcome::Collided: ++r.collided; break;
+      case sim::Outcome::Timeout: ++r.timeout; break;
+      case sim::Outcome::OperatorStopped: ++r.stopped; break;
+      case sim::Outcome::Error: ++r.error; break;
+    }
   }
-  const double ystep = niceStep(y_max, 6);
-  const double y_top = std::ceil(y_max / ystep) * ystep;
-  const int pw = W - L - R, ph = H - T - B;
-  auto X = [&](double v) { return L + v / x_max * pw; };
-  auto Y = [&](double v) { return T + ph - v / y_top * ph; };
-
-  for (double v = 0; v <= y_top + 1e-9; v += ystep) {
-    c.line(L, Y(v), L + pw, Y(v), kGrid);
-    const std::string s = fmt("%.0f", v);
-    c.text(L - 6 - Canvas::textWidth(s), static_cast<int>(Y(v)) - 3, s, kAxis);
-  }
-  const double xstep = x_max > 0.6 ? 0.1 : 0.05;
-  for (double v = 0; v <= x_max + 1e-9; v += xstep) {
-    c.line(X(v), T + ph, X(v), T + ph + 4, kAxis);
-    const std::string s = fmt("%.2f", v);
-    c.text(static_cast<int>(X(v)) - Canvas::textWidth(s) / 2, T + ph + 8, s, kAxis);
-  }
-  for (int b = 0; b < bins; ++b) {
-    const int x0 = static_cast<int>(X(b * kBin)) + 1, x1 = static_cast<int>(X((b + 1) * kBin));
-    const auto i = static_cast<std::size_t>(b);
-    c.rect(x0, static_cast<int>(Y(ok[i])), x1, static_cast<int>(Y(0)), kBar);
-    c.rect(x0, static_cast<int>(Y(ok[i] + bad[i])), x1, static_cast<int>(Y(ok[i])), kBarBad);
-  }
-  c.line(L, T + ph, L + pw, T + ph, kAxis);
-  c.line(L, T, L, T + ph, kAxis);
-
-  const double bound = l.agg.proposition3_bound, radius = l.batch.params.robot.radius;
-  struct Mark {
-    double x;
-    Rgb color;
-    std::string text;
-    int dash;
-  };
-  const Mark marks[] = {{radius, kRobot, "ROBOT RADIUS R = " + fmt("%.2f", radius) + " (CONTACT)", 4},
-                        {bound, kBound, "PROP. 3 BOUND " + fmt("%.3f", bound), 0},
-                        {0.19, kPaper, "PAPER'S MINIMUM 0.19", 8}};
-  int legend_w = 0;
-  for (const Mark& m : marks) legend_w = std::max(legend_w, Canvas::textWidth(m.text));
-  const int lx = L + pw - legend_w - 34, ly = T + 6;
-  c.rect(lx - 6, ly - 5, L + pw - 4, ly + 3 * 12 + 1, kWhite);
-  c.frame(lx - 6, ly - 5, L + pw - 4, ly + 3 * 12 + 1, kGrid);
-  int row = 0;
-  for (const Mark& m : marks) {
-    if (m.x <= x_max) c.line(X(m.x), T, X(m.x), T + ph, m.color, 2, m.dash);
-    const int y = ly + 12 * row++;
-    c.line(lx, y + 3, lx + 22, y + 3, m.color, 2, m.dash > 0 ? 4 : 0);
-    c.text(lx + 28, y, m.text, m.color);
-  }
-  c.text(L, 10, upper("min obstacle distance: " + l.label), kBlack, 2);
-  c.text(L, 32,
-         std::to_string(l.agg.trials) + " TRIALS: " + std::to_string(l.agg.reached_goal) + " REACHED THE GOAL (BLUE), " +
-             std::to_string(l.agg.trials - l.agg.reached_goal) + " NOT (RED); MIN " +
-             fmt("%.3f", l.agg.min_obstacle_distance) +
-             (beyond > 0 ? "; " + std::to_string(beyond) + " > " + fmt("%.2f", x_max) + " IN LAST BIN" : ""),
-         kAxis);
-  const std::string xl = "MIN OVER THE EPISODE OF LAMBDA_O, ROBOT CENTRE TO NEAREST OBSTACLE EDGE (M)";
-  c.text(L + pw / 2 - Canvas::textWidth(xl) / 2, H - 18, xl, kAxis);
-  c.text(4, T - 14, "TRIALS", kAxis);
-  c.save(path);
+  return r;
 }
 
-// ---- trajectory tiles --------------------------------------------------------
+void drawHistogram(const Loaded& l, double x_max, const fs::path& stem) {
+  plot::DistanceHistogram h;
+  h.title = "Closest approach: " + l.label;
+  int beyond = 0;
+  for (const auto& t : l.batch.trials) {
+    h.distance.push_back(t.summary.min_obstacle_distance);
+    h.reached.push_back(t.summary.reached_goal);
+    beyond += t.summary.min_obstacle_distance >= x_max ? 1 : 0;
+  }
+  h.subtitle = std::to_string(l.agg.trials) + " trials, " + std::to_string(l.agg.reached_goal) +
+               " reached the goal; closest " + fmt("%.3f m", l.agg.min_obstacle_distance) +
+               (beyond > 0 ? "; " + std::to_string(beyond) + " beyond " + fmt("%.2f m", x_max) + " in the last bin" : "");
+  h.x_max = x_max;
+  h.bound = l.agg.proposition3_bound;
+  h.robot_radius = l.batch.params.robot.radius;
+  figure(stem, 480, 300, [&](plot::Painter& p) { plot::drawDistanceHistogram(p, {8, 6, 466, 288}, h); });
+}
 
 std::string outcomeWord(const sim::EpisodeSummary& s) {
   switch (s.outcome) {
-    case sim::Outcome::ReachedGoal: return "REACHED " + fmt("%.1f S", s.duration_s);
-    case sim::Outcome::Collided: return "COLLIDED";
-    case sim::Outcome::Timeout: return "TIMEOUT";
-    case sim::Outcome::OperatorStopped: return "STOPPED";
-    case sim::Outcome::Error: return "ERROR";
+    case sim::Outcome::ReachedGoal: return "reached after " + fmt("%.1f s", s.duration_s);
+    case sim::Outcome::Collided: return "collided";
+    case sim::Outcome::Timeout: return "timed out";
+    case sim::Outcome::OperatorStopped: return "stopped";
+    case sim::Outcome::Error: return "error";
   }
   return "?";
 }
 
-/// A scene file without an arena: the box around start, goal and obstacles, with a margin.
-sim::Arena sceneBounds(const sim::Scenario& sc) {
-  sim::Arena a{sc.start.x, sc.start.x, sc.start.y, sc.start.y};
-  auto grow = [&](double x, double y, double r) {
-    a.xmin = std::min(a.xmin, x - r);
-    a.xmax = std::max(a.xmax, x + r);
-    a.ymin = std::min(a.ymin, y - r);
-    a.ymax = std::max(a.ymax, y + r);
-  };
-  grow(sc.goal.x, sc.goal.y, 0.0);
-  for (const auto& o : sc.obstacles) grow(o.center.x(), o.center.y(), o.radius);
-  constexpr double kMargin = 0.5;
-  return {a.xmin - kMargin, a.xmax + kMargin, a.ymin - kMargin, a.ymax + kMargin};
-}
-
-void drawTile(Canvas& c, int x0, int y0, int size, const Loaded& l, const sim::TrialResult& t,
-              const std::string& heading) {
-  const sim::Scenario sc = sim::trialScenario(l.batch, t);  // the batch's own record of the scene
-  const sim::Arena arena = sc.arena.value_or(sceneBounds(sc));
-  const int top = 22, pad = 4;
-  const double span = std::max(arena.xmax - arena.xmin, arena.ymax - arena.ymin);
-  const double scale = (size - 2 * pad - top) / span;
-  const double ox = x0 + pad + ((size - 2 * pad) - (arena.xmax - arena.xmin) * scale) / 2;
-  const double oy = y0 + top + (size - top - pad) - ((size - top - pad) - (arena.ymax - arena.ymin) * scale) / 2;
-  auto X = [&](double x) { return ox + (x - arena.xmin) * scale; };
-  auto Y = [&](double y) { return oy - (y - arena.ymin) * scale; };  // y up
-
-  c.clip(x0, y0, x0 + size, y0 + size);
-  c.frame(x0, y0, x0 + size - 1, y0 + size - 1, kGrid);
-  c.frame(static_cast<int>(X(arena.xmin)), static_cast<int>(Y(arena.ymax)), static_cast<int>(X(arena.xmax)),
-          static_cast<int>(Y(arena.ymin)), kArena);
-  const double la = l.batch.params.guidance.lambda_a;
-  for (const auto& o : sc.obstacles) c.disc(X(o.center.x()), Y(o.center.y()), (o.radius + la) * scale, kActivation);
-  for (const auto& o : sc.obstacles) c.disc(X(o.center.x()), Y(o.center.y()), o.radius * scale, kObstacle);
-  c.ring(X(sc.goal.x), Y(sc.goal.y), l.batch.params.pilot.stop_distance * scale, kGoal);
-  const auto& tr = t.trajectory;
-  for (std::size_t i = 1; i < tr.size(); ++i) c.line(X(tr[i - 1].x), Y(tr[i - 1].y), X(tr[i].x), Y(tr[i].y), kPath, 2);
-  c.disc(X(sc.start.x), Y(sc.start.y), 4, kStart);
-  c.line(X(sc.start.x), Y(sc.start.y), X(sc.start.x + 0.35 * std::cos(sc.start.theta)),
-         Y(sc.start.y + 0.35 * std::sin(sc.start.theta)), kStart, 2);
-  c.line(X(sc.goal.x) - 4, Y(sc.goal.y) - 4, X(sc.goal.x) + 4, Y(sc.goal.y) + 4, kGoal, 2);
-  c.line(X(sc.goal.x) - 4, Y(sc.goal.y) + 4, X(sc.goal.x) + 4, Y(sc.goal.y) - 4, kGoal, 2);
-  if (!tr.empty() && !t.summary.reached_goal) {
-    c.ring(X(tr.back().x), Y(tr.back().y), l.batch.params.robot.radius * scale + 2, kBarBad);
-    c.ring(X(tr.back().x), Y(tr.back().y), l.batch.params.robot.radius * scale + 3, kBarBad);
+plot::TrajectoryTile tile(const Loaded& l, const sim::TrialResult& t, const std::string& heading) {
+  plot::TrajectoryTile tl;
+  tl.title = heading;
+  tl.subtitle = outcomeWord(t.summary) + ", closest " + fmt("%.3f m", t.summary.min_obstacle_distance);
+  tl.scenario = sim::trialScenario(l.batch, t);  // the batch's own record of the scene
+  for (const auto& s : t.trajectory) {
+    tl.x.push_back(s.x);
+    tl.y.push_back(s.y);
   }
-  c.text(x0 + 4, y0 + 3, heading, t.summary.reached_goal ? kBlack : kBarBad);
-  c.text(x0 + 4, y0 + 12, outcomeWord(t.summary) + ", MIN " + fmt("%.3f", t.summary.min_obstacle_distance), kAxis);
-  c.clip();
+  tl.failed = !t.summary.reached_goal;
+  tl.lambda_a = l.batch.params.guidance.lambda_a;
+  tl.stop_distance = l.batch.params.pilot.stop_distance;
+  tl.robot_radius = l.batch.params.robot.radius;
+  return tl;
 }
 
 /// Up to `count` distinct trials: failures first (at most count − 3), then the
@@ -359,23 +137,34 @@ std::vector<std::size_t> pickTrials(const Loaded& l, std::size_t count) {
   return order;
 }
 
-std::vector<std::size_t> drawMontage(const Loaded& l, const fs::path& path) {
-  constexpr int kTile = 250, kCols = 3;
+constexpr double kTile = 200;
+
+/// Tiles in a grid of `cols` columns under a title.
+void drawTiles(const fs::path& stem, const std::string& title, const std::vector<plot::TrajectoryTile>& tiles,
+               std::size_t cols) {
+  const std::size_t rows = std::max<std::size_t>(1, (tiles.size() + cols - 1) / cols);
+  figure(stem, static_cast<double>(cols) * kTile, static_cast<double>(rows) * kTile + 24, [&](plot::Painter& p) {
+    p.text(6, 16, title, 11, plot::colors::kText, plot::Align::Left, true);
+    for (std::size_t k = 0; k < tiles.size(); ++k)
+      plot::drawTrajectoryTile(
+          p, {static_cast<double>(k % cols) * kTile + 4, 24 + static_cast<double>(k / cols) * kTile + 2, kTile - 8, kTile - 6},
+          tiles[k]);
+  });
+}
+
+std::vector<std::size_t> drawMontage(const Loaded& l, const fs::path& stem) {
   const auto picked = pickTrials(l, 9);
-  const int rows = std::max(1, static_cast<int>((picked.size() + kCols - 1) / kCols));
-  Canvas c(kCols * kTile, rows * kTile + 28);
-  c.text(6, 6, upper("trajectories: " + l.label), kBlack, 2);
-  for (std::size_t k = 0; k < picked.size(); ++k) {
-    const auto& t = l.batch.trials[picked[k]];
-    drawTile(c, static_cast<int>(k % kCols) * kTile, 28 + static_cast<int>(k / kCols) * kTile, kTile, l, t,
-             "SEED " + std::to_string(t.summary.seed));
+  std::vector<plot::TrajectoryTile> tiles;
+  for (const std::size_t i : picked) {
+    const auto& t = l.batch.trials[i];
+    tiles.push_back(tile(l, t, "seed " + std::to_string(t.summary.seed)));
   }
-  c.save(path);
+  drawTiles(stem, "Trajectories: " + l.label, tiles, 3);
   return picked;
 }
 
 /// Same scenarios under each condition: rows = seeds, columns = conditions.
-std::vector<std::uint64_t> drawComparison(const std::vector<const Loaded*>& cols, const fs::path& path) {
+std::vector<std::uint64_t> drawComparison(const std::vector<const Loaded*>& cols, const fs::path& stem) {
   std::vector<std::map<std::uint64_t, const sim::TrialResult*>> by_seed(cols.size());
   for (std::size_t c = 0; c < cols.size(); ++c)
     for (const auto& t : cols[c]->batch.trials) by_seed[c][t.summary.seed] = &t;
@@ -394,14 +183,11 @@ std::vector<std::uint64_t> drawComparison(const std::vector<const Loaded*>& cols
   };
   std::stable_sort(common.begin(), common.end(), [&](std::uint64_t a, std::uint64_t b) { return score(a) > score(b); });
   common.resize(std::min<std::size_t>(common.size(), 4));
-  constexpr int kTile = 250;
-  Canvas img(static_cast<int>(cols.size()) * kTile, static_cast<int>(common.size()) * kTile + 28);
-  img.text(6, 6, upper("same scenarios, " + cols[0]->batch.meta.plant + " plant"), kBlack, 2);
-  for (std::size_t r = 0; r < common.size(); ++r)
+  std::vector<plot::TrajectoryTile> tiles;
+  for (const auto seed : common)
     for (std::size_t c = 0; c < cols.size(); ++c)
-      drawTile(img, static_cast<int>(c) * kTile, 28 + static_cast<int>(r) * kTile, kTile, *cols[c],
-               *by_seed[c][common[r]], upper(cols[c]->batch.meta.condition) + " SEED " + std::to_string(common[r]));
-  img.save(path);
+      tiles.push_back(tile(*cols[c], *by_seed[c][seed], cols[c]->batch.meta.condition + ", seed " + std::to_string(seed)));
+  drawTiles(stem, "The same scenarios, " + cols[0]->batch.meta.plant + " plant", tiles, cols.size());
   return common;
 }
 
@@ -476,6 +262,12 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
     if (!failed.empty()) r += "- " + l.label + ": " + failed + "\n";
   }
 
+  std::vector<plot::OutcomeRow> bars;
+  for (const auto& l : loaded) bars.push_back(outcomeRow(l));
+  figure(fs::path(out) / "outcomes", 480, 70 + 28.0 * static_cast<double>(bars.size()),
+         [&](plot::Painter& p) { plot::drawOutcomeBars(p, {8, 6, 466, 58 + 28.0 * static_cast<double>(bars.size())}, "Outcomes", bars); });
+  r += "\n![Outcomes](outcomes.png)\n";
+
   std::map<std::string, std::vector<const Loaded*>> by_plant;
   for (const auto& l : loaded)
     by_plant[l.batch.meta.plant + (l.batch.meta.op == "pilot" ? "" : " " + l.batch.meta.op)].push_back(&l);
@@ -493,7 +285,7 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
     r += "\n|";
     for (const auto* l : group) {
       const std::string png = "hist-" + slug(l->label) + ".png";
-      drawHistogram(*l, x_max, fs::path(out) / png);
+      drawHistogram(*l, x_max, fs::path(out) / ("hist-" + slug(l->label)));
       r += " ![" + l->label + "](" + png + ") |";
     }
     r += "\n\n";
@@ -502,11 +294,12 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
   r += "## Trajectories\n\n";
   r += "Top-down, y up. Grey discs: obstacles; light grey: the f_c activation band lambda_a around them; green: "
        "start and heading; red cross and circle: goal and the pilot's stop distance; blue: the robot's path; a red "
-       "ring marks where a failed trial ended. Tiles: failures first, then the closest passes.\n\n";
+       "ring marks where a failed trial ended; axes in metres with a scale bar. Tiles: failures first, then the "
+       "closest passes. Every figure is also a PDF next to its PNG.\n\n";
   for (const auto& [plant, group] : by_plant) {
     if (group.size() > 1) {
       const std::string png = "compare-" + slug(plant) + ".png";
-      const auto seeds = drawComparison(group, fs::path(out) / png);
+      const auto seeds = drawComparison(group, fs::path(out) / ("compare-" + slug(plant)));
       if (!seeds.empty()) {
         r += "### " + plant + ": the same scenarios under each condition\n\nColumns:";
         for (const auto* l : group) r += " " + l->batch.meta.condition;
@@ -517,7 +310,7 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
     }
     for (const auto* l : group) {
       const std::string png = "montage-" + slug(l->label) + ".png";
-      const auto picked = drawMontage(*l, fs::path(out) / png);
+      const auto picked = drawMontage(*l, fs::path(out) / ("montage-" + slug(l->label)));
       r += "### " + l->label + "\n\nSeeds";
       for (const auto i : picked) r += " " + std::to_string(l->batch.trials[i].summary.seed);
       r += ".\n\n![" + l->label + "](" + png + ")\n\n";
@@ -606,7 +399,7 @@ int runReport(const std::vector<std::string>& dirs, std::string out) {
     std::fprintf(stderr, "conav report: %s\n", e.what());
     return kExitBadInput;
   }
-  std::printf("conav report: wrote %s/report.md and its plots from %zu batch director%s\n", out.c_str(),
+  std::printf("conav report: wrote %s/report.md and its figures (PNG and PDF) from %zu batch director%s\n", out.c_str(),
               loaded.size(), loaded.size() == 1 ? "y" : "ies");
   return 0;
 }
@@ -618,7 +411,8 @@ void addReportCommand(CLI::App& app, Registry& registry) {
   auto out = std::make_shared<std::string>();
   auto* sub = app.add_subcommand(
       "report",
-      "Write report.md and PNG plots (outcome table, minimum-distance histograms, trajectory montages) from "
+      "Write report.md and its figures as PNG and PDF (outcome table and bars, closest-approach histograms, "
+      "trajectory montages) from "
       "`conav batch` outputs or `conav sweep` folders (every cell); give several to put conditions and plants side by "
       "side.\n"
       "Example: conav report out/kin-proposed out/kin-collision-only out/kin-none --out out/report");

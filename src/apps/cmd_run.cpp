@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "conav/config/params_yaml.hpp"
+#include "conav/plot/plot.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/log_reader.hpp"
 #include "conav/sim/logs.hpp"
@@ -116,6 +117,17 @@ sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& a) {
   return spec;
 }
 
+void writeEpisodeFigure(const fs::path& run_dir) {
+  try {
+    const plot::EpisodeFigure e = plot::readEpisodeFigure(run_dir);
+    plot::writeFigure(run_dir / "figure", plot::kEpisodeFigureWidth, plot::kEpisodeFigureHeight, [&](plot::Painter& p) {
+      plot::drawEpisodeFigure(p, {0, 0, plot::kEpisodeFigureWidth, plot::kEpisodeFigureHeight}, e);
+    });
+  } catch (const plot::PlotError& e) {
+    throw sim::OutputError(e.what());
+  }
+}
+
 namespace {
 
 struct RunArgs {
@@ -154,12 +166,15 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
 #ifdef CONAV_WITH_RENDER
     if (video) {
       observers.push_back(video.get());
-      wrote += ",episode.mp4,summary.png";
+      wrote += ",episode.mp4,summary.png,figure.png,figure.pdf";
     }
 #endif
     sim::writeFileAtomic(fs::path(out) / "scenario.yaml", sim::dumpScenario(spec.scenario));
     const sim::EpisodeSummary s = sim::runEpisode(spec, observers);
     sim::writeFileAtomic(fs::path(out) / "summary.json", sim::summaryJson(s));
+#ifdef CONAV_WITH_RENDER
+    if (video) writeEpisodeFigure(out);  // the paper's Fig. 5 for this episode, from the files just written
+#endif
     std::printf("%s: %s after %.2f s (%lld steps, %d plans, %d failed), min obstacle distance %.3f m, "
                 "final goal distance %.3f m, max |f| %.3f; wrote %s/{%s}\n",
                 spec.scenario.source.c_str(), sim::toString(s.outcome), s.duration_s,
@@ -193,7 +208,7 @@ void addRunCommand(CLI::App& app, Registry& registry) {
   auto* sub = app.add_subcommand(
       "run", "Run one episode and write log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml and summary.json "
              "(docs/outputs.md; with --video also "
-             "episode.mp4 and summary.png)");
+             "episode.mp4, summary.png and figure.png/.pdf, the paper's Fig. 5 for the episode)");
   addEpisodeOptions(sub, *args);
   sub->add_option("--out", run->out, "output directory (created if missing)")->required();
 #ifdef CONAV_WITH_RENDER

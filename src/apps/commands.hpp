@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <utility>
@@ -78,6 +79,9 @@ void addVideoOptions(CLI::App* sub, VideoArgs& args);
 render::RenderOptions toRenderOptions(const VideoArgs& args);
 /// `conav render` (cmd_render.cpp) and `conav bench render` (cmd_bench_render.cpp).
 void addRenderCommand(CLI::App& app, Registry& registry);
+/// DIR/figure.png and DIR/figure.pdf: the paper's Fig. 5 for the episode in run folder DIR (conav::plot).
+/// Throws sim::OutputError.
+void writeEpisodeFigure(const std::filesystem::path& run_dir);
 void addBenchRenderCommand(CLI::App& bench, Registry& registry);
 /// `conav bench <what>`: registered on the `bench` subcommand.
 void addBenchCommands(CLI::App& bench, Registry& registry);

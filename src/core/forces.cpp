@@ -32,4 +32,10 @@ ForceCommand worldToCommand(const Vec2& f, double theta, double angular_gain) {
   return {f.x() * c + f.y() * s, angular_gain * (-f.x() * s + f.y() * c)};
 }
 
+Vec2 commandToWorld(const ForceCommand& f, double theta, double angular_gain) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double fn = angular_gain != 0.0 ? f.w / angular_gain : 0.0;
+  return {f.v * c - fn * s, f.v * s + fn * c};
+}
+
 }  // namespace conav::core

@@ -46,9 +46,9 @@ void EpisodeTrace::step(const sim::LogRow& r) {
   s.step = r.step;
   s.pose = r.pose;
   s.command = r.command;
-  s.fc_world = commandToWorld(r.fc, r.pose.theta, s.angular_gain);
-  s.fo_world = commandToWorld(r.fo, r.pose.theta, s.angular_gain);
-  s.f_world = commandToWorld(r.f, r.pose.theta, s.angular_gain);
+  s.fc_world = core::commandToWorld(r.fc, r.pose.theta, s.angular_gain);
+  s.fo_world = core::commandToWorld(r.fo, r.pose.theta, s.angular_gain);
+  s.f_world = core::commandToWorld(r.f, r.pose.theta, s.angular_gain);
   s.f = r.f;
   s.f_norm = std::hypot(r.f.v, r.f.w);
   s.lambda_o = r.lambda_o;

@@ -204,12 +204,6 @@ OverlayToggles parseOverlayToggles(const std::string& spec) {
   return t;
 }
 
-core::Vec2 commandToWorld(const core::ForceCommand& f, double theta, double angular_gain) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  const double fn = angular_gain != 0.0 ? f.w / angular_gain : 0.0;
-  return {f.v * c - fn * s, f.v * s + fn * c};
-}
-
 Overlays::Overlays(OverlayStyle style) : style_(style), figure_(std::make_unique<mjvFigure>()) {
   mjv_defaultFigure(figure_.get());
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "conav/plot/plot.hpp"
 #include "conav/render/episode_render.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/suite/suite.hpp"
@@ -51,7 +52,7 @@ std::optional<fs::path> runFolder(const SuiteResult& r, const CaseMetrics* m) {
 }
 
 struct Media {
-  std::string video, still;  ///< relative to the comparison folder; empty: none
+  std::string video, still, figure;  ///< relative to the comparison folder; empty: none
   std::string note;          ///< why there is none, or what it shows
 };
 
@@ -115,6 +116,21 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
     }
     m.video = "videos/" + c.name + ".mp4";
     m.still = "videos/" + c.name + ".png";
+    // The paper's Fig. 5 of each run, baseline above new, in PNG and PDF.
+    std::vector<plot::EpisodeFigure> figures;
+    if (const auto before = runFolder(baseline, c.baseline)) {
+      figures.push_back(plot::readEpisodeFigure(*before));
+      figures.back().title = "baseline — " + figures.back().title;
+    }
+    figures.push_back(plot::readEpisodeFigure(*after));
+    figures.back().title = "new — " + figures.back().title;
+    const double w = plot::kEpisodeFigureWidth, h = plot::kEpisodeFigureHeight;
+    plot::writeFigure(dir / "videos" / (c.name + "-figure"), w, h * static_cast<double>(figures.size()),
+                      [&](plot::Painter& p) {
+                        for (std::size_t k = 0; k < figures.size(); ++k)
+                          plot::drawEpisodeFigure(p, {0, h * static_cast<double>(k), w, h}, figures[k]);
+                      });
+    m.figure = "videos/" + c.name + "-figure.png";
   }
 
   // compare.md
@@ -149,7 +165,8 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
     }
     text += "| `" + md(c.name) + "` |";
     for (const MetricChange& m : c.metrics) text += " " + md(cell(m)) + " |";
-    text += media[i].video.empty() ? " " + md(media[i].note) + " |\n" : " [video](" + media[i].video + ") |\n";
+    text += media[i].video.empty() ? " " + md(media[i].note) + " |\n"
+                                   : " [video](" + media[i].video + "), [figure](" + media[i].figure + ") |\n";
   }
   sim::writeFileAtomic(dir / "compare.md", text);
 
@@ -190,7 +207,8 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
       h += "</tr></table>\n";
       if (!media[i].video.empty())
         h += "<p>" + html(media[i].note) + "</p>\n<video controls loop muted src=\"" + html(media[i].video) +
-             "\"></video>\n<br><img alt=\"" + html(c.name) + "\" src=\"" + html(media[i].still) + "\">\n";
+             "\"></video>\n<br><img alt=\"" + html(c.name) + "\" src=\"" + html(media[i].still) + "\">\n<br><img alt=\"" +
+             html(c.name) + ": force and distances over time\" src=\"" + html(media[i].figure) + "\">\n";
       else if (!media[i].note.empty())
         h += "<p>" + html(media[i].note) + "</p>\n";
     } else {
@@ -227,6 +245,7 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
                           {"change", toString(c.change)},
                           {"metrics", metrics},
                           {"video", media[i].video},
+                          {"figure", media[i].figure},
                           {"still", media[i].still}});
   }
   sim::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");

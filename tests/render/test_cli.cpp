@@ -54,7 +54,7 @@ TEST(RenderCli, RunWithVideoWritesAPlayableVideoAndTheSummaryStill) {
   const fs::path out = tempDir("run");
   const Result r = run(kRun + " --video" + kSmall + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"log.csv", "plans.csv", "paths.csv", "config.yaml", "summary.json", "scenario.yaml", "episode.mp4", "summary.png"})
+  for (const char* f : {"log.csv", "plans.csv", "paths.csv", "config.yaml", "summary.json", "scenario.yaml", "episode.mp4", "summary.png", "figure.png", "figure.pdf"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();

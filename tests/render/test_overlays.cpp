@@ -92,7 +92,7 @@ TEST(Overlays, CommandToWorldInvertsWorldToCommand) {
   for (int i = 0; i < 2000; ++i) {
     const core::Vec2 F(u(rng), u(rng));
     const double theta = u(rng), gain = 0.2 + std::abs(u(rng));
-    const core::Vec2 back = render::commandToWorld(core::worldToCommand(F, theta, gain), theta, gain);
+    const core::Vec2 back = core::commandToWorld(core::worldToCommand(F, theta, gain), theta, gain);
     ASSERT_NEAR((back - F).norm(), 0.0, 1e-12) << i;
   }
 }

@@ -493,8 +493,11 @@ static void checkReportWritesMarkdownAndPlots() {
       ++pngs;
       EXPECT_EQ(slurp(e.path()).substr(1, 3), "PNG") << e.path();
       EXPECT_NE(md.find(e.path().filename().string()), std::string::npos) << e.path();
+      fs::path pdf = e.path();
+      pdf.replace_extension(".pdf");  // every figure also as a PDF
+      EXPECT_EQ(slurp(pdf).substr(0, 5), "%PDF-") << pdf;
     }
-  EXPECT_EQ(pngs, 5);  // 2 histograms, 2 montages, 1 side-by-side comparison
+  EXPECT_EQ(pngs, 6);  // outcome bars, 2 histograms, 2 montages, 1 side-by-side comparison
 
   const Result several = run("report " + tmp("j2").string() + " " + tmp("none").string());
   EXPECT_EQ(several.code, 2);

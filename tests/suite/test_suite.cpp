@@ -200,6 +200,9 @@ TEST(SuiteCli, RunCompareAcceptEndToEnd) {
     EXPECT_EQ(info.height, 120);
     EXPECT_GT(info.frames, 10);
     EXPECT_TRUE(fs::exists(diff / c["still"].get<std::string>()));
+    const std::string figure = c["figure"];  // both runs' Fig. 5, PNG and PDF
+    EXPECT_TRUE(fs::exists(diff / figure));
+    EXPECT_EQ(slurp(diff / (figure.substr(0, figure.size() - 4) + ".pdf")).substr(0, 5), "%PDF-");
     EXPECT_NE(slurp(diff / "compare.md").find("`" + name + "`"), std::string::npos);
     EXPECT_NE(slurp(diff / "compare.html").find("src=\"videos/" + name + ".mp4\""), std::string::npos);
   }

@@ -32,4 +32,7 @@ Vec2 obstacleForce(const Vec2& u_o, double lambda_p, const GuidanceParams& param
 /// heading and n its left normal (forward/back ↔ v, left/right ↔ ω).
 ForceCommand worldToCommand(const Vec2& force, double theta, double angular_gain);
 
+/// The inverse, for drawing: F = f_v·h + (f_ω / gain)·n (the n part is 0 when the gain is 0).
+Vec2 commandToWorld(const ForceCommand& f, double theta, double angular_gain);
+
 }  // namespace conav::core

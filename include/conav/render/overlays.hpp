@@ -146,8 +146,4 @@ class Overlays {
   std::unique_ptr<mjvFigure> figure_;
 };
 
-/// World-frame force from its command-space form (inverse of core::worldToCommand):
-/// F = f_v h + (f_ω / gain) n.
-core::Vec2 commandToWorld(const core::ForceCommand& f, double theta, double angular_gain);
-
 }  // namespace conav::render
