@@ -129,8 +129,8 @@ core::Params parseParams(const std::string& text, const std::string& source, con
                            ", got a non-scalar" + lineOf(item.second));
         continue;
       }
-      std::string why;
-      if (!setParamFromText(params, *info, item.second.Scalar(), why)) problems.push_back(why + lineOf(item.second));
+      std::string rule;
+      if (!setParamFromText(params, *info, item.second.Scalar(), rule)) problems.push_back(rule + lineOf(item.second));
     }
   }
   for (const auto& e : core::validate(params)) problems.push_back(e.message());

@@ -6,10 +6,12 @@ namespace conav::core {
 
 double steeringHeading(double phi, const ControlLawGains& g) { return std::atan(-g.k_phi * phi); }
 
-double curvature(const Egocentric& c, const ControlLawGains& g) {
+double curvature(const Egocentric& c, const ControlLawGains& g) { return curvature(c, std::sin(c.delta), g); }
+
+double curvature(const Egocentric& c, double sin_delta, const ControlLawGains& g) {
   const double kp = g.k_phi * c.phi;
-  const double bracket = g.k_delta * (c.delta - steeringHeading(c.phi, g)) +
-                         (1.0 + g.k_phi / (1.0 + kp * kp)) * std::sin(c.delta);
+  const double bracket =
+      g.k_delta * (c.delta - steeringHeading(c.phi, g)) + (1.0 + g.k_phi / (1.0 + kp * kp)) * sin_delta;
   return -bracket / c.r;
 }
 

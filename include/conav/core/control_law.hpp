@@ -22,6 +22,8 @@ double steeringHeading(double phi, const ControlLawGains& gains);
 /// Curvature of the control law:
 /// κ = −(1/r)·[kδ(δ − atan(−kφ φ)) + (1 + kφ/(1+(kφ φ)²))·sin δ].
 double curvature(const Egocentric& coords, const ControlLawGains& gains);
+/// The same with sin δ given (a rollout knows it from its carried heading without a sine).
+double curvature(const Egocentric& coords, double sin_delta, const ControlLawGains& gains);
 
 /// Full control law: v = v_max / (1 + β|κ|^λ), ω = κ v, from robot to target.
 Twist controlLaw(const Pose2& robot, const Pose2& target, double v_max, const ControlLawGains& gains);

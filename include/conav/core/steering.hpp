@@ -39,25 +39,61 @@ inline Pose2 advanceArc(const Pose2& p, double kappa, double ds) {
   return {p.x + dx, p.y + dy, wrapAngle(p.theta + dth)};
 }
 
+/// advanceArc with the heading's cosine and sine carried from the step before (updated here), so that a
+/// step needs no sine or cosine: with Δθ = κ·ds, the chord is ds·(sinc Δθ·h + ((cos Δθ − 1)/Δθ)·n) for the
+/// heading h = (c, s) and its normal, and (c, s) turns by the rotation (cos Δθ, sin Δθ). For |Δθ| ≤ 0.1 (every
+/// step of a rollout with |κ| ≤ 5 /m and ds ≤ 2 cm) both factors are their Taylor series to x⁸, whose
+/// remainder (< 3e-18) is below a double's resolution; larger turns use sin and cos.
+inline Pose2 advanceArcCarried(const Pose2& p, double& c, double& s, double kappa, double ds) {
+  const double dth = kappa * ds;
+  double sinc, cm1;  // sin(Δθ)/Δθ and (cos(Δθ) − 1)/Δθ
+  if (std::abs(dth) <= 0.1) {
+    const double x2 = dth * dth;
+    sinc = 1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880))));
+    cm1 = dth * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800)))));
+  } else {
+    sinc = std::sin(dth) / dth;
+    cm1 = (std::cos(dth) - 1.0) / dth;
+  }
+  const Pose2 next{p.x + ds * (c * sinc + s * cm1), p.y + ds * (s * sinc - c * cm1), wrapAngle(p.theta + dth)};
+  const double sn = sinc * dth, cm = cm1 * dth;  // sin Δθ, cos Δθ − 1
+  const double c1 = c + (c * cm - s * sn), s1 = s + (s * cm + c * sn);
+  c = c1;
+  s = s1;
+  return next;
+}
+
 /// Drives the control law's geometric path from `from` toward `to`, calling
 /// `visit(pose)` for every pose after `from` (return false to stop: blocked).
 /// The last step is shortened so the rollout ends as close to `to` as the
-/// curvature allows.
+/// curvature allows. Per step one atan2 (the line of sight) and one atan (the
+/// law's steering heading): sin δ comes from the carried heading,
+/// sin δ = (sin θ·dx − cos θ·dy)/r, and the arc from advanceArcCarried.
 template <class Visit>
 RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains& gains, const RolloutLimits& lim,
                       Visit&& visit) {
   RolloutResult res;
   Pose2 pose = from;
   res.end = from;
+  double c = std::cos(from.theta), s = std::sin(from.theta);
+  auto range = [&](double& dx, double& dy) {
+    dx = to.x - pose.x;
+    dy = to.y - pose.y;
+    return std::sqrt(dx * dx + dy * dy);
+  };
+  double dx = 0.0, dy = 0.0;
   while (res.length < lim.max_length - 1e-12) {
-    const Egocentric c = egocentric(pose, to);
-    if (c.r < lim.reach_position) {
+    const double r = range(dx, dy);
+    if (r < lim.reach_position) {
       res.reached = true;
       break;
     }
-    const double kappa = std::clamp(curvature(c, gains), -lim.max_curvature, lim.max_curvature);
-    const double ds = std::min({lim.step, lim.max_length - res.length, std::max(c.r, 0.25 * lim.reach_position)});
-    pose = advanceArc(pose, kappa, ds);
+    const double los = std::atan2(dy, dx);
+    const Egocentric e{r, wrapAngle(to.theta - los), wrapAngle(pose.theta - los)};
+    const double kappa =
+        std::clamp(curvature(e, (s * dx - c * dy) / r, gains), -lim.max_curvature, lim.max_curvature);
+    const double ds = std::min({lim.step, lim.max_length - res.length, std::max(r, 0.25 * lim.reach_position)});
+    pose = advanceArcCarried(pose, c, s, kappa, ds);
     if (!visit(static_cast<const Pose2&>(pose))) {
       res.blocked = true;
       return res;
@@ -65,7 +101,7 @@ RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains&
     res.length += ds;
     res.end = pose;
   }
-  if (!res.reached && egocentric(pose, to).r < lim.reach_position) res.reached = true;
+  if (!res.reached && range(dx, dy) < lim.reach_position) res.reached = true;
   res.heading_error = wrapAngle(res.end.theta - to.theta);
   return res;
 }
