@@ -27,6 +27,7 @@ seeds() {  # the repository's files that are inputs of a target
   case "$1" in
     fuzz_config_yaml) ls configs/*.yaml ;;
     fuzz_scenario_yaml) ls configs/scenarios/*.yaml tests/sim/scenarios/*.yaml ;;
+    fuzz_suite) ls configs/suites/* ;;
   esac
 }
 failed=0

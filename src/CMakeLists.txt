@@ -5,8 +5,8 @@ add_subdirectory(rt)  # the real-time loop, ROS-free
 add_subdirectory(plot)  # cairo figures
 if(CONAV_WITH_MUJOCO)
   add_subdirectory(render)  # OSMesa off-screen renderer, video, overlays (needs MuJoCo)
-  add_subdirectory(suite)   # regression suites and their side-by-side videos
 endif()
+add_subdirectory(suite)  # regression suites (their running and videos with the renderer)
 add_subdirectory(apps)
 if(CONAV_WITH_ROS)
   add_subdirectory(ros)

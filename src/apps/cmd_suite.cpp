@@ -80,6 +80,9 @@ int compareCommand(const SuiteCompareArgs& a) {
     now = suite::readSuiteResult(a.now);
     if (!now.complete)
       throw suite::SuiteError(a.now + ": an unfinished suite run (finish it with `conav suite run ... --resume`)");
+    if (!base.complete)
+      throw suite::SuiteError(a.baseline + ": an unfinished suite run cannot be a baseline (its missing cases would "
+                                           "count as added)");
     if (!a.no_videos) {
       render::RenderOptions o;
       o.video.width = a.width;

@@ -131,8 +131,10 @@ void drawDistanceHistogram(Painter& p, const Box& box, const DistanceHistogram& 
   std::vector<int> ok(static_cast<std::size_t>(bins), 0), bad(static_cast<std::size_t>(bins), 0);
   int y_max = 1;
   for (std::size_t i = 0; i < h.distance.size(); ++i) {
-    const double d = std::max(0.0, h.distance[i]);
-    const auto b = static_cast<std::size_t>(std::min(bins - 1, static_cast<int>(d / h.bin)));
+    const double d = std::max(0.0, h.distance[i]);  // NaN → 0
+    // +inf (no obstacle, an error trial) and everything beyond x_max count in the last bin.
+    const double k = d / h.bin;
+    const auto b = static_cast<std::size_t>(!(k < bins - 1) ? bins - 1 : static_cast<int>(k));
     (i < h.reached.size() && h.reached[i] ? ok : bad)[b] += 1;
     y_max = std::max(y_max, ok[b] + bad[b]);
   }
@@ -208,11 +210,13 @@ EpisodeFigure readEpisodeFigure(const fs::path& dir) {
   e.title = e.scenario.source;
   std::ifstream in(dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_object() && j.contains("outcome") && j.contains("duration_s"))
-    e.title = fs::path(j.value("scenario", e.scenario.source)).filename().string() + ": " +
-              j["outcome"].get<std::string>() + " after " + fmt("%.2f s", j["duration_s"].get<double>()) + " (" +
-              j.value("plant", std::string("?")) + ", " + j.value("operator", std::string("?")) + ", " +
-              j.value("condition", std::string("?")) + ")";
+  auto text = [&](const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string("?");
+  };
+  if (j.is_object() && j.contains("outcome") && j.contains("duration_s") && j["duration_s"].is_number())
+    e.title = fs::path(text("scenario")).filename().string() + ": " + text("outcome") + " after " +
+              fmt("%.2f s", j["duration_s"].get<double>()) + " (" + text("plant") + ", " + text("operator") + ", " +
+              text("condition") + ")";
   return e;
 }
 

@@ -166,12 +166,14 @@ void Axes::draw(Painter& p, const std::string& xlabel, const std::string& ylabel
                 const char* yfmt, int xticks, int yticks) const {
   const double left = X(x0_), right = X(x1_), top = Y(y1_), bottom = Y(y0_);
   const double xs = niceStep(x1_ - x0_, xticks), ys = niceStep(y1_ - y0_, yticks);
-  for (double v = std::ceil(x0_ / xs - 1e-9) * xs; v <= x1_ + 1e-9 * xs; v += xs) {
+  int guard = 0;  // a range far from 0 (v + step == v) must not loop for ever
+  for (double v = std::ceil(x0_ / xs - 1e-9) * xs; v <= x1_ + 1e-9 * xs && guard < 200; v += xs, ++guard) {
     p.line(X(v), top, X(v), bottom, colors::kGrid, 0.5);
     p.line(X(v), bottom, X(v), bottom + 3, colors::kAxis, 0.8);
     p.text(X(v), bottom + 12, fmt(xfmt, std::abs(v) < 1e-12 ? 0.0 : v), 7.5, colors::kAxis, Align::Centre);
   }
-  for (double v = std::ceil(y0_ / ys - 1e-9) * ys; v <= y1_ + 1e-9 * ys; v += ys) {
+  guard = 0;
+  for (double v = std::ceil(y0_ / ys - 1e-9) * ys; v <= y1_ + 1e-9 * ys && guard < 200; v += ys, ++guard) {
     p.line(left, Y(v), right, Y(v), colors::kGrid, 0.5);
     p.line(left - 3, Y(v), left, Y(v), colors::kAxis, 0.8);
     p.text(left - 5, Y(v) + 2.6, fmt(yfmt, std::abs(v) < 1e-12 ? 0.0 : v), 7.5, colors::kAxis, Align::Right);

@@ -133,9 +133,10 @@ double LogHistogram::binHi(std::size_t b) const {
 }
 
 void LogHistogram::addToBin(long long b, long long count) {
-  if (b < 0 || static_cast<std::size_t>(b) >= bins_.size() || count < 0)
+  if (b < 0 || static_cast<std::size_t>(b) >= bins_.size() || count < 0 ||
+      count > std::numeric_limits<std::int64_t>::max() / 2048 - bins_[static_cast<std::size_t>(b)])
     throw BatchError("histogram bin " + std::to_string(b) + " with count " + std::to_string(count) +
-                     " (bins are 0.." + std::to_string(bins_.size() - 1) + ", counts 0 or more)");
+                     " (bins are 0.." + std::to_string(bins_.size() - 1) + ", counts 0 or more, at most 2^52 in a bin)");
   bins_[static_cast<std::size_t>(b)] += count;
 }
 

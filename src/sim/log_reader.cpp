@@ -170,9 +170,12 @@ LogReader::LogReader(const fs::path& path) : path_(path) {
         extra_ = (e.force_updated ? 1 : 0) + (e.sensed ? 3 : 0);
       }
   }
-  if (!ok)
+  if (!ok) {
+    std::fclose(file_);  // the destructor does not run for a constructor that throws
+    file_ = nullptr;
     throw LogError(path.string() + ":1: not a conav log.csv (header is '" + line_.substr(0, 80) + "', expected '" +
                    logCsvHeader() + "')");
+  }
 }
 
 LogReader::~LogReader() {

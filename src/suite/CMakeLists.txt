@@ -1,5 +1,13 @@
-# conav::suite — regression suites: suite files, running their cases on the batch engine, comparing with a
-# baseline, side-by-side videos (needs the off-screen renderer). Used by `conav suite`; not installed.
-add_library(conav_suite suite.cpp compare_report.cpp)
-target_link_libraries(conav_suite PUBLIC conav_sim conav_render PRIVATE conav_plot conav_config yaml-cpp nlohmann_json::nlohmann_json)
-conav_warnings(conav_suite)
+# conav::suite — regression suites.
+#   conav_suite_files  suite files, suite.json, the comparison's rules (sim + config only: fuzzed without MuJoCo)
+#   conav_suite        running the cases and the comparison's pages and side-by-side videos (needs the renderer)
+# Used by `conav suite`; not installed.
+add_library(conav_suite_files suite_files.cpp)
+target_link_libraries(conav_suite_files PUBLIC conav_sim PRIVATE conav_config yaml-cpp nlohmann_json::nlohmann_json)
+conav_warnings(conav_suite_files)
+
+if(TARGET conav_render)
+  add_library(conav_suite suite_run.cpp compare_report.cpp)
+  target_link_libraries(conav_suite PUBLIC conav_suite_files conav_render PRIVATE conav_plot nlohmann_json::nlohmann_json)
+  conav_warnings(conav_suite)
+endif()

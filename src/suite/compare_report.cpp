@@ -30,9 +30,15 @@ std::string html(const std::string& s) {
   return out;
 }
 
+/// Text for a Markdown table cell or code span: no '|', '`' or line breaks of its own.
 std::string md(const std::string& s) {
   std::string out;
-  for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  for (const char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '`') out += '\'';
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
   return out;
 }
 
@@ -95,42 +101,56 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
       m.note = "no video: the new result has no run folder for this case";
       continue;
     }
-    sim::prepareOutputDir(dir / "videos");
-    const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
-    const render::EpisodeFiles b_files = render::readEpisodeFiles(*after, std::nullopt);
-    if (const auto before = runFolder(baseline, c.baseline)) {
-      const render::EpisodeFiles a_files = render::readEpisodeFiles(*before, std::nullopt);
-      const render::RenderStats s = render::renderSideBySide(a_files, caption("baseline", *c.baseline), b_files,
-                                                             caption("new", *c.now), half, video, still);
-      m.note = "baseline left, new right";
-      if (log) log(c.name + ": side-by-side video, " + std::to_string(s.frames) + " frames");
-    } else {
-      render::RenderOptions one = half;
-      render::EpisodeReplay replay(b_files, one, video, still);
-      replay.renderer().setCaption(caption("new", *c.now));
-      while (replay.advance()) {
+    if (c.now->outcome == "error") {
+      m.note = "no video: the new run of this case is an error (" + c.now->error + ")";
+      continue;
+    }
+    // A case whose media cannot be made says why in the tables; the verdict and the exit code stand.
+    try {
+      sim::prepareOutputDir(dir / "videos");
+      sim::prepareOutputDir(dir / "figures");
+      const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
+      const render::EpisodeFiles b_files = render::readEpisodeFiles(*after, std::nullopt);
+      const auto before = c.baseline != nullptr && c.baseline->outcome != "error" ? runFolder(baseline, c.baseline)
+                                                                                  : std::nullopt;
+      if (before) {
+        const render::EpisodeFiles a_files = render::readEpisodeFiles(*before, std::nullopt);
+        const render::RenderStats s = render::renderSideBySide(a_files, caption("baseline", *c.baseline), b_files,
+                                                               caption("new", *c.now), half, video, still);
+        m.note = "baseline left, new right";
+        if (log) log(c.name + ": side-by-side video, " + std::to_string(s.frames) + " frames");
+      } else {
+        render::EpisodeReplay replay(b_files, half, video, still);
+        replay.renderer().setCaption(caption("new", *c.now));
+        while (replay.advance()) {
+        }
+        replay.renderer().finish(caption("new", *c.now));
+        m.note = "the new run (the baseline holds metrics only)";
+        if (log) log(c.name + ": video of the new run, " + std::to_string(replay.renderer().stats().frames) + " frames");
       }
-      replay.renderer().finish(caption("new", *c.now));
-      m.note = "the new run (the baseline holds metrics only)";
-      if (log) log(c.name + ": video of the new run, " + std::to_string(replay.renderer().stats().frames) + " frames");
+      m.video = "videos/" + c.name + ".mp4";
+      m.still = "videos/" + c.name + ".png";
+      // The paper's Fig. 5 of each run, baseline above new, in PNG and PDF.
+      std::vector<plot::EpisodeFigure> figures;
+      if (before) {
+        figures.push_back(plot::readEpisodeFigure(*before));
+        figures.back().title = "baseline — " + figures.back().title;
+      }
+      figures.push_back(plot::readEpisodeFigure(*after));
+      figures.back().title = "new — " + figures.back().title;
+      const double w = plot::kEpisodeFigureWidth, h = plot::kEpisodeFigureHeight;
+      plot::writeFigure(dir / "figures" / c.name, w, h * static_cast<double>(figures.size()), [&](plot::Painter& p) {
+        for (std::size_t k = 0; k < figures.size(); ++k)
+          plot::drawEpisodeFigure(p, {0, h * static_cast<double>(k), w, h}, figures[k]);
+      });
+      m.figure = "figures/" + c.name + ".png";
+    } catch (const std::exception& e) {
+      m.note = std::string("no video: ") + e.what();
+      m.video.clear();
+      m.still.clear();
+      m.figure.clear();
+      if (log) log(c.name + ": " + m.note);
     }
-    m.video = "videos/" + c.name + ".mp4";
-    m.still = "videos/" + c.name + ".png";
-    // The paper's Fig. 5 of each run, baseline above new, in PNG and PDF.
-    std::vector<plot::EpisodeFigure> figures;
-    if (const auto before = runFolder(baseline, c.baseline)) {
-      figures.push_back(plot::readEpisodeFigure(*before));
-      figures.back().title = "baseline — " + figures.back().title;
-    }
-    figures.push_back(plot::readEpisodeFigure(*after));
-    figures.back().title = "new — " + figures.back().title;
-    const double w = plot::kEpisodeFigureWidth, h = plot::kEpisodeFigureHeight;
-    plot::writeFigure(dir / "videos" / (c.name + "-figure"), w, h * static_cast<double>(figures.size()),
-                      [&](plot::Painter& p) {
-                        for (std::size_t k = 0; k < figures.size(); ++k)
-                          plot::drawEpisodeFigure(p, {0, h * static_cast<double>(k), w, h}, figures[k]);
-                      });
-    m.figure = "videos/" + c.name + "-figure.png";
   }
 
   // compare.md

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <unistd.h>
 
@@ -102,6 +103,23 @@ TEST(Plot, SameFigureSameBytes) {
   plot::writeFigure(tmp("b"), kW, kH, draw);
   EXPECT_TRUE(slurp(tmp("a.png")) == slurp(tmp("b.png")));
   EXPECT_TRUE(slurp(tmp("a.pdf")) == slurp(tmp("b.pdf")));  // no creation date in the PDF
+}
+
+TEST(Plot, TrialsWithoutAFiniteDistanceCountInTheLastBin) {
+  plot::DistanceHistogram h = fixedHistogram();
+  h.distance = {std::numeric_limits<double>::infinity(), std::nan(""), 5.0};  // no obstacle, diverged, far
+  h.reached = {false, false, true};
+  const fs::path stem = tmp("inf");
+  plot::writeFigure(stem, kW, kH, [&](plot::Painter& p) { plot::drawDistanceHistogram(p, kBox, h); },
+                    {plot::Format::Png}, 1.0);
+  const Png got = readPng(stem.string() + ".png");
+  const double left = kBox.x + 44, width = kBox.w - 56, bottom = kBox.y + 40 + kBox.h - 76;
+  // The last bin (x_max − 1 cm .. x_max) holds the far trial (blue, below) and the inf one (red, stacked on it,
+  // the y axis running to 2); NaN counts as 0.
+  const int last = static_cast<int>(left + (h.x_max - 0.005) / h.x_max * width);
+  EXPECT_TRUE(blueish(got.at(last, static_cast<int>(bottom) - 3)));
+  EXPECT_TRUE(reddish(got.at(last, static_cast<int>(bottom - 0.75 * (kBox.h - 76)))));
+  EXPECT_TRUE(reddish(got.at(static_cast<int>(left + 0.005 / h.x_max * width), static_cast<int>(bottom) - 3)));
 }
 
 TEST(Plot, BadSizeAndUnwritablePathAreNamed) {

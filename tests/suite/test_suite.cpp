@@ -157,6 +157,30 @@ TEST(SuiteCompare, ToleranceOutcomeAndDirection) {
   EXPECT_EQ(suite::compare(base, now, tol).regressions, 1);
 }
 
+TEST(SuiteCompare, NonFiniteMetricsSurviveSuiteJsonAndADivergedRunRegresses) {
+  suite::SuiteResult base;
+  base.cases = {reached("open", 5.0, std::numeric_limits<double>::infinity()), reached("diverges", 5.0, 0.2)};
+  const fs::path file = tmp("nonfinite.json");
+  std::ofstream(file) << suite::suiteJson(base);
+  const suite::SuiteResult back = suite::readSuiteResult(file);
+  ASSERT_EQ(back.cases.size(), 2u);
+  EXPECT_TRUE(std::isinf(back.cases[0].closest_approach_m));  // no obstacle: "inf", not null
+  suite::SuiteResult now = back;
+  now.cases[1].max_force = std::nan("");
+  std::ofstream(file) << suite::suiteJson(now);
+  now = suite::readSuiteResult(file);
+  EXPECT_TRUE(std::isnan(now.cases[1].max_force));
+  const suite::Comparison c = suite::compare(back, now, suite::Tolerances{});
+  EXPECT_EQ(c.regressions, 1);
+  EXPECT_EQ(c.cases.front().name, "diverges");
+  EXPECT_EQ(c.unchanged, 1);  // inf against inf is no change
+  // Names from a file name folders: one that would leave the comparison's folder is refused.
+  std::string text = suite::suiteJson(base);
+  text.replace(text.find("\"open\""), 6, "\"../x\"");
+  std::ofstream(file) << text;
+  EXPECT_THROW(suite::readSuiteResult(file), suite::SuiteError);
+}
+
 // The acceptance check: a three-case suite against itself (exit 0, no videos) and against a run with one
 // parameter changed (exit 1, the changed cases named, side-by-side H.264 videos, compare.md and .html).
 TEST(SuiteCli, RunCompareAcceptEndToEnd) {

@@ -143,10 +143,11 @@ struct CompareOptions {
 };
 
 /// Writes DIR/compare.md, DIR/compare.html (self-contained: the videos and stills by relative path) and
-/// DIR/compare.json, and for every changed case (regression or improvement) DIR/videos/NAME.mp4 and
-/// DIR/videos/NAME.png: baseline left and new right when both runs have their run folders, the new run
-/// alone when the baseline holds metrics only. `log` gets a line per video. Throws SuiteError or
-/// render::RenderError.
+/// DIR/compare.json, and for every changed case (regression or improvement) DIR/videos/NAME.mp4,
+/// DIR/videos/NAME.png and DIR/figures/NAME.png/.pdf: baseline left (above) and new right (below) when both
+/// runs have their run folders, the new run alone when the baseline holds metrics only. A case whose media
+/// cannot be made (an error run, an unreadable log) says why in the tables instead. `log` gets a line per
+/// video. Throws sim::OutputError (an unwritable DIR) or render::RenderError (bad options).
 void writeComparison(const std::filesystem::path& dir, const Comparison& comparison, const SuiteResult& baseline,
                      const SuiteResult& now, const CompareOptions& options,
                      const std::function<void(const std::string&)>& log = {});

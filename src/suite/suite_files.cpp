@@ -16,7 +16,6 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/config/yaml_key.hpp"
-#include "conav/render/episode_render.hpp"
 #include "conav/sim/log_reader.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/sim/scenario.hpp"
@@ -143,7 +142,7 @@ fs::path relativeTo(const fs::path& file, const std::string& p) {
 std::string Suite::identity() const {
   std::string s;
   for (const Case& c : cases)
-    s += c.name + "\n" + c.scene + "\n" + sim::dumpScenario(c.spec.scenario) + c.spec.plant + " " + c.spec.op + " " +
+    s += c.name + "\n" + sim::dumpScenario(c.spec.scenario) + c.spec.plant + " " + c.spec.op + " " +
          c.spec.planner + " " + c.spec.condition + " " + std::to_string(c.spec.seed) + "\n" +
          config::dumpParams(c.spec.params) + "---\n";
   return s;
@@ -225,8 +224,11 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
     base.spec.params = s.params;
     try {
       if (c["protocol"]) {
+        // The preset replaces the file's protocol section; the suite's and the case's sets still apply after it.
         if (!c["random"]) throw SuiteError(where + "`protocol:` draws random scenes; it needs `random: SEED`");
+        base.spec.params = config::loadParams(s.config_path);
         base.spec.params.protocol = core::protocolPreset(scalar(c["protocol"], where + "protocol"));
+        if (!s.sets.empty()) config::applyOverrides(base.spec.params, s.sets);
       }
       if (!base.sets.empty()) config::applyOverrides(base.spec.params, base.sets);
     } catch (const SuiteError&) {
@@ -273,95 +275,23 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
   return s;
 }
 
-// ---- running ----------------------------------------------------------------------------------
-
-namespace {
-
-/// summary.json of a case's run folder, with the whole summary (plan times included).
-class SummaryWriter final : public sim::EpisodeObserver {
- public:
-  explicit SummaryWriter(fs::path path) : path_(std::move(path)) {}
-  void onEnd(const sim::EpisodeSummary& summary) override { sim::writeFileAtomic(path_, sim::summaryJson(summary)); }
-
- private:
-  fs::path path_;
-};
-
-CaseMetrics metricsOf(const Case& c, const sim::TrialResult& r) {
-  CaseMetrics m;
-  const sim::EpisodeSummary& s = r.summary;
-  m.name = c.name;
-  m.scene = c.scene;
-  m.plant = c.spec.plant;
-  m.op = c.spec.op;
-  m.planner = c.spec.planner;
-  m.condition = c.spec.condition;
-  m.seed = c.spec.seed;
-  m.sets = c.sets;
-  m.outcome = sim::toString(s.outcome);
-  m.error = r.error;
-  m.reached_goal = s.reached_goal;
-  m.collided = s.collided;
-  m.duration_s = s.duration_s;
-  m.time_to_goal_s = s.reached_goal ? s.duration_s : -1.0;
-  m.closest_approach_m = s.min_obstacle_distance;
-  m.final_goal_distance_m = s.final_goal_distance;
-  m.max_force = s.max_force;
-  m.plans = s.plans;
-  m.plan_failures = s.plan_failures;
-  m.dir = (fs::path("cases") / c.name).string();
-  return m;
-}
-
-}  // namespace
-
-SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool resume, const sim::ProgressFn& progress,
-                     const std::atomic<int>* stop) {
-  sim::prepareOutputDir(dir);
-  sim::BatchSpec spec;
-  spec.params = suite.params;
-  spec.config_text = suite.config_text;
-  spec.jobs = jobs;
-  spec.meta.config_path = suite.config_path;
-  spec.meta.suite = suite.file.string();
-  spec.meta.trials = static_cast<int>(suite.cases.size());
-  spec.meta.scenarios_hash = sim::textHash(suite.identity());  // the cases, so that --resume knows its suite
-  spec.run_trial = [&suite, &dir](const sim::BatchSpec& /*batch*/, int trial) {
-    const Case& c = suite.cases.at(static_cast<std::size_t>(trial));
-    const fs::path out = dir / "cases" / c.name;
-    sim::prepareOutputDir(out);
-    sim::writeFileAtomic(out / "scenario.yaml", sim::dumpScenario(c.spec.scenario));
-    sim::CsvLogWriter log(out / "log.csv", sim::logExtras(c.spec.params));
-    sim::PathLogWriter paths(out);
-    SummaryWriter summary(out / "summary.json");
-    std::vector<sim::EpisodeObserver*> observers{&log, &paths, &summary};
-    std::unique_ptr<render::VideoRecorder> video;
-    if (suite.video == VideoPolicy::All) {
-      video = std::make_unique<render::VideoRecorder>(c.spec.scenario, c.spec.params, render::RenderOptions{},
-                                                      out / "episode.mp4", out / "summary.png");
-      observers.push_back(video.get());
-    }
-    return sim::recordTrial(trial, c.spec, 0.05, observers);
-  };
-  const sim::BatchResult b = sim::runBatchToDir(dir / "batch", spec, resume ? sim::Resume::Same : sim::Resume::Fresh,
-                                                progress, stop);
-  SuiteResult r;
-  r.suite = suite.file.string();
-  r.tolerances = suite.tolerances;
-  r.video = suite.video;
-  r.complete = b.complete;
-  r.root = dir;
-  for (const sim::TrialResult& t : b.trials) r.cases.push_back(metricsOf(suite.cases.at(static_cast<std::size_t>(t.trial)), t));
-  sim::writeFileAtomic(dir / "suite.csv", suiteCsv(r));
-  sim::writeFileAtomic(dir / "suite.json", suiteJson(r));  // last: a folder with it holds its cases
-  return r;
-}
-
 // ---- suite.json --------------------------------------------------------------------------------
 
 namespace {
 
-json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(); }
+/// A metric in suite.json: a number, "inf" / "-inf", or null for NaN (JSON has neither).
+json metric(double v) { return std::isfinite(v) ? json(v) : std::isnan(v) ? json() : json(v > 0 ? "inf" : "-inf"); }
+
+double metricOf(const json& j) {
+  if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+    throw SuiteError("'" + s + "' is not a metric (a number, \"inf\", \"-inf\" or null)");
+  }
+  return j.get<double>();
+}
 
 json tolerancesJson(const Tolerances& t) {
   return {{"time_to_goal_s", t.time_to_goal_s},
@@ -408,11 +338,11 @@ std::string suiteJson(const SuiteResult& r) {
                           {"error", c.error},
                           {"reached_goal", c.reached_goal},
                           {"collided", c.collided},
-                          {"duration_s", c.duration_s},
-                          {"time_to_goal_s", c.time_to_goal_s >= 0 ? json(c.time_to_goal_s) : json()},
-                          {"closest_approach_m", finiteOrNull(c.closest_approach_m)},
-                          {"final_goal_distance_m", c.final_goal_distance_m},
-                          {"max_force", c.max_force},
+                          {"duration_s", metric(c.duration_s)},
+                          {"time_to_goal_s", c.time_to_goal_s >= 0 ? metric(c.time_to_goal_s) : json()},
+                          {"closest_approach_m", metric(c.closest_approach_m)},
+                          {"final_goal_distance_m", metric(c.final_goal_distance_m)},
+                          {"max_force", metric(c.max_force)},
                           {"plans", c.plans},
                           {"plan_failures", c.plan_failures},
                           {"dir", c.dir}});
@@ -457,10 +387,16 @@ SuiteResult readSuiteResult(const fs::path& path) {
     r.tolerances.final_goal_distance_m = t.at("final_goal_distance_m").get<double>();
     r.tolerances.max_force = t.at("max_force").get<double>();
     r.tolerances.plan_failures = t.at("plan_failures").get<int>();
+    const Tolerances& tl = r.tolerances;
+    if (!(tl.time_to_goal_s >= 0 && tl.closest_approach_m >= 0 && tl.final_goal_distance_m >= 0 && tl.max_force >= 0 &&
+          tl.plan_failures >= 0))
+      throw SuiteError(file.string() + ": tolerances must be >= 0");
     std::set<std::string> seen;
     for (const json& c : j.at("cases")) {
       CaseMetrics m;
       m.name = c.at("name").get<std::string>();
+      if (!goodCaseName(m.name))
+        throw SuiteError(file.string() + ": case name '" + m.name + "' (letters, digits, '-', '_' and '.')");
       if (!seen.insert(m.name).second) throw SuiteError(file.string() + ": case '" + m.name + "' twice");
       m.scene = c.at("scene").get<std::string>();
       m.plant = c.at("plant").get<std::string>();
@@ -473,22 +409,26 @@ SuiteResult readSuiteResult(const fs::path& path) {
       m.error = c.value("error", std::string());
       m.reached_goal = c.at("reached_goal").get<bool>();
       m.collided = c.at("collided").get<bool>();
-      m.duration_s = c.at("duration_s").get<double>();
-      m.time_to_goal_s = c.at("time_to_goal_s").is_null() ? -1.0 : c.at("time_to_goal_s").get<double>();
-      m.closest_approach_m = c.at("closest_approach_m").is_null() ? std::numeric_limits<double>::infinity()
-                                                                  : c.at("closest_approach_m").get<double>();
-      m.final_goal_distance_m = c.at("final_goal_distance_m").get<double>();
-      m.max_force = c.at("max_force").get<double>();
+      m.duration_s = metricOf(c.at("duration_s"));
+      m.time_to_goal_s = c.at("time_to_goal_s").is_null() ? -1.0 : metricOf(c.at("time_to_goal_s"));
+      m.closest_approach_m = metricOf(c.at("closest_approach_m"));
+      m.final_goal_distance_m = metricOf(c.at("final_goal_distance_m"));
+      m.max_force = metricOf(c.at("max_force"));
       m.plans = c.at("plans").get<int>();
       m.plan_failures = c.at("plan_failures").get<int>();
       m.dir = c.value("dir", std::string());
+      if (!m.dir.empty() && m.dir != (fs::path("cases") / m.name).string())
+        throw SuiteError(file.string() + ": case " + m.name + ": dir '" + m.dir + "' (expected cases/" + m.name + ")");
       r.cases.push_back(std::move(m));
     }
   } catch (const json::exception& e) {
     throw SuiteError(file.string() + ": " + e.what());
+  } catch (const SuiteError& e) {
+    throw SuiteError(file.string() + ": " + e.what());
   }
   // The run folders are there only in a suite folder; a baseline of metrics alone has none.
-  if (fs::exists(file.parent_path() / "cases", ec)) r.root = file.parent_path();
+  const fs::path folder = fs::absolute(file, ec).parent_path();
+  if (fs::exists(folder / "cases", ec)) r.root = is_dir ? path : folder;
   return r;
 }
 
@@ -525,9 +465,14 @@ std::string fixed(double v, int digits) {
 /// `higher_is_better`: the metric's good direction; `tol`: the change that counts.
 MetricChange numeric(const char* metric, double base, double now, double tol, bool higher_is_better, int digits) {
   MetricChange m{metric, fixed(base, digits), fixed(now, digits)};
+  if (std::isnan(base) || std::isnan(now)) {  // a diverged run: NaN is worse than any number
+    m.worse = std::isnan(now) && !std::isnan(base);
+    m.better = std::isnan(base) && !std::isnan(now);
+    return m;
+  }
   double d = now - base;
-  if (std::isinf(base) && std::isinf(now)) d = 0.0;  // no obstacle either time
-  if (std::isnan(d)) d = std::isinf(base) ? -1e300 : 1e300;  // one of them without obstacles
+  if (std::isinf(base) && std::isinf(now) && (base > 0) == (now > 0)) d = 0.0;  // no obstacle either time
+  if (std::isnan(d)) d = std::isinf(base) ? -1e300 : 1e300;
   if (std::abs(d) > tol + 1e-12) {
     const bool up = d > 0;
     m.worse = up != higher_is_better;

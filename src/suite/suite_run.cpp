@@ -1,0 +1,125 @@
+// `conav suite run`: the cases on the batch engine, each writing its run folder (and with `video: all` its
+// video, which is why this half of the suite library needs the renderer).
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "conav/render/episode_render.hpp"
+#include "conav/sim/log_reader.hpp"
+#include "conav/sim/logs.hpp"
+#include "conav/sim/scenario.hpp"
+#include "conav/suite/suite.hpp"
+
+namespace conav::suite {
+
+namespace fs = std::filesystem;
+
+// ---- running ----------------------------------------------------------------------------------
+
+namespace {
+
+/// summary.json of a case's run folder, with the whole summary (plan times included).
+class SummaryWriter final : public sim::EpisodeObserver {
+ public:
+  explicit SummaryWriter(fs::path path) : path_(std::move(path)) {}
+  void onEnd(const sim::EpisodeSummary& summary) override { sim::writeFileAtomic(path_, sim::summaryJson(summary)); }
+
+ private:
+  fs::path path_;
+};
+
+CaseMetrics metricsOf(const Case& c, const sim::TrialResult& r) {
+  CaseMetrics m;
+  const sim::EpisodeSummary& s = r.summary;
+  m.name = c.name;
+  m.scene = c.scene;
+  m.plant = c.spec.plant;
+  m.op = c.spec.op;
+  m.planner = c.spec.planner;
+  m.condition = c.spec.condition;
+  m.seed = c.spec.seed;
+  m.sets = c.sets;
+  m.outcome = sim::toString(s.outcome);
+  m.error = r.error;
+  m.reached_goal = s.reached_goal;
+  m.collided = s.collided;
+  m.duration_s = s.duration_s;
+  m.time_to_goal_s = s.reached_goal ? s.duration_s : -1.0;
+  m.closest_approach_m = s.min_obstacle_distance;
+  m.final_goal_distance_m = s.final_goal_distance;
+  m.max_force = s.max_force;
+  m.plans = s.plans;
+  m.plan_failures = s.plan_failures;
+  m.dir = (fs::path("cases") / c.name).string();
+  return m;
+}
+
+}  // namespace
+
+SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool resume, const sim::ProgressFn& progress,
+                     const std::atomic<int>* stop) {
+  sim::prepareOutputDir(dir);
+  sim::BatchSpec spec;
+  spec.params = suite.params;
+  spec.config_text = suite.config_text;
+  spec.jobs = jobs;
+  spec.meta.config_path = suite.config_path;
+  std::error_code ec;
+  spec.meta.suite = fs::weakly_canonical(suite.file, ec).string();  // the same suite however its path is spelled
+  // Until this run has its own, no suite.json: a folder never pairs old metrics with new case folders.
+  fs::remove(dir / "suite.json", ec);
+  fs::remove(dir / "suite.csv", ec);
+  spec.meta.trials = static_cast<int>(suite.cases.size());
+  spec.meta.scenarios_hash = sim::textHash(suite.identity());  // the cases, so that --resume knows its suite
+  spec.run_trial = [&suite, &dir](const sim::BatchSpec& /*batch*/, int trial) {
+    const Case& c = suite.cases.at(static_cast<std::size_t>(trial));
+    const fs::path out = dir / "cases" / c.name;
+    std::error_code gone;
+    fs::remove_all(out, gone);  // nothing of an earlier run of this case survives
+    sim::prepareOutputDir(out);
+    sim::writeFileAtomic(out / "scenario.yaml", sim::dumpScenario(c.spec.scenario));
+    sim::CsvLogWriter log(out / "log.csv", sim::logExtras(c.spec.params));
+    sim::PathLogWriter paths(out);
+    SummaryWriter summary(out / "summary.json");
+    std::vector<sim::EpisodeObserver*> observers{&log, &paths, &summary};
+    std::unique_ptr<render::VideoRecorder> video;
+    if (suite.video == VideoPolicy::All) {
+      video = std::make_unique<render::VideoRecorder>(c.spec.scenario, c.spec.params, render::RenderOptions{},
+                                                      out / "episode.mp4", out / "summary.png");
+      observers.push_back(video.get());
+    }
+    try {
+      return sim::recordTrial(trial, c.spec, 0.05, observers);
+    } catch (const std::exception& e) {  // an error row with the case's own identity; the suite goes on
+      sim::TrialResult r;
+      r.trial = trial;
+      r.summary.seed = c.spec.seed;
+      r.summary.scenario = c.scene;
+      r.summary.outcome = sim::Outcome::Error;
+      r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
+      r.summary.plant = c.spec.plant;
+      r.summary.operator_name = c.spec.op;
+      r.summary.planner = c.spec.planner;
+      r.summary.condition = c.spec.condition;
+      r.error = e.what();
+      for (char& ch : r.error)
+        if (ch == '\n' || ch == '\r') ch = ' ';
+      return r;
+    }
+  };
+  const sim::BatchResult b = sim::runBatchToDir(dir / "batch", spec, resume ? sim::Resume::Same : sim::Resume::Fresh,
+                                                progress, stop);
+  SuiteResult r;
+  r.suite = suite.file.string();
+  r.tolerances = suite.tolerances;
+  r.video = suite.video;
+  r.complete = b.complete;
+  r.root = dir;
+  for (const sim::TrialResult& t : b.trials) r.cases.push_back(metricsOf(suite.cases.at(static_cast<std::size_t>(t.trial)), t));
+  sim::writeFileAtomic(dir / "suite.csv", suiteCsv(r));
+  sim::writeFileAtomic(dir / "suite.json", suiteJson(r));  // last: a folder with it holds its cases
+  return r;
+}
+
+}  // namespace conav::suite
