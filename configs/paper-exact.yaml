@@ -47,6 +47,7 @@ planner:
   iterations: 600         # deterministic schedule: a few ms per plan
   time_budget: 0.3         # paper: 300-600 ms per plan (real-time schedule)
   optimality_gap: 0.0      # paper: the whole budget
+  refine_iterations: 0     # paper: the whole budget
   goal_bias: 0.1          # the usual RRT* goal bias
   goal_tolerance: 0.05    # a path ends within 5 cm of q_g
   goal_heading_tolerance: 1.5707963267948966  # q_g's heading is only a guess

@@ -44,6 +44,7 @@ planner:
   iterations: 600         # deterministic schedule: a few ms per plan
   time_budget: 0.010      # real-time schedule: 10 ms per plan
   optimality_gap: 0.02    # stop once within 2 % of the straight line to q_g
+  refine_iterations: 0    # 0: refine for the whole budget once a path is found (RRT*)
   goal_bias: 0.1          # the usual RRT* goal bias
   goal_tolerance: 0.05    # a path ends within 5 cm of q_g
   goal_heading_tolerance: 1.5707963267948966  # q_g's heading is only a guess

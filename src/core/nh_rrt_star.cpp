@@ -182,6 +182,7 @@ void NhRrtStar::clear() {
   dense_.clear();
   iterations_ = 0;
   first_solution_s_ = -1.0;
+  first_solution_iteration_ = -1;
   best_cost_ = 0.0;
 }
 
@@ -399,7 +400,10 @@ void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
   goal_nodes_.push_back(gid);
   best_cost_bound_ = std::min(best_cost_bound_, g.cost);
   best_goal_cost_ = std::min(best_goal_cost_, g.cost);
-  if (first_solution_s_ < 0.0) first_solution_s_ = seconds(t0);
+  if (first_solution_s_ < 0.0) {
+    first_solution_s_ = seconds(t0);
+    first_solution_iteration_ = iterations_;
+  }
 }
 
 void NhRrtStar::propagateCost(int node, double delta) {
@@ -432,6 +436,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   dense_.clear();
   iterations_ = 0;
   first_solution_s_ = -1.0;
+  first_solution_iteration_ = -1;
   best_cost_bound_ = std::numeric_limits<double>::infinity();
   best_goal_cost_ = std::numeric_limits<double>::infinity();
   const auto* bounds_space = si_->getStateSpace()->as<ob::SE2StateSpace>();
@@ -452,6 +457,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     goal_nodes_.push_back(0);
     best_goal_cost_ = 0.0;
     first_solution_s_ = seconds(t0);
+    first_solution_iteration_ = 0;
   } else if (settings_.direct_first) {
     tryConnectGoal(0, t0);  // the direct control-law path, when it is free, is found at once
   }
@@ -464,7 +470,12 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   // Early stop (Settings::optimality_gap): against the straight line to q_g.
   const double straight = (root.pose.position() - settings_.goal.position()).norm();
   const double good_enough = settings_.optimality_gap > 0.0 ? (1.0 + settings_.optimality_gap) * straight : -1.0;
-  while (iterations_ < settings_.max_iterations && !ptc && !(best_goal_cost_ <= good_enough)) {
+  // Early stop (Settings::refine_iterations): a bounded refinement after the first solution.
+  auto refined = [&] {
+    return settings_.refine_iterations > 0 && first_solution_iteration_ >= 0 &&
+           iterations_ - first_solution_iteration_ >= settings_.refine_iterations;
+  };
+  while (iterations_ < settings_.max_iterations && !ptc && !(best_goal_cost_ <= good_enough) && !refined()) {
     ++iterations_;
     // Sample: the goal with probability goal_bias, else uniform in the search box and heading window.
     Pose2 sample;
@@ -560,7 +571,10 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     if (inGoal(nodes_[id].pose)) {
       goal_nodes_.push_back(id);
       best_goal_cost_ = std::min(best_goal_cost_, nodes_[id].cost);
-      if (first_solution_s_ < 0.0) first_solution_s_ = seconds(t0);
+      if (first_solution_s_ < 0.0) {
+        first_solution_s_ = seconds(t0);
+        first_solution_iteration_ = iterations_;
+      }
     } else {
       tryConnectGoal(id, t0);
     }
@@ -698,6 +712,7 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.theta_max = res.area.theta_max;
   s.max_iterations = budget.iterations;
   s.optimality_gap = pp.optimality_gap;
+  s.refine_iterations = pp.refine_iterations;
   s.edge_cost = pp.edge_cost;
   s.direct_first = pp.direct_first == Switch::On;
   s.seed = budget.seed;

@@ -63,6 +63,7 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_INT(planner, iterations, "-", "RRT* iterations per plan (deterministic)"),
       CONAV_REAL(planner, time_budget, "s", "wall-clock budget per plan (real time)"),
       CONAV_REAL(planner, optimality_gap, "-", "stop once a path is this close to the straight-line bound"),
+      CONAV_INT(planner, refine_iterations, "-", "iterations after the first solution before a plan stops (0: all)"),
       CONAV_REAL(planner, goal_bias, "-", "probability of sampling the goal"),
       CONAV_REAL(planner, goal_tolerance, "m", "goal region radius"),
       CONAV_REAL(planner, goal_heading_tolerance, "rad", "goal region heading half-width"),
@@ -291,6 +292,7 @@ std::vector<ParamError> validate(const Params& p) {
   if (lat.pose_dropout >= 1.0) c.fail("latency.pose_dropout", "must be < 1 (1 loses every measurement)");
 
   if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
+  if (p.planner.refine_iterations < 0) c.fail("planner.refine_iterations", "must be an integer >= 0 (0: the whole budget)");
   if (p.guidance.fc_lead_time > 2.0) c.fail("guidance.fc_lead_time", "must be <= 2 s (a reaction allowance)");
   if (p.guidance.fc_lead_time > 0.0 && p.guidance.fc_reference != FcReference::StoppingPoint)
     c.fail("guidance.fc_lead_time", "acts only with guidance.fc_reference: stopping_point (set it, or set the lead to 0)");

@@ -132,6 +132,33 @@ TEST(NhRrtStar, OptimalityGapStopsOnceThePathIsNearlyStraight) {
   EXPECT_EQ(around.iterations, budget(1).iterations);
 }
 
+// planner.refine_iterations: a detour found after some iterations is refined for at most N more (0, the
+// default, refines for the whole budget as RRT* does); the path found first is kept or improved, never lost.
+TEST(NhRrtStar, RefineIterationsBoundTheRefinementAfterTheFirstSolution) {
+  Params params;
+  params.planner.optimality_gap = 0.02;
+  const std::vector<Circle> obstacles{{Vec2(0.0, 0.05), 0.45}};
+  const PlanRequest around{{-1.3, 0.0, 0.0}, {1.0, 0.0, 0.0}, obstacles};
+  const PlanResult whole = NhRrtStarPlanner(params).plan(around, budget(1));
+  ASSERT_TRUE(whole.found());
+  EXPECT_EQ(whole.iterations, budget(1).iterations);
+  params.planner.refine_iterations = 20;
+  const PlanResult bounded = NhRrtStarPlanner(params).plan(around, budget(1));
+  ASSERT_TRUE(bounded.found());
+  EXPECT_LT(bounded.iterations, whole.iterations);
+  // Same seed, same samples: the first solution comes at the same iteration, the stop 20 after it.
+  const PlanResult again = NhRrtStarPlanner(params).plan(around, budget(1));
+  EXPECT_EQ(again.iterations, bounded.iterations);
+  EXPECT_GE(bounded.iterations, 20);
+  EXPECT_GE(bounded.path.length(), whole.path.length() - 1e-9);  // less refined, never shorter
+  // Walled in (no path): there is no first solution to count from, so the whole budget runs.
+  std::vector<Circle> ring;
+  for (int i = 0; i < 16; ++i) ring.push_back({Vec2(0.9 * std::cos(i * kPi / 8), 0.9 * std::sin(i * kPi / 8)), 0.25});
+  const PlanResult none = NhRrtStarPlanner(params).plan({{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, ring}, budget(5));
+  EXPECT_EQ(none.status, PlanStatus::NoPath);
+  EXPECT_EQ(none.iterations, budget(5).iterations);
+}
+
 // The deterministic schedule relies on pathEndTolerance() (GuidanceController::
 // mayTakeNewPath): a found path starts at q_r and ends that close to q_g.
 TEST(LocalPlanners, FoundPathsEndWithinTheirStatedTolerance) {

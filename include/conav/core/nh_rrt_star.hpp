@@ -44,6 +44,9 @@ class NhRrtStar : public ompl::base::Planner {
     /// ending up to goal_position_tolerance short of q_g. 0 (or less) runs the
     /// whole budget.
     double optimality_gap = 0.0;
+    /// Stop this many iterations after the first solution (an anytime RRT* that refines for a bounded
+    /// while); 0 runs the whole budget, as RRT* does.
+    int refine_iterations = 0;
     std::uint64_t seed = 1;
     /// Edge cost: the rollout's arc length, or eq. 5 from the edge's start to where the rollout ends (the
     /// paper's distance and cost). Both are at least the straight line, which the pruning bounds rely on.
@@ -154,6 +157,7 @@ class NhRrtStar : public ompl::base::Planner {
   ompl::base::State* scratch_ = nullptr;
   int iterations_ = 0;
   double first_solution_s_ = -1.0;
+  int first_solution_iteration_ = -1;
   double best_cost_ = 0.0;
   double best_cost_bound_ = 0.0;  ///< cheapest goal connection so far (pruning only)
   double best_goal_cost_ = 0.0;   ///< cheapest goal node when it joined the tree (the early stop)

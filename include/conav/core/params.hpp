@@ -98,6 +98,7 @@ struct PlannerParams {
   int iterations = 600;             ///< deterministic schedule: RRT* iterations per plan
   double time_budget = 0.010;       ///< real-time schedule: wall-clock budget per plan (s)
   double optimality_gap = 0.0;      ///< stop early once a path is within (1 + gap) x the straight-line bound; 0: never
+  int refine_iterations = 0;        ///< stop this many iterations after the first solution; 0: the whole budget (RRT*)
   double goal_bias = 0.1;           ///< probability of sampling q_g
   double goal_tolerance = 0.05;     ///< goal region radius (m)
   double goal_heading_tolerance = 1.5707963267948966; ///< goal region heading half-width (rad)
