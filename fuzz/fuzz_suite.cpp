@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (s.cases.empty()) std::abort();
   } catch (const conav::suite::SuiteError&) {
   }
-  fs::copy_file(file, json, fs::copy_options::overwrite_existing);
+  // Written, not copied: libFuzzer's timer signal interrupts copy_file's sendfile, which does not retry.
+  std::ofstream(json, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     const conav::suite::SuiteResult r = conav::suite::readSuiteResult(json);
     if (conav::suite::compare(r, r, r.tolerances).exitCode() != 0) std::abort();
