@@ -272,6 +272,24 @@ TrialResult recordTrial(int trial, const EpisodeSpec& es, double trajectory_peri
   return r;
 }
 
+TrialResult errorTrial(int trial, std::uint64_t seed, const std::string& scenario, const EpisodeSpec& names,
+                       const std::string& what) {
+  TrialResult r;
+  r.trial = trial;
+  r.summary.seed = seed;
+  r.summary.scenario = scenario;
+  r.summary.outcome = Outcome::Error;
+  r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
+  r.summary.plant = names.plant;
+  r.summary.operator_name = names.op;
+  r.summary.planner = names.planner;
+  r.summary.condition = names.condition;
+  r.error = what;
+  for (char& c : r.error)
+    if (c == '\n' || c == '\r') c = ' ';  // one line: trials.csv holds it
+  return r;
+}
+
 namespace {
 
 // A trial that throws becomes a row with outcome `error`; the batch goes on.
@@ -279,22 +297,17 @@ TrialResult runTrialOrError(const BatchSpec& spec, int trial) {
   try {
     return spec.run_trial ? spec.run_trial(spec, trial) : runTrial(spec, trial);
   } catch (const std::exception& e) {
-    TrialResult r;
-    r.trial = trial;
-    r.summary.seed = trialSeed(spec.meta.seed, trial);
-    r.summary.scenario = spec.meta.scenarios.empty()
-                             ? "random seed " + std::to_string(r.summary.seed)
-                             : spec.meta.scenarios.at(static_cast<std::size_t>(trial / spec.meta.repeats));
-    r.summary.outcome = Outcome::Error;
-    r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
-    r.summary.plant = spec.meta.plant;
-    r.summary.operator_name = spec.meta.op;
-    r.summary.planner = spec.meta.planner;
-    r.summary.condition = spec.meta.condition;
-    r.error = e.what();
-    for (char& c : r.error)
-      if (c == '\n' || c == '\r') c = ' ';  // one line: trials.csv holds it
-    return r;
+    const std::uint64_t seed = trialSeed(spec.meta.seed, trial);
+    EpisodeSpec names;
+    names.plant = spec.meta.plant;
+    names.op = spec.meta.op;
+    names.planner = spec.meta.planner;
+    names.condition = spec.meta.condition;
+    return errorTrial(trial, seed,
+                      spec.meta.scenarios.empty()
+                          ? "random seed " + std::to_string(seed)
+                          : spec.meta.scenarios.at(static_cast<std::size_t>(trial / spec.meta.repeats)),
+                      names, e.what());
   }
 }
 

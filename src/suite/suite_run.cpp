@@ -1,7 +1,6 @@
 // `conav suite run`: the cases on the batch engine, each writing its run folder (and with `video: all` its
 // video, which is why this half of the suite library needs the renderer).
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <vector>
 
@@ -92,20 +91,7 @@ SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool res
     try {
       return sim::recordTrial(trial, c.spec, 0.05, observers);
     } catch (const std::exception& e) {  // an error row with the case's own identity; the suite goes on
-      sim::TrialResult r;
-      r.trial = trial;
-      r.summary.seed = c.spec.seed;
-      r.summary.scenario = c.scene;
-      r.summary.outcome = sim::Outcome::Error;
-      r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
-      r.summary.plant = c.spec.plant;
-      r.summary.operator_name = c.spec.op;
-      r.summary.planner = c.spec.planner;
-      r.summary.condition = c.spec.condition;
-      r.error = e.what();
-      for (char& ch : r.error)
-        if (ch == '\n' || ch == '\r') ch = ' ';
-      return r;
+      return sim::errorTrial(trial, c.spec.seed, c.scene, c.spec, e.what());
     }
   };
   const sim::BatchResult b = sim::runBatchToDir(dir / "batch", spec, resume ? sim::Resume::Same : sim::Resume::Fresh,

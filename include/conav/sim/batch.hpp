@@ -209,6 +209,11 @@ TrialResult runTrial(const BatchSpec& spec, int trial);
 TrialResult recordTrial(int trial, const EpisodeSpec& episode, double trajectory_period,
                         const std::vector<EpisodeObserver*>& observers = {});
 
+/// The row of trial `trial` that threw `what`: outcome Error, the message on one line, no distances (+inf),
+/// and the seed, scene and names (`names`' plant, operator, planner, condition) it was to run with.
+TrialResult errorTrial(int trial, std::uint64_t seed, const std::string& scenario, const EpisodeSpec& names,
+                       const std::string& what);
+
 /// FNV-1a 64 of `text` as 16 hex digits: an identity check (config, scenes, suite cases), not a cryptographic one.
 std::string textHash(const std::string& text);
 
