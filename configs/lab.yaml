@@ -44,7 +44,7 @@ planner:
   iterations: 600         # deterministic schedule: a few ms per plan
   time_budget: 0.010      # real-time schedule: 10 ms per plan
   optimality_gap: 0.02    # stop once within 2 % of the straight line to q_g
-  refine_iterations: 0    # 0: refine for the whole budget once a path is found (RRT*)
+  refine_iterations: 0    # 0: refine for the whole budget once a path is found (RRT*; 50: docs/parameters.md)
   goal_bias: 0.1          # the usual RRT* goal bias
   goal_tolerance: 0.05    # a path ends within 5 cm of q_g
   goal_heading_tolerance: 1.5707963267948966  # q_g's heading is only a guess
@@ -57,6 +57,8 @@ planner:
   direct_first: on        # the direct control-law rollout to q_g is tried before sampling (paper: off)
   start_relaxation: on    # a robot inside a band is planned for out of it (paper: off)
   goal_extension_test: inflated  # q_g extended out of the lambda_sf_obs band (paper: obstacle)
+  infeasibility_check: on        # walled-off goal regions fail at once, not after the whole budget (paper: off)
+  warm_start: off                # each plan starts from q_r alone (on: from the path being followed, docs/parameters.md)
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)
@@ -66,9 +68,13 @@ pilot:
   stop_distance: 0.25 # paper: the pilot stops 0.25 from the goal
 
 sim:
-  dt: 0.001           # 1 kHz physics and force loop (paper: 300-400 Hz)
-  timeout: 60.0       # an episode of the protocol takes about 5 s
-  replan_period: 0.1  # 10 Hz (paper: every 300-600 ms)
+  dt: 0.001             # 1 kHz physics and force loop (paper: 300-400 Hz)
+  timeout: 60.0         # an episode of the protocol takes about 5 s
+  replan_period: 0.1    # 10 Hz (paper: every 300-600 ms)
+  replan: periodic      # every period (event: only when a trigger holds)
+  replan_max_period: 0.5  # replan: event, plan at least every 0.5 s
+  replan_goal_shift: 0.1  # replan: event, plan once q_g moved 0.1 m
+  integrator: implicit    # MuJoCo plant (euler: faster, docs/physics.md)
 
 stylus:               # the virtual Geomagic Touch (models/stylus.xml) and the pilot's hand; --operator stylus
   v_at_limit: 2.0     # full forward travel = 2 m/s: the pilot's 1 m/s sits mid-travel

@@ -60,6 +60,8 @@ planner:
   direct_first: off        # paper: Alg. 1 only samples
   start_relaxation: off    # paper: Remark 1 everywhere, near q_r too
   goal_extension_test: obstacle # paper: Alg. 1 line 2, q_g inside an obstacle
+  infeasibility_check: off      # paper: every plan samples its whole budget
+  warm_start: off               # paper: each plan starts from q_r alone
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)
@@ -69,9 +71,13 @@ pilot:
   stop_distance: 0.25 # paper: the pilot stops 0.25 from the goal
 
 sim:
-  dt: 0.001           # 1 kHz physics and force loop (paper: 300-400 Hz)
-  timeout: 60.0       # an episode of the protocol takes about 5 s
-  replan_period: 0.1  # 10 Hz (paper: every 300-600 ms)
+  dt: 0.001             # 1 kHz physics and force loop (paper: 300-400 Hz)
+  timeout: 60.0         # an episode of the protocol takes about 5 s
+  replan_period: 0.1    # 10 Hz (paper: every 300-600 ms)
+  replan: periodic      # paper: a fixed period
+  replan_max_period: 0.5  # replan: event only
+  replan_goal_shift: 0.1  # replan: event only
+  integrator: implicit    # MuJoCo plant (the paper's robot is real)
 
 stylus:               # the virtual Geomagic Touch (models/stylus.xml) and the pilot's hand; --operator stylus
   v_at_limit: 2.0     # full forward travel = 2 m/s: the pilot's 1 m/s sits mid-travel

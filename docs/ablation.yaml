@@ -32,4 +32,5 @@ departures:
         guidance.fc_point: lookahead, guidance.fc_tangential: 0.1, guidance.path_comparison: remaining,
         guidance.new_path_offer: once, planner.optimality_gap: 0.02, planner.search_area: cover,
         planner.edge_cost: arc_length, planner.direct_first: on, planner.start_relaxation: on,
-        planner.goal_extension_test: inflated, supervisor.mode: speed_limit, planner.time_budget: 0.01}
+        planner.goal_extension_test: inflated, planner.infeasibility_check: on, supervisor.mode: speed_limit,
+        planner.time_budget: 0.01}

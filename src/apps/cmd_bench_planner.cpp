@@ -8,10 +8,14 @@
 //     from every obstacle edge, moving at the pilot's speed (q̇_r of eq. 1);
 //   - obstacles: the active ones (edge within the detection radius d), as the
 //     episode runner passes them.
-// Four runs per problem: NH-RRT* on the real-time schedule (wall-clock budget,
+// Five runs per problem: NH-RRT* on the real-time schedule (wall-clock budget,
 // --budget-ms) and on the deterministic one (planner.iterations from the
 // config), the baseline with --baseline-budget-s and with the NH-RRT*'s
-// real-time budget (equal time). One core, one call after another.
+// real-time budget (equal time), and NH-RRT* on the real-time schedule with
+// planner.warm_start on, given the path of the replan before this one: the
+// deterministic plan from where the robot was one sim.replan_period earlier
+// (q_r moved back along its heading at the pilot's speed; none if that plan
+// found no path). One core, one call after another.
 #include <nlohmann/json.hpp>
 
 #include <time.h>
@@ -53,6 +57,7 @@ struct Problem {
   core::PoseRate velocity;
   std::vector<core::Circle> active;
   bool direct_free = false;  ///< the plain control-law rollout already reaches q_g
+  std::vector<core::Pose2> previous;  ///< the previous replan's path, for the warm-started run (may be empty)
 };
 
 /// The fixed problem set: deterministic for (seed, count, params).
@@ -60,6 +65,7 @@ std::vector<Problem> makeProblems(std::uint64_t seed, int count, const core::Par
   std::vector<Problem> out;
   out.reserve(static_cast<std::size_t>(count));
   core::DirectRolloutPlanner direct(params);
+  core::NhRrtStarPlanner before(params);
   const double clearance = params.guidance.lambda_a;
   for (int i = 0; static_cast<int>(out.size()) < count; ++i) {
     Problem p;
@@ -88,6 +94,18 @@ std::vector<Problem> makeProblems(std::uint64_t seed, int count, const core::Par
     p.velocity = core::unicycleRate(p.pose, {params.pilot.speed, 0.0});
     core::selectActive(p.pose.position(), sc.obstacles, params.guidance.detection_radius, p.active);
     p.direct_free = direct.plan({p.pose, p.velocity, p.active}, {}).found();
+    // One replan period earlier the robot was this far back along its heading, moving the same way.
+    const double back = params.sim.replan_period * params.pilot.speed;
+    const core::Pose2 earlier{p.pose.x - back * std::cos(p.pose.theta), p.pose.y - back * std::sin(p.pose.theta),
+                              p.pose.theta};
+    std::vector<core::Circle> active_then;
+    core::selectActive(earlier.position(), sc.obstacles, params.guidance.detection_radius, active_then);
+    core::PlanBudget then;
+    then.iterations = params.planner.iterations;
+    then.seed = p.scene_seed;
+    const core::PlanResult prev = before.plan({earlier, core::unicycleRate(earlier, {params.pilot.speed, 0.0}),
+                                               active_then}, then);
+    if (prev.found()) p.previous = prev.path.poses();
     out.push_back(std::move(p));
   }
   return out;
@@ -211,19 +229,26 @@ int benchPlanner(const BenchPlannerArgs& a) {
   const std::vector<RunSpec> specs{{"nh_rrt_star_realtime", "nh-rrt*", "real time", rt_budget},
                                    {"nh_rrt_star_iterations", "nh-rrt*", "deterministic", it_budget},
                                    {"baseline", "rrt*-reeds-shepp", "real time", bl_budget},
-                                   {"baseline_equal_time", "rrt*-reeds-shepp", "real time", rt_budget}};
+                                   {"baseline_equal_time", "rrt*-reeds-shepp", "real time", rt_budget},
+                                   {"nh_rrt_star_realtime_warm", "nh-rrt* warm", "real time", rt_budget}};
   core::NhRrtStarPlanner nh(params);
+  core::Params warm_params = params;
+  warm_params.planner.warm_start = core::Switch::On;
+  core::NhRrtStarPlanner nh_warm(warm_params);
   core::ReedsSheppRrtStarPlanner rs(params);
   std::vector<std::vector<Outcome>> results(specs.size(), std::vector<Outcome>(problems.size()));
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const Problem& p = problems[i];
     const core::PlanRequest req{p.pose, p.velocity, p.active};
+    core::PlanRequest warm_req = req;
+    warm_req.warm_start = p.previous;
     for (std::size_t k = 0; k < specs.size(); ++k) {
       std::fprintf(stderr, "\r%s: problem %zu/%zu, %-22s", me, i + 1, problems.size(), specs[k].key.c_str());
       core::PlanBudget budget;
       budget.seed = core::mixSeed(seed ^ core::mixSeed(1000003u + i));
       switch (k) {
         case 0:
+        case 4:
           budget.iterations = 1 << 30;
           budget.seconds = 1e-3 * a.budget_ms;
           break;
@@ -232,7 +257,8 @@ int benchPlanner(const BenchPlannerArgs& a) {
         default: budget.seconds = 1e-3 * a.budget_ms; break;
       }
       const double cpu0 = threadCpuSeconds();
-      const core::PlanResult r = k < 2 ? nh.plan(req, budget) : rs.plan(req, budget);
+      const core::PlanResult r = k < 2 ? nh.plan(req, budget) : k == 4 ? nh_warm.plan(warm_req, budget)
+                                                                        : rs.plan(req, budget);
       Outcome& o = results[k][i];
       o.cpu_s = threadCpuSeconds() - cpu0;
       o.iterations = r.iterations;
@@ -245,13 +271,17 @@ int benchPlanner(const BenchPlannerArgs& a) {
   }
   std::fprintf(stderr, "\r%72s\r", "");
 
-  int direct_free = 0;
-  for (const Problem& p : problems) direct_free += p.direct_free ? 1 : 0;
+  int direct_free = 0, with_previous = 0;
+  for (const Problem& p : problems) {
+    direct_free += p.direct_free ? 1 : 0;
+    with_previous += p.previous.empty() ? 0 : 1;
+  }
   nlohmann::json out;
   out["config"] = a.config;
   out["seed"] = a.seed;
   out["problems"] = problems.size();
   out["problems_direct_rollout_free"] = direct_free;
+  out["problems_with_previous_path"] = with_previous;
   out["budget_ms"] = a.budget_ms;
   out["baseline_budget_s"] = a.baseline_budget_s;
   out["planner_iterations"] = params.planner.iterations;
@@ -273,9 +303,10 @@ int benchPlanner(const BenchPlannerArgs& a) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("%zu local problems (seed %lld; %d solved by the direct control-law rollout), config %s, "
-              "t_ahead %.2f s\n",
-              problems.size(), static_cast<long long>(a.seed), direct_free, a.config.c_str(), params.tAhead());
+  std::printf("%zu local problems (seed %lld; %d solved by the direct control-law rollout, %d with a previous "
+              "path), config %s, t_ahead %.2f s\n",
+              problems.size(), static_cast<long long>(a.seed), direct_free, with_previous, a.config.c_str(),
+              params.tAhead());
   std::printf("%-16s %-13s %-9s %8s %8s %19s %19s %19s %9s\n", "planner", "schedule", "budget", "success",
               "blocked", "first ms med / p99", "final ms med / p99", "cpu ms med / p99", "length m");
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -306,7 +337,8 @@ int benchPlanner(const BenchPlannerArgs& a) {
   }
   std::printf("blocked = success on the problems the direct rollout does not solve; first = wall time to the "
               "first solution (found problems); final = wall time of the whole call; cpu = its thread CPU time; "
-              "length = median over found paths; one thread, calls back to back\n");
+              "length = median over found paths; warm = planner.warm_start on, from the previous replan's path; "
+              "one thread, calls back to back\n");
   return 0;
 }
 

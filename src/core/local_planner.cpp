@@ -17,6 +17,7 @@ const char* toString(PlanStatus s) {
     case PlanStatus::GoalBlocked: return "goal_blocked";
     case PlanStatus::StartInCollision: return "start_in_collision";
     case PlanStatus::InvalidInput: return "invalid_input";
+    case PlanStatus::Unreachable: return "unreachable";
   }
   return "unknown";
 }
@@ -52,6 +53,66 @@ double PlanningObstacles::clearance(const Vec2& p) const {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < center_.size(); ++i) best = std::min(best, (p - center_[i]).norm() - std::sqrt(g2[i]));
   return best;
+}
+
+bool PlanningObstacles::coversSquare(const Vec2& c, double half) const {
+  for (std::size_t i = 0; i < center_.size(); ++i) {
+    // The square's corner farthest from the circle's centre lies strictly inside: so does the whole square.
+    const double dx = std::abs(c.x() - center_[i].x()) + half, dy = std::abs(c.y() - center_[i].y()) + half;
+    // A relative margin of 1e-9 keeps rounding (and poses the bounds check lets an epsilon outside the box)
+    // from closing a cell a checked pose could lie in.
+    if (dx * dx + dy * dy < std::min(grown2_[i], near_grown2_[i]) * (1.0 - 1e-9)) return true;
+  }
+  return false;
+}
+
+bool goalUnreachable(const PlanningObstacles& obstacles, double xmin, double ymin, double xmax, double ymax,
+                     const Vec2& start, const Vec2& goal, double goal_tolerance, double step) {
+  const double w = xmax - xmin, h = ymax - ymin;
+  if (obstacles.size() == 0 || !(w > 0.0) || !(h > 0.0) || !(step > 0.0) || !std::isfinite(w + h + step) ||
+      !start.allFinite() || !goal.allFinite() || !(goal_tolerance >= 0.0) || !std::isfinite(goal_tolerance))
+    return false;
+  // At least one rollout step (with a margin for the chord's rounding): consecutive checked poses then lie in
+  // the same or neighbouring cells.
+  const double cell = std::max(step * (1.0 + 1e-9), std::max(w, h) / 64.0);
+  const int nx = std::max(1, static_cast<int>(std::ceil(w / cell)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(h / cell)));
+  auto index = [&](const Vec2& p, int& i, int& j) {
+    i = std::clamp(static_cast<int>(std::floor((p.x() - xmin) / cell)), 0, nx - 1);
+    j = std::clamp(static_cast<int>(std::floor((p.y() - ymin) / cell)), 0, ny - 1);
+  };
+  // 0: not seen, 1: queued (open), 2: closed.
+  std::vector<unsigned char> state(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), 0);
+  std::vector<int> queue;
+  queue.reserve(state.size());
+  const double tol2 = goal_tolerance * goal_tolerance;
+  auto visit = [&](int i, int j) {  // true when the cell is open and touches the goal disc
+    unsigned char& st = state[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)];
+    if (st != 0) return false;
+    const Vec2 centre(xmin + (i + 0.5) * cell, ymin + (j + 0.5) * cell);
+    if (obstacles.coversSquare(centre, 0.5 * cell)) {
+      st = 2;
+      return false;
+    }
+    st = 1;
+    queue.push_back(j * nx + i);
+    const double gx = std::clamp(goal.x(), centre.x() - 0.5 * cell, centre.x() + 0.5 * cell) - goal.x();
+    const double gy = std::clamp(goal.y(), centre.y() - 0.5 * cell, centre.y() + 0.5 * cell) - goal.y();
+    return gx * gx + gy * gy <= tol2;
+  };
+  int si = 0, sj = 0;
+  index(start, si, sj);
+  if (visit(si, sj)) return false;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int i0 = queue[head] % nx, j0 = queue[head] / nx;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const int i = i0 + di, j = j0 + dj;
+        if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= nx || j >= ny) continue;
+        if (visit(i, j)) return false;
+      }
+  }
+  return true;
 }
 
 bool preparePlan(const Params& params, const PlanRequest& req, PlanResult& res) {

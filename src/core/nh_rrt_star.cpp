@@ -181,6 +181,7 @@ void NhRrtStar::clear() {
   goal_nodes_.clear();
   dense_.clear();
   iterations_ = 0;
+  proved_unreachable_ = false;
   first_solution_s_ = -1.0;
   first_solution_iteration_ = -1;
   best_cost_ = 0.0;
@@ -406,6 +407,91 @@ void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
   }
 }
 
+void NhRrtStar::addGoalNode(int id, Clock::time_point t0) {
+  goal_nodes_.push_back(id);
+  best_goal_cost_ = std::min(best_goal_cost_, nodes_[id].cost);
+  if (first_solution_s_ < 0.0) {
+    first_solution_s_ = seconds(t0);
+    first_solution_iteration_ = iterations_;
+  }
+}
+
+/// The warm start (planner.warm_start): RRT*'s extend step aimed along the path being followed instead of at
+/// random samples. From q_r, a steering rollout (one edge, at most planner.max_edge_length) aims at the path's
+/// pose one edge length beyond the pose nearest the tree's newest node; where it ends joins the tree as an
+/// ordinary node (collision-checked pose by pose, like every edge) and tries the goal connection. The chain
+/// stops at a blocked rollout, at the path's end, when it no longer advances along the path, or at a goal
+/// connection. A chain that ends without a goal connection is taken out of the tree again: a dead end (the path
+/// now runs into an obstacle) would otherwise draw the samples' extensions toward it. Nothing of the old path
+/// is trusted: it only says where to aim.
+void NhRrtStar::seedFromPath(Clock::time_point t0) {
+  const Span<Pose2>& path = settings_.warm_path;
+  if (path.size < 2) return;
+  const double reach = settings_.rollout.max_length;
+  auto nearestFrom = [&](std::size_t from, const Vec2& p) {  // nearest pose at or after `from`
+    std::size_t best_i = from;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = from; i < path.size; ++i) {
+      const double d2 = (path[i].position() - p).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        best_i = i;
+      }
+    }
+    return best_i;
+  };
+  const std::size_t tree_before = nodes_.size();
+  int current = 0;
+  std::size_t along = nearestFrom(0, nodes_[0].pose.position());
+  RolloutResult ro;
+  while (along + 1 < path.size) {
+    std::size_t aim = along;
+    double arc = 0.0;
+    while (aim + 1 < path.size && arc < reach) {
+      arc += (path[aim + 1].position() - path[aim].position()).norm();
+      ++aim;
+    }
+    const Pose2 target{path[aim].x, path[aim].y, wrapAngle(path[aim].theta)};
+    if (!target.isFinite() || !edge(nodes_[current].pose, target, reach, false, ro)) break;
+    Node n;
+    n.pose = ro.end;
+    n.parent = current;
+    n.cost = nodes_[current].cost + edgeCost(nodes_[current].pose, ro);
+    n.edge_target = target;
+    n.edge_max = reach;
+    const int id = addNode(n);
+    nodes_[current].children.push_back(id);
+    current = id;
+    if (inGoal(n.pose)) addGoalNode(id, t0);
+    else tryConnectGoal(id, t0);
+    if (!goal_nodes_.empty()) break;
+    const std::size_t next = nearestFrom(along, n.pose.position());
+    if (next <= along) break;  // no progress along the path
+    along = next;
+  }
+  if (goal_nodes_.empty()) truncateTree(tree_before);
+}
+
+void NhRrtStar::truncateTree(std::size_t size) {
+  while (nodes_.size() > size) {
+    const int id = static_cast<int>(nodes_.size()) - 1;
+    const Node& n = nodes_.back();
+    // Nodes leave in the reverse order they joined, so each is still the head of its grid cell.
+    const std::size_t c = static_cast<std::size_t>(grid_.cellY(n.pose.y)) * static_cast<std::size_t>(grid_.nx) +
+                          static_cast<std::size_t>(grid_.cellX(n.pose.x));
+    grid_.head[c] = grid_.next[static_cast<std::size_t>(id)];
+    if (n.parent >= 0) {
+      auto& siblings = nodes_[static_cast<std::size_t>(n.parent)].children;
+      siblings.erase(std::remove(siblings.begin(), siblings.end(), id), siblings.end());
+    }
+    nodes_.pop_back();
+    keys_.pop_back();
+    node_x_.pop_back();
+    node_y_.pop_back();
+    node_theta_.pop_back();
+  }
+}
+
 void NhRrtStar::propagateCost(int node, double delta) {
   for (int c : nodes_[node].children) {
     nodes_[c].cost += delta;
@@ -435,6 +521,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   goal_nodes_.clear();
   dense_.clear();
   iterations_ = 0;
+  proved_unreachable_ = false;
   first_solution_s_ = -1.0;
   first_solution_iteration_ = -1;
   best_cost_bound_ = std::numeric_limits<double>::infinity();
@@ -460,6 +547,13 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
     first_solution_iteration_ = 0;
   } else if (settings_.direct_first) {
     tryConnectGoal(0, t0);  // the direct control-law path, when it is free, is found at once
+  }
+  if (goal_nodes_.empty() && !settings_.warm_path.empty()) seedFromPath(t0);
+  if (goal_nodes_.empty() && settings_.infeasibility_check && obstacles_ != nullptr &&
+      goalUnreachable(*obstacles_, bx_lo_, by_lo_, bx_hi_, by_hi_, root.pose.position(), settings_.goal.position(),
+                      settings_.goal_position_tolerance, settings_.rollout.step)) {
+    proved_unreachable_ = true;
+    return ob::PlannerStatus::TIMEOUT;
   }
 
   Random rng(settings_.seed);
@@ -568,16 +662,8 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
       propagateCost(static_cast<int>(i), delta);
     }
 
-    if (inGoal(nodes_[id].pose)) {
-      goal_nodes_.push_back(id);
-      best_goal_cost_ = std::min(best_goal_cost_, nodes_[id].cost);
-      if (first_solution_s_ < 0.0) {
-        first_solution_s_ = seconds(t0);
-        first_solution_iteration_ = iterations_;
-      }
-    } else {
-      tryConnectGoal(id, t0);
-    }
+    if (inGoal(nodes_[id].pose)) addGoalNode(id, t0);
+    else tryConnectGoal(id, t0);
   }
 
   if (goal_nodes_.empty()) return ob::PlannerStatus::TIMEOUT;  // "no path": never an approximate one
@@ -715,6 +801,8 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.refine_iterations = pp.refine_iterations;
   s.edge_cost = pp.edge_cost;
   s.direct_first = pp.direct_first == Switch::On;
+  s.infeasibility_check = pp.infeasibility_check == Switch::On;
+  if (pp.warm_start == Switch::On) s.warm_path = req.warm_start;
   s.seed = budget.seed;
   planner.setSettings(s);
   planner.setProblemDefinition(prob.pdef);
@@ -726,7 +814,7 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
     res.status = PlanStatus::Found;
     res.path.assign(Span<Pose2>(planner.densePath()));
   } else {
-    res.status = PlanStatus::NoPath;
+    res.status = planner.provedUnreachable() ? PlanStatus::Unreachable : PlanStatus::NoPath;
   }
   res.total_s = seconds(t0);
   return res;

@@ -80,6 +80,10 @@ const std::vector<ParamInfo>& paramTable() {
                    "off", "on"),
       CONAV_CHOICE(planner, goal_extension_test, "extend q_g while it is within lambda_sf_obs of an obstacle, or inside "
                    "one (paper)", "inflated", "obstacle"),
+      CONAV_CHOICE(planner, infeasibility_check, "prove no path before sampling when the goal region is walled off "
+                   "in the search area (paper: off)", "off", "on"),
+      CONAV_CHOICE(planner, warm_start, "start each plan from the path being followed, re-rolled from q_r and "
+                   "checked (paper: off)", "off", "on"),
       CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
       CONAV_REAL(pilot, kp, "1/s", "pilot heading proportional gain"),
       CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),
@@ -97,7 +101,12 @@ const std::vector<ParamInfo>& paramTable() {
       CONAV_REAL(stylus, intent_noise_tau, "s", "correlation time of the intent noise"),
       CONAV_REAL(sim, dt, "s", "physics and force-loop step"),
       CONAV_REAL(sim, timeout, "s", "episode time limit"),
-      CONAV_REAL(sim, replan_period, "s", "planning period (deterministic schedule)"),
+      CONAV_REAL(sim, replan_period, "s", "planning period (deterministic schedule; event: how often triggers are checked)"),
+      CONAV_CHOICE(sim, replan, "plan on every period (paper) or on a period only when a trigger holds", "periodic",
+                   "event"),
+      CONAV_REAL(sim, replan_max_period, "s", "event: plan at least this often"),
+      CONAV_REAL(sim, replan_goal_shift, "m", "event: plan once q_g (eq. 4) moved this far since the last plan"),
+      CONAV_CHOICE(sim, integrator, "MuJoCo plant integrator", "implicit", "euler"),
       CONAV_CHOICE(supervisor, mode, "supervisory speed limit near obstacles (paper: off)", "off", "speed_limit"),
       CONAV_REAL(supervisor, stop_distance, "m", "distance to an obstacle edge the speed limit defends"),
       CONAV_REAL(supervisor, rate, "1/s", "closing speed allowed per metre above stop_distance"),
@@ -259,7 +268,8 @@ std::vector<ParamError> validate(const Params& p) {
                           "planner.max_curvature", "pilot.speed", "pilot.max_turn_rate", "pilot.stop_distance",
                           "stylus.v_at_limit", "stylus.w_at_limit", "stylus.force_scale", "stylus.hand_stiffness",
                           "stylus.intent_noise_tau",
-                          "sim.dt", "sim.timeout", "sim.replan_period", "supervisor.rate", "protocol.arena_width",
+                          "sim.dt", "sim.timeout", "sim.replan_period", "sim.replan_max_period", "sim.replan_goal_shift",
+                          "supervisor.rate", "protocol.arena_width",
                           "protocol.arena_height", "protocol.min_radius"})
     c.positive(key);
   for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "pilot.kp", "pilot.kd", "stylus.hand_damping",
@@ -292,6 +302,9 @@ std::vector<ParamError> validate(const Params& p) {
   if (lat.pose_dropout >= 1.0) c.fail("latency.pose_dropout", "must be < 1 (1 loses every measurement)");
 
   if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
+  if (p.sim.replan == ReplanMode::Event && p.sim.replan_max_period < p.sim.replan_period)
+    c.fail("sim.replan_max_period", "must be >= sim.replan_period = " + num(p.sim.replan_period) +
+                                        " s (triggers are checked once per period)");
   if (p.planner.refine_iterations < 0) c.fail("planner.refine_iterations", "must be an integer >= 0 (0: the whole budget)");
   if (p.guidance.fc_lead_time > 2.0) c.fail("guidance.fc_lead_time", "must be <= 2 s (a reaction allowance)");
   if (p.guidance.fc_lead_time > 0.0 && p.guidance.fc_reference != FcReference::StoppingPoint)

@@ -43,6 +43,8 @@ void RealtimePlanner::setObstacles(const std::vector<Circle>& obstacles) {
 void RealtimePlanner::loop() {
   using Clock = std::chrono::steady_clock;
   std::vector<Circle> active;
+  std::vector<Pose2> warm;  // planner.warm_start: this thread's newest path (the force loop's P is not shared)
+  const bool warm_start = params_.planner.warm_start == Switch::On;
   std::uint64_t last_sequence = 0;
   auto last_start = Clock::now() - std::chrono::hours(1);
   while (!stop_.load(std::memory_order_relaxed)) {
@@ -61,7 +63,13 @@ void RealtimePlanner::loop() {
     budget.iterations = 1 << 30;
     budget.seconds = options_.budget_s;
     budget.seed = mixSeed(options_.seed ^ mixSeed(plans_.load(std::memory_order_relaxed)));
-    result_.back() = planner_.plan({s.pose, s.velocity, Span<Circle>(active)}, budget);
+    PlanRequest request{s.pose, s.velocity, Span<Circle>(active)};
+    if (warm_start) request.warm_start = warm;
+    result_.back() = planner_.plan(request, budget);
+    if (warm_start) {  // the newest path found; none after a plan that found none (the scene moved on)
+      if (result_.back().found()) warm = result_.back().path.poses();
+      else warm.clear();
+    }
     result_.publish();
     plans_.fetch_add(1, std::memory_order_relaxed);
   }

@@ -75,24 +75,61 @@ DeterministicPlanSchedule::DeterministicPlanSchedule(const core::Params& params,
       detection_radius_(params.guidance.detection_radius),
       iterations_(params.planner.iterations),
       seed_(seed),
-      skip_discarded_(skip_discarded) {}
+      skip_discarded_(skip_discarded),
+      warm_start_(params.planner.warm_start == core::Switch::On),
+      event_(params.sim.replan == core::ReplanMode::Event),
+      dt_(params.sim.dt),
+      t_ahead_(params.tAhead()),
+      max_period_(params.sim.replan_max_period),
+      goal_shift_(params.sim.replan_goal_shift) {}
 
 const core::PlanResult* DeterministicPlanSchedule::plan(std::int64_t step, const core::PlantState& s,
                                                         core::Span<core::Circle> all,
                                                         const core::GuidanceController& guidance,
                                                         core::LocalPlanner& planner) {
-  if (step <= last_step_) next_ = 0;  // a new episode
+  if (step <= last_step_) {  // a new episode
+    next_ = 0;
+    triggered_before_ = false;
+    retry_ = false;
+  }
   last_step_ = step;
   if (step < next_) return nullptr;
   const auto tick = static_cast<std::uint64_t>(step / every_);
   next_ = (step / every_ + 1) * every_;
   core::selectActive(s.pose.position(), all, detection_radius_, active_);
-  if (skip_discarded_ && !guidance.mayTakeNewPath(s.pose, s.velocity, active_, planner.pathEndTolerance()))
-    return nullptr;
+  if (event_) {
+    // q_g relative to q_r (eq. 4's look-ahead): steady motion leaves it alone, a turn or a new speed moves it.
+    const core::Vec2 ahead = core::predictGoal(s.pose, s.velocity, t_ahead_).position() - s.pose.position();
+    const core::Path& path = guidance.path();
+    const double remaining =
+        path.empty() ? 0.0 : core::remainingLength(path, core::projectOntoPath(path, s.pose.position()));
+    auto same = [](const core::Circle& a, const core::Circle& b) {
+      return a.center == b.center && a.radius == b.radius;
+    };
+    const bool same_obstacles = active_.size() == last_active_.size() &&
+                                std::equal(active_.begin(), active_.end(), last_active_.begin(), same);
+    const bool due = !triggered_before_ || retry_ || path.empty() || !same_obstacles ||
+                     (ahead - last_ahead_).norm() > goal_shift_ || remaining < 0.5 * ahead.norm() ||
+                     static_cast<double>(step - last_trigger_step_) * dt_ >= max_period_ - 0.5 * dt_;
+    if (!due) return nullptr;
+    triggered_before_ = true;
+    last_trigger_step_ = step;
+    last_ahead_ = ahead;
+    last_active_ = active_;
+  }
+  const bool take = !(skip_discarded_ || event_) ||
+                    guidance.mayTakeNewPath(s.pose, s.velocity, active_, planner.pathEndTolerance());
+  retry_ = false;
+  if (skip_discarded_ && !take) return nullptr;
   core::PlanBudget budget;
   budget.iterations = iterations_;
   budget.seed = mixSeed(seed_ ^ mixSeed(tick));
-  result_ = planner.plan({s.pose, s.velocity, active_}, budget);
+  core::PlanRequest request{s.pose, s.velocity, active_};
+  if (warm_start_) request.warm_start = guidance.path().poses();  // P, as Algorithm 2 holds it now
+  result_ = planner.plan(request, budget);
+  // Event: a plan Algorithm 2 could have taken found nothing: try again on the next tick. Plans whose path would
+  // be discarded do not count, so skipping them still changes nothing.
+  retry_ = event_ && take && !result_.found();
   return &result_;
 }
 

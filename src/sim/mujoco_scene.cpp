@@ -114,8 +114,10 @@ std::string composeSceneXml(const Scenario& sc, const core::Params& params) {
   std::ostringstream x;
   x << "<mujoco model=\"conav_scene\">\n"
     << "  <compiler angle=\"radian\"/>\n"
-    << "  <!-- physics step = the force-loop step (sim.dt); implicit: stiff wheel servos and stylus stay stable -->\n"
-    << "  <option timestep=\"" << num(params.sim.dt) << "\" integrator=\"implicit\"/>\n"
+    << "  <!-- physics step = the force-loop step (sim.dt); sim.integrator: implicit, or Euler (joint damping\n"
+    << "       implicit), under which the wheel servos (dt kv / I = 0.58 < 2) and the stylus stay stable -->\n"
+    << "  <option timestep=\"" << num(params.sim.dt) << "\" integrator=\""
+    << (params.sim.integrator == core::MujocoIntegrator::Euler ? "Euler" : "implicit") << "\"/>\n"
     << "  <statistic center=\"" << num(cx) << " " << num(cy) << " 0\" extent=\"" << num(2.0 * std::max(hx, hy))
     << "\"/>\n"
     << "  <visual>\n"

@@ -151,6 +151,16 @@ TEST(ParamsYaml, PaperDepartureSwitchesByName) {
                        "expected one of once, until_taken"));
 }
 
+// sim.replan: event checks its triggers once per sim.replan_period, so its maximum period may not be shorter;
+// a periodic schedule ignores the key (the paper's 0.6 s period needs no other change).
+TEST(ParamsYaml, ReplanMaxPeriodIsCheckedOnlyForEventReplanning) {
+  EXPECT_TRUE(mentions(problemsOf("sim:\n  replan: event\n  replan_period: 0.2\n  replan_max_period: 0.1\n"),
+                       "sim.replan_max_period", "must be >= sim.replan_period"));
+  EXPECT_TRUE(problemsOf("sim:\n  replan_period: 0.6\n").empty());
+  EXPECT_TRUE(mentions(problemsOf("sim:\n  replan: sometimes\n"), "sim.replan", "expected one of periodic, event"));
+  EXPECT_TRUE(mentions(problemsOf("sim:\n  integrator: rk4\n"), "sim.integrator", "expected one of implicit, euler"));
+}
+
 TEST(ParamsYaml, LatencyKeysAreValidated) {
   const core::Params p = config::parseParams("latency:\n  plan_min: 0.3\n  plan_max: 0.6\n  force_rate: 350\n");
   EXPECT_DOUBLE_EQ(p.latency.plan_min, 0.3);

@@ -154,6 +154,7 @@ TEST(NhRrtStar, RefineIterationsBoundTheRefinementAfterTheFirstSolution) {
   // Walled in (no path): there is no first solution to count from, so the whole budget runs.
   std::vector<Circle> ring;
   for (int i = 0; i < 16; ++i) ring.push_back({Vec2(0.9 * std::cos(i * kPi / 8), 0.9 * std::sin(i * kPi / 8)), 0.25});
+  params.planner.infeasibility_check = Switch::Off;  // which would end this plan before its first iteration
   const PlanResult none = NhRrtStarPlanner(params).plan({{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, ring}, budget(5));
   EXPECT_EQ(none.status, PlanStatus::NoPath);
   EXPECT_EQ(none.iterations, budget(5).iterations);
@@ -211,14 +212,90 @@ TEST(NhRrtStar, FindsAWayAroundAnObstacleOnTheLine) {
 }
 
 TEST(NhRrtStar, WalledInGivesNoPath) {
-  // A ring of overlapping circles around the robot: q_g outside is unreachable.
-  const Params params;
+  // A ring of overlapping circles around the robot: q_g outside is unreachable. planner.infeasibility_check (on
+  // by default) proves it before sampling; off (the paper), the whole budget is sampled for the same answer.
+  Params params;
   std::vector<Circle> ring;
   for (int i = 0; i < 16; ++i) ring.push_back({Vec2(0.9 * std::cos(i * kPi / 8), 0.9 * std::sin(i * kPi / 8)), 0.25});
-  NhRrtStarPlanner planner(params);
-  const PlanResult r = planner.plan({{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, ring}, budget(5));
-  EXPECT_EQ(r.status, PlanStatus::NoPath);
-  EXPECT_TRUE(r.path.empty());
+  const PlanRequest request{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, ring};
+  const PlanResult proved = NhRrtStarPlanner(params).plan(request, budget(5));
+  EXPECT_EQ(proved.status, PlanStatus::Unreachable);
+  EXPECT_EQ(proved.iterations, 0);
+  EXPECT_TRUE(proved.path.empty());
+  params.planner.infeasibility_check = Switch::Off;
+  const PlanResult sampled = NhRrtStarPlanner(params).plan(request, budget(5));
+  EXPECT_EQ(sampled.status, PlanStatus::NoPath);
+  EXPECT_EQ(sampled.iterations, budget(5).iterations);
+  EXPECT_TRUE(sampled.path.empty());
+}
+
+// goalUnreachable on hand-made scenes: one circle between start and goal leaves a way round, but not in a box
+// it fills; a wall across the whole box cuts the goal off, and the same wall with a 0.2 m gap (after growing
+// by λ_sf_obs) does not.
+TEST(GoalUnreachable, TellsAWalledOffGoalFromOneWithAWayRound) {
+  PlanningObstacles obstacles;
+  const std::vector<Circle> one{{Vec2(0.0, 0.0), 0.3}};
+  obstacles.build({-1.0, 0.0}, one, 0.2, 0.0);
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, 0.0}, 0.05, 0.02));
+  // The same circle fills a box only 0.8 m high: the goal behind it is cut off.
+  EXPECT_TRUE(goalUnreachable(obstacles, -1.5, -0.4, 1.5, 0.4, {-1.0, 0.0}, {1.0, 0.0}, 0.05, 0.02));
+  // A wall of circles across a 2 m box, with and without a gap in the middle.
+  std::vector<Circle> wall, gapped;
+  for (int i = -5; i <= 5; ++i) wall.push_back({Vec2(0.0, 0.2 * i), 0.1});
+  for (const Circle& c : wall)
+    if (std::abs(c.center.y()) > 0.3) gapped.push_back(c);  // a 0.6 m gap grown to 0.2 m by λ_sf_obs
+  obstacles.build({-1.0, 0.0}, wall, 0.2, 0.0);
+  EXPECT_TRUE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, 0.5}, 0.05, 0.02));
+  obstacles.build({-1.0, 0.0}, gapped, 0.2, 0.0);
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, 0.5}, 0.05, 0.02));
+  // No obstacles, a degenerate box, a non-finite step, start, goal or tolerance prove nothing.
+  obstacles.build({-1.0, 0.0}, {}, 0.2, 0.0);
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, 0.0}, 0.05, 0.02));
+  obstacles.build({-1.0, 0.0}, wall, 0.2, 0.0);
+  EXPECT_FALSE(goalUnreachable(obstacles, 0.0, 0.0, 0.0, 1.0, {0.0, 0.0}, {0.0, 1.0}, 0.05, 0.02));
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, 0.5}, 0.05, NAN));
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {NAN, 0.0}, {1.0, 0.5}, 0.05, 0.02));
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, NAN}, 0.05, 0.02));
+  EXPECT_FALSE(goalUnreachable(obstacles, -1.5, -1.0, 1.5, 1.0, {-1.0, 0.0}, {1.0, 0.5}, NAN, 0.02));
+}
+
+// The proof is sound: on random problems at a long look-ahead in narrow search boxes (goals behind obstacles,
+// boxes obstacles can wall off), every plan it ends found no path with a long budget either, and every other
+// plan is the same path, bit for bit, with the check on or off.
+TEST(NhRrtStar, InfeasibilityCheckNeverChangesAPath) {
+  Params on;
+  on.robot.a_max = on.robot.v_max / 2.0;  // t_ahead = 2 s (eq. 4)
+  on.planner.epsilon = 0.3;
+  Params off = on;
+  off.planner.infeasibility_check = Switch::Off;
+  NhRrtStarPlanner checked(on), sampled(off);
+  int proved = 0, compared = 0, failed = 0;
+  for (const Problem& p : problems(300, 11, on)) {
+    PlanBudget b = budget(3);
+    const PlanResult a = checked.plan(p.request, b);
+    const PlanResult c = sampled.plan(p.request, b);
+    if (a.status == PlanStatus::Unreachable) {
+      ++proved;
+      EXPECT_EQ(a.iterations, 0);
+      EXPECT_EQ(c.status, PlanStatus::NoPath);
+      b.iterations = 3000;
+      EXPECT_FALSE(sampled.plan(p.request, b).found()) << "a path where the check proved none";
+      continue;
+    }
+    ++compared;
+    failed += a.found() ? 0 : 1;
+    ASSERT_EQ(a.status, c.status);
+    EXPECT_EQ(a.iterations, c.iterations);
+    ASSERT_EQ(a.path.size(), c.path.size());
+    for (std::size_t i = 0; i < a.path.size(); ++i) {
+      EXPECT_EQ(a.path[i].x, c.path[i].x);
+      EXPECT_EQ(a.path[i].y, c.path[i].y);
+      EXPECT_EQ(a.path[i].theta, c.path[i].theta);
+    }
+  }
+  EXPECT_GT(proved, 0) << "no walled-off problem among these: the test shows nothing";
+  EXPECT_GT(compared, 100);
+  std::printf("infeasibility check: %d of 300 plans proved unreachable, %d failed otherwise\n", proved, failed);
 }
 
 TEST(NhRrtStar, BadInputGivesADefinedResult) {
@@ -574,4 +651,86 @@ TEST(NhRrtStar, StartRelaxationOffGivesNoPlanInsideTheBand) {
   ASSERT_TRUE(a.found());
   ASSERT_EQ(a.path.size(), b.path.size());
   for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i].x, b.path[i].x);
+}
+
+// planner.warm_start: the path being followed seeds the tree. On random problems where a cold plan has to
+// sample before its first solution, the replan 2 cm further on (q_g still where it was), given the first plan's
+// path, finds its first solution before any iteration in most of them, never fails where the cold one succeeds,
+// starts at q_r, keeps the safe distance, and gives the same path for the same request.
+TEST(NhRrtStar, WarmStartFindsTheFirstSolutionBeforeSampling) {
+  Params cold_params;
+  cold_params.robot.a_max = cold_params.robot.v_max / 2.0;  // t_ahead = 2 s: goals behind obstacles
+  cold_params.planner.refine_iterations = 20;
+  Params warm_params = cold_params;
+  warm_params.planner.warm_start = Switch::On;
+  NhRrtStarPlanner cold_planner(cold_params), warm_planner(warm_params);
+  int sampled = 0, at_once = 0;
+  for (const Problem& p : problems(300, 5, cold_params)) {
+    const PlanResult first = cold_planner.plan(p.request, budget(1));
+    if (!first.found()) continue;
+    const Pose2& q0 = p.request.pose;
+    const Pose2 q{q0.x + 0.02 * std::cos(q0.theta), q0.y + 0.02 * std::sin(q0.theta), q0.theta};
+    PlanRequest next(q, p.request.velocity, p.obstacles);
+    const PlanResult cold = cold_planner.plan(next, budget(2));
+    if (!cold.found() || cold.iterations <= cold_params.planner.refine_iterations) continue;
+    ++sampled;
+    next.warm_start = first.path.poses();
+    EXPECT_EQ(cold_planner.plan(next, budget(2)).iterations, cold.iterations);  // warm_start: off ignores it
+    const PlanResult warm = warm_planner.plan(next, budget(2));
+    ASSERT_TRUE(warm.found());
+    at_once += warm.iterations == warm_params.planner.refine_iterations ? 1 : 0;
+    EXPECT_EQ(warm.path[0].x, q.x);
+    EXPECT_EQ(warm.path[0].y, q.y);
+    for (const Pose2& r : warm.path.poses())
+      for (const Circle& c : p.obstacles)
+        ASSERT_GE(distanceToEdge(r.position(), c), warm_params.planner.lambda_sf_obs - 1e-9);
+    const PlanResult again = warm_planner.plan(next, budget(2));
+    ASSERT_EQ(again.path.size(), warm.path.size());
+    for (std::size_t k = 0; k < warm.path.size(); ++k) ASSERT_EQ(again.path[k].x, warm.path[k].x);
+  }
+  std::printf("warm start: %d of %d plans that had to sample found their first solution at once\n", at_once,
+              sampled);
+  ASSERT_GE(sampled, 10) << "too few problems that need sampling: no test";
+  EXPECT_GE(at_once, sampled / 2);
+}
+
+// The path followed is only aimed at, never trusted: with an obstacle that appeared across it the chain along
+// it cannot reach q_g, is taken out of the tree again, and the plan is the cold plan's, bit for bit, going round
+// at the safe distance; a path of non-finite poses adds nothing either.
+TEST(NhRrtStar, WarmStartNeverTrustsThePathItFollows) {
+  Params params;
+  params.planner.warm_start = Switch::On;
+  std::vector<Pose2> straight;  // along y = 0, through where the obstacle now is
+  for (int k = 0; k <= 150; ++k) straight.push_back({-1.5 + 0.02 * k, 0.0, 0.0});
+  const std::vector<Circle> blocking{{Vec2(-0.4, 0.0), 0.2}};  // across the straight way to q_g
+  PlanRequest r{{-1.5, 0.0, 0.0}, {1.0, 0.0, 0.0}, blocking};
+  r.warm_start = straight;
+  PlanBudget long_budget = budget(4);
+  long_budget.iterations = 2000;
+  const PlanResult p = NhRrtStarPlanner(params).plan(r, long_budget);
+  ASSERT_TRUE(p.found()) << toString(p.status);
+  double offset = 0.0;
+  for (const Pose2& q : p.path.poses()) {
+    ASSERT_GE(distanceToEdge(q.position(), blocking[0]), params.planner.lambda_sf_obs - 1e-9);
+    offset = std::max(offset, std::abs(q.y));
+  }
+  EXPECT_GT(offset, 0.2 + params.planner.lambda_sf_obs);  // it left the line to pass the grown obstacle
+  PlanRequest cold_request = r;
+  cold_request.warm_start = {};
+  const PlanResult cold = NhRrtStarPlanner(params).plan(cold_request, long_budget);
+  EXPECT_EQ(p.iterations, cold.iterations);
+  ASSERT_EQ(p.path.size(), cold.path.size());
+  for (std::size_t k = 0; k < p.path.size(); ++k) {
+    EXPECT_EQ(p.path[k].x, cold.path[k].x);
+    EXPECT_EQ(p.path[k].y, cold.path[k].y);
+  }
+  std::vector<Pose2> broken{{-1.5, 0.0, 0.0}, {NAN, 0.0, 0.0}, {0.5, NAN, 0.0}};
+  r.warm_start = broken;
+  const PlanResult w = NhRrtStarPlanner(params).plan(r, budget(4));
+  r.warm_start = {};
+  const PlanResult c = NhRrtStarPlanner(params).plan(r, budget(4));
+  EXPECT_EQ(w.status, c.status);
+  EXPECT_EQ(w.iterations, c.iterations);
+  ASSERT_EQ(w.path.size(), c.path.size());
+  for (std::size_t k = 0; k < w.path.size(); ++k) EXPECT_EQ(w.path[k].x, c.path[k].x);
 }

@@ -3,10 +3,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <vector>
 
+#include "conav/core/guidance.hpp"
 #include "conav/core/kinematic_plant.hpp"
+#include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/pilot.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/logs.hpp"
@@ -159,4 +162,52 @@ TEST(Standstill, LongestStayWithinFiveCentimetres) {
   EXPECT_NEAR(s.longest(), 3.0, 0.02);
   s.reset();
   EXPECT_DOUBLE_EQ(s.longest(), 0.0);
+}
+
+// sim.replan: event. A robot driving straight at 1 m/s in free space keeps its look-ahead q_g − q_r, so after
+// the first plan it replans only when P runs short (less than half of |q_g − q_r| left) or at
+// sim.replan_max_period; an obstacle coming within the detection radius triggers a plan on the next tick, and
+// periodic replanning plans on every tick.
+TEST(ReplanEvent, PlansOnlyWhenATriggerHolds) {
+  core::Params params;
+  params.robot.a_max = params.robot.v_max / 0.75;  // t_ahead = 0.75 s: no trigger falls on a tick exactly
+  params.sim.replan = core::ReplanMode::Event;
+  params.sim.replan_max_period = 1.0;
+  const double v = 1.0;
+  auto planned = [&](const core::Params& p, const std::vector<core::Circle>& obstacles, double appear_x) {
+    core::NhRrtStarPlanner planner(p);
+    // Algorithm 2 holds the newest path found (a fresh controller takes it at once): the triggers, not its
+    // choice between paths, are under test.
+    auto guidance = std::make_unique<core::GuidanceController>(p, core::GuidanceMode::Proposed);
+    sim::DeterministicPlanSchedule schedule(p, 1, false);
+    std::vector<std::int64_t> steps;
+    for (std::int64_t step = 0; step <= 1000; ++step) {
+      core::PlantState s;
+      s.t = static_cast<double>(step) * p.sim.dt;
+      s.pose = {-2.0 + v * s.t, 0.0, 0.0};
+      s.velocity = core::unicycleRate(s.pose, {v, 0.0});
+      std::vector<core::Circle> known;
+      if (s.pose.x >= appear_x) known = obstacles;
+      const core::PlanResult* r = schedule.plan(step, s, known, *guidance, planner);
+      if (r != nullptr) steps.push_back(step);
+      const bool found = r != nullptr && r->found();
+      if (found) guidance = std::make_unique<core::GuidanceController>(p, core::GuidanceMode::Proposed);
+      guidance->update({s.pose, s.velocity, known, found ? &r->path : nullptr});
+    }
+    return steps;
+  };
+  const std::vector<std::int64_t> free_run = planned(params, {}, 1e9);
+  // P is 0.75 m long and runs short (< 0.375 m left) on the first tick after 0.375 s.
+  EXPECT_EQ(free_run, (std::vector<std::int64_t>{0, 400, 800}));
+  // An obstacle off the line, within the detection radius, becomes known once the robot passes x = -1.05
+  // (step 950 is not a tick; the next one, 1000, plans).
+  const std::vector<core::Circle> aside{{core::Vec2(0.0, 1.0), 0.3}};
+  const std::vector<std::int64_t> with_obstacle = planned(params, aside, -1.05);
+  EXPECT_EQ(with_obstacle, (std::vector<std::int64_t>{0, 400, 800, 1000}));
+  core::Params periodic = params;
+  periodic.sim.replan = core::ReplanMode::Periodic;
+  EXPECT_EQ(planned(periodic, {}, 1e9).size(), 11u);
+  // At the maximum period the plans come at least that often.
+  params.sim.replan_max_period = 0.2;
+  EXPECT_EQ(planned(params, {}, 1e9), (std::vector<std::int64_t>{0, 200, 400, 600, 800, 1000}));
 }

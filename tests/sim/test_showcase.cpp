@@ -107,12 +107,21 @@ Logged runLogged(const sim::EpisodeSpec& spec, bool skip, const std::filesystem:
 
 // The deterministic schedule skips plans whose path Algorithm 2 would discard
 // (GuidanceController::mayTakeNewPath). The claim: the episode is the same,
-// force update for force update; only the planner runs less.
-class Schedule : public ::testing::TestWithParam<double> {};
+// force update for force update; only the planner runs less. With
+// planner.warm_start the plans start from the guidance's P, which a skipped
+// plan would not have changed: the claim holds there too.
+struct ScheduleCase {
+  double gap;
+  bool warm;
+  bool event = false;  ///< sim.replan: event
+};
+class Schedule : public ::testing::TestWithParam<ScheduleCase> {};
 
 TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
   core::Params params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
-  params.planner.optimality_gap = GetParam();  // 0: every plan runs the tree (re-parented goal nodes and all)
+  params.planner.optimality_gap = GetParam().gap;  // 0: every plan runs the tree (re-parented goal nodes and all)
+  params.planner.warm_start = GetParam().warm ? core::Switch::On : core::Switch::Off;
+  params.sim.replan = GetParam().event ? core::ReplanMode::Event : core::ReplanMode::Periodic;
   std::vector<sim::EpisodeSpec> specs;
   for (const char* name : {"showcase_gap", "showcase_slalom"})
     for (const char* plant : {"kinematic", "mujoco"}) {
@@ -131,7 +140,9 @@ TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
     specs.push_back(spec);
   }
   const std::filesystem::path dir =
-      std::filesystem::path(testing::TempDir()) / ("conav_schedule_" + std::to_string(GetParam() > 0.0));
+      std::filesystem::path(testing::TempDir()) /
+      ("conav_schedule_" + std::to_string(GetParam().gap > 0.0) + std::to_string(GetParam().warm) +
+       std::to_string(GetParam().event));
   int planned_all = 0, planned_needed = 0;
   for (const sim::EpisodeSpec& spec : specs) {
     SCOPED_TRACE(spec.scenario.source + " on " + spec.plant);
@@ -146,8 +157,14 @@ TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
   EXPECT_LT(planned_needed, planned_all);
   RecordProperty("plans_every_tick", planned_all);
   RecordProperty("plans_needed", planned_needed);
-  std::printf("optimality gap %g, plans: %d on every tick, %d needed\n", GetParam(), planned_all, planned_needed);
+  std::printf("optimality gap %g, warm start %d, plans: %d on every tick, %d needed\n", GetParam().gap,
+              GetParam().warm, planned_all, planned_needed);
 }
 
-INSTANTIATE_TEST_SUITE_P(OptimalityGap, Schedule, ::testing::Values(0.0, 0.02),
-                         [](const auto& info) { return info.param == 0.0 ? std::string("gap0") : std::string("gap002"); });
+INSTANTIATE_TEST_SUITE_P(OptimalityGap, Schedule,
+                         ::testing::Values(ScheduleCase{0.0, false}, ScheduleCase{0.02, false}, ScheduleCase{0.02, true},
+                                           ScheduleCase{0.02, true, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.gap == 0.0 ? "gap0" : "gap002") +
+                                  (info.param.warm ? "_warm" : "") + (info.param.event ? "_event" : "");
+                         });

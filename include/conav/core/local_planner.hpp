@@ -16,9 +16,15 @@
 namespace conav::core {
 
 struct PlanRequest {
+  PlanRequest() = default;
+  PlanRequest(const Pose2& q_r, const PoseRate& q_r_dot, Span<Circle> active, Span<Pose2> warm = {})
+      : pose(q_r), velocity(q_r_dot), obstacles(active), warm_start(warm) {}
   Pose2 pose;               ///< q_r
   PoseRate velocity;        ///< q̇_r
   Span<Circle> obstacles;   ///< active obstacles
+  /// The path being followed, to start the search from (planner.warm_start; empty: none). Only its poses are
+  /// read: every edge of the new tree is a rollout from q_r checked against `obstacles`.
+  Span<Pose2> warm_start;
 };
 
 /// Stop at whichever comes first. The deterministic schedule sets only
@@ -35,6 +41,7 @@ enum class PlanStatus {
   GoalBlocked,       ///< q_g still inside an obstacle after extension to max_t_ahead
   StartInCollision,  ///< q_r closer than startFloor() (R + v_max Δt) to an obstacle edge
   InvalidInput,      ///< non-finite pose or velocity
+  Unreachable,       ///< no way from q_r into the goal region inside the search area (planner.infeasibility_check)
 };
 
 const char* toString(PlanStatus status);
@@ -82,6 +89,9 @@ class PlanningObstacles {
       if ((point - center_[i]).squaredNorm() < g2[i]) return true;
     return false;
   }
+  /// True when one grown circle holds the whole axis-aligned square of half-width `half` about `centre`,
+  /// taking each circle at its smaller (near-q_r) size: a cell no checked pose can lie in, wherever q_r is.
+  bool coversSquare(const Vec2& centre, double half) const;
   /// Signed distance to the nearest grown edge (+inf without obstacles).
   double clearance(const Vec2& point) const;
   /// How many circles hold q_r inside their λ_sf_obs band (relaxed near q_r).
@@ -107,6 +117,16 @@ class LocalPlanner {
   /// +inf, the default, for a planner that does not say: nothing is skipped.
   virtual double pathEndTolerance() const { return std::numeric_limits<double>::infinity(); }
 };
+
+/// The early "no path" proof of planner.infeasibility_check: true when no pose a planner checks can lead from
+/// `start` into the goal disc (`goal`, `goal_tolerance`) inside the box [xmin, xmax] × [ymin, ymax]. A flood fill
+/// over square cells of side max(`step`, box/64), 8-connected, where a cell is closed only if one grown circle holds
+/// it whole (coversSquare), finds no open cell that touches the goal disc. Free space is over-approximated: cells
+/// that circles cover only together stay open, and headings and curvature are ignored. Two poses a rollout checks
+/// one after the other are at most `step` (planner.rollout_step) apart, so they lie in the same or neighbouring
+/// cells: every path of checked poses crosses open, connected cells, and "true" proves that every plan fails.
+bool goalUnreachable(const PlanningObstacles& obstacles, double xmin, double ymin, double xmax, double ymax,
+                     const Vec2& start, const Vec2& goal, double goal_tolerance, double step);
 
 /// Algorithm 1 lines 1–7 shared by all planners: validates the request,
 /// predicts and extends q_g, computes the search area. Returns false (and sets

@@ -52,6 +52,11 @@ class NhRrtStar : public ompl::base::Planner {
     /// paper's distance and cost). Both are at least the straight line, which the pruning bounds rely on.
     EdgeCost edge_cost = EdgeCost::ArcLength;
     bool direct_first = true;  ///< try the control-law rollout from q_r to q_g before sampling
+    /// Before sampling, prove "no path" where goalUnreachable can (the planner's own obstacle checker only): such
+    /// a plan ends at once with no iterations, where sampling would have spent the whole budget and failed.
+    bool infeasibility_check = false;
+    /// A path to seed the tree with (PlanRequest::warm_start), read during solve(); empty: none.
+    Span<Pose2> warm_path;
   };
 
   explicit NhRrtStar(const ompl::base::SpaceInformationPtr& si);
@@ -64,6 +69,8 @@ class NhRrtStar : public ompl::base::Planner {
 
   /// Results of the last solve.
   int iterations() const { return iterations_; }
+  /// The last solve ended on goalUnreachable's proof, before sampling.
+  bool provedUnreachable() const { return proved_unreachable_; }
   double firstSolutionSeconds() const { return first_solution_s_; }
   double bestCost() const { return best_cost_; }
   std::size_t treeSize() const { return nodes_.size(); }
@@ -119,6 +126,12 @@ class NhRrtStar : public ompl::base::Planner {
   double edgeCost(const Pose2& from, const RolloutResult& ro) const;  ///< Settings::edge_cost of one rollout
   void propagateCost(int node, double delta);
   void tryConnectGoal(int node, std::chrono::steady_clock::time_point t0);
+  /// Seeds the tree from Settings::warm_path (see the definition).
+  void seedFromPath(std::chrono::steady_clock::time_point t0);
+  /// Removes the newest nodes down to `size` (none of them a goal node), grid and children included.
+  void truncateTree(std::size_t size);
+  /// A node joined the tree in the goal region.
+  void addGoalNode(int id, std::chrono::steady_clock::time_point t0);
   void buildDensePath(int goal_node);
   double nearRadius() const;
 
@@ -156,6 +169,7 @@ class NhRrtStar : public ompl::base::Planner {
   std::vector<Pose2> dense_;
   ompl::base::State* scratch_ = nullptr;
   int iterations_ = 0;
+  bool proved_unreachable_ = false;
   double first_solution_s_ = -1.0;
   int first_solution_iteration_ = -1;
   double best_cost_ = 0.0;

@@ -113,6 +113,12 @@ struct PlannerParams {
   Switch direct_first = Switch::On;          ///< try the direct control-law rollout to q_g before sampling (paper: off)
   Switch start_relaxation = Switch::On;      ///< near q_r, an obstacle whose λ_sf_obs band holds q_r is grown only to q_r's distance (paper: off)
   GoalExtensionTest goal_extension_test = GoalExtensionTest::Inflated;  ///< paper: obstacle
+  /// Prove "no path" before sampling where the goal region is walled off in the search area (goalUnreachable):
+  /// the same paths, fewer iterations (paper: off, every plan samples its whole budget).
+  Switch infeasibility_check = Switch::On;
+  /// Start each plan from the path being followed: a chain of rollouts from q_r through its poses ahead, every
+  /// edge checked against the current obstacles, before sampling (paper: off, every plan starts from q_r alone).
+  Switch warm_start = Switch::Off;
   /// The inflation q_g's extension tests against: λ_sf_obs, or 0 (the paper's "inside the obstacle").
   double goalExtensionInflation() const { return goal_extension_test == GoalExtensionTest::Inflated ? lambda_sf_obs : 0.0; }
 };
@@ -192,10 +198,26 @@ const std::vector<std::string>& protocolNames();
 /// "paper", "wide", or "custom" when the values match neither preset.
 std::string protocolName(const ProtocolParams& protocol);
 
+/// When the deterministic schedule plans (sim.replan).
+enum class ReplanMode {
+  Periodic,  ///< every sim.replan_period (the paper: a fixed period)
+  Event,     ///< on a sim.replan_period tick only when a trigger holds (sim::ReplanTriggers)
+};
+
+/// The MuJoCo plant's integrator (sim.integrator).
+enum class MujocoIntegrator {
+  Implicit,  ///< MuJoCo's implicit-in-velocity integrator
+  Euler,     ///< semi-implicit Euler (joint damping implicit): cheaper steps on the Jetbot (docs/physics.md)
+};
+
 struct SimParams {
   double dt = 0.001;           ///< Δt: physics and force-loop step (s), 1 kHz
   double timeout = 60.0;       ///< episode time limit (s)
-  double replan_period = 0.1;  ///< deterministic schedule: plan every this many seconds
+  double replan_period = 0.1;  ///< deterministic schedule: plan every this many seconds (event: check this often)
+  ReplanMode replan = ReplanMode::Periodic;
+  double replan_max_period = 0.5;  ///< event: plan at least this often (s)
+  double replan_goal_shift = 0.1;  ///< event: plan once eq. 4's q_g has moved this far since the last plan (m)
+  MujocoIntegrator integrator = MujocoIntegrator::Implicit;
 };
 
 /// The whole parameter set (configs/paper.yaml documents every choice).

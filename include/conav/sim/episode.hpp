@@ -108,6 +108,16 @@ class EpisodeObserver {
 /// one it would have been, and the episode is the same step for step (for a
 /// planner that follows its seed and iterations: not OMPL's Reeds-Shepp RRT*,
 /// which has a wall-clock budget and OMPL's own random generator).
+///
+/// With sim.replan: event a tick plans only when a trigger holds: no plan yet,
+/// Algorithm 2 holds no path, or the last plan it could have taken found none;
+/// the active obstacle set differs from the last
+/// plan's; q_g − q_r (eq. 4's look-ahead, which steady motion leaves alone and
+/// a turn or a new speed moves) has moved more than sim.replan_goal_shift; the
+/// length of P still ahead is less than half of |q_g − q_r| (P ends short of
+/// where the person now heads); or
+/// sim.replan_max_period has passed. The triggers' state advances whether or
+/// not the plan is then skipped as discarded, so skipping still changes nothing.
 class DeterministicPlanSchedule {
  public:
   DeterministicPlanSchedule(const core::Params& params, std::uint64_t seed, bool skip_discarded = true);
@@ -127,6 +137,15 @@ class DeterministicPlanSchedule {
   int iterations_;
   std::uint64_t seed_;
   bool skip_discarded_;
+  bool warm_start_;  ///< planner.warm_start: hand the guidance's path P to the planner
+  // sim.replan: event.
+  bool event_;
+  double dt_, t_ahead_, max_period_, goal_shift_;
+  bool triggered_before_ = false;
+  bool retry_ = false;  ///< the last plan that could have been taken found no path
+  std::int64_t last_trigger_step_ = 0;
+  core::Vec2 last_ahead_ = core::Vec2::Zero();
+  std::vector<core::Circle> last_active_;
   std::vector<core::Circle> active_;
   core::PlanResult result_;
 };
