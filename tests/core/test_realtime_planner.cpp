@@ -63,8 +63,12 @@ TEST(TripleBuffer, ConcurrentWriterAndReaderNeverTearOrGoBack) {
   EXPECT_GT(fresh, 0u);
 }
 
-TEST(RealtimePlanner, HandsOverPathsPlannedFromPublishedStates) {
+namespace {
+
+// Drives the planner thread from a ~1 kHz loop and checks every path it hands over.
+void expectPathsFromPublishedStates(Switch warm_start) {
   Params params;
+  params.planner.warm_start = warm_start;
   NhRrtStarPlanner nh(params);
   const std::vector<Circle> obstacles{{Vec2(1.0, 0.0), 0.3}, {Vec2(1.5, 1.0), 0.25}};
   RealtimePlannerOptions opt;
@@ -105,6 +109,16 @@ TEST(RealtimePlanner, HandsOverPathsPlannedFromPublishedStates) {
   const std::uint64_t after_stop = rt.plansCompleted();
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   EXPECT_EQ(rt.plansCompleted(), after_stop) << "the thread kept planning after stop()";
+}
+
+}  // namespace
+
+TEST(RealtimePlanner, HandsOverPathsPlannedFromPublishedStates) { expectPathsFromPublishedStates(Switch::Off); }
+
+// planner.warm_start: the thread seeds each plan with its own newest path; the paths still start at a published
+// state and keep the safe distance.
+TEST(RealtimePlanner, WarmStartedPlansStartAtPublishedStatesAndKeepTheSafeDistance) {
+  expectPathsFromPublishedStates(Switch::On);
 }
 
 TEST(RealtimePlanner, ObstacleUpdatesReachThePlanner) {
