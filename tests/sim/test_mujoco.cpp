@@ -16,18 +16,12 @@
 #include "conav/sim/mujoco_plant.hpp"
 #include "conav/sim/mujoco_scene.hpp"
 
+#include "support/scenes.hpp"
+
 namespace fs = std::filesystem;
 using namespace conav;
 
 namespace {
-
-sim::Scenario emptyScenario() {
-  sim::Scenario s;
-  s.start = {0.0, 0.0, 0.0};
-  s.goal = {2.0, 0.0, 0.0};
-  s.source = "test";
-  return s;
-}
 
 core::Params paperParams() { return config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml"); }
 
@@ -70,7 +64,7 @@ TEST(MujocoModels, BadMjcfGivesMujocosErrorText) {
 
 TEST(MujocoScene, ComposesTheScenariosObstaclesWithoutFiles) {
   const core::Params params = paperParams();
-  sim::Scenario s = emptyScenario();
+  sim::Scenario s = test::emptyScenario();
   s.obstacles = {{core::Vec2(1.0, 0.5), 0.3}, {core::Vec2(-1.0, -0.4), 0.45}};
   const fs::path dir = fs::temp_directory_path() / "conav_scene_test_cwd";
   fs::remove_all(dir);
@@ -102,7 +96,7 @@ TEST(MujocoScene, ComposesTheScenariosObstaclesWithoutFiles) {
 
 TEST(MujocoScene, MissingModelsFolderIsAClearError) {
   try {
-    sim::MujocoScene scene(emptyScenario(), core::Params{}, "/nonexistent/models");
+    sim::MujocoScene scene(test::emptyScenario(), core::Params{}, "/nonexistent/models");
     FAIL();
   } catch (const sim::MujocoError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/models/jetbot_robot.xml"), std::string::npos) << e.what();
@@ -113,7 +107,7 @@ TEST(MujocoScene, MissingModelsFolderIsAClearError) {
 TEST(MujocoPlant, WheelKinematicsGiveTheCommandedTwist) {
   core::Params params = paperParams();
   params.robot.a_max = 2.0;
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params);
   plant.reset({0.0, 0.0, 0.0});
   for (int i = 0; i < 1500; ++i) plant.step({0.5, 0.0}, params.sim.dt);
   EXPECT_NEAR(plant.state().twist.v, 0.5, 0.02);
@@ -131,7 +125,7 @@ TEST(MujocoPlant, WheelKinematicsGiveTheCommandedTwist) {
 // MuJoCo resets a state with a bad number and carries on; the plant makes that an error, never a result.
 TEST(MujocoPlant, AnUnstableSimulationIsAnErrorNotASilentReset) {
   const core::Params params = paperParams();
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params);
   plant.reset({0.0, 0.0, 0.0});
   for (int i = 0; i < 10; ++i) plant.step({0.5, 0.0}, params.sim.dt);
   plant.scene().data()->qvel[0] = std::numeric_limits<double>::quiet_NaN();
@@ -148,7 +142,7 @@ TEST(MujocoPlant, AnUnstableSimulationIsAnErrorNotASilentReset) {
 
 TEST(MujocoPlant, RespectsVmaxAndAmax) {
   const core::Params params = paperParams();  // v_max 1, a_max 2.5
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params);
   plant.reset({0.0, 0.0, 0.0});
   double v_at_200ms = 0.0, v_peak = 0.0;
   for (int i = 1; i <= 2500; ++i) {
@@ -172,7 +166,7 @@ TEST(MujocoPlant, RespectsVmaxAndAmax) {
 // 0.08 N·m never tip it onto its unsupported nose (it tips at ~3.9 m/s²).
 TEST(MujocoPlant, BrakesAtAmaxFromFullSpeedAndStaysUpright) {
   const core::Params params = paperParams();
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params);
   plant.reset({0.0, 0.0, 0.0});
   for (int i = 0; i < 1000; ++i) plant.step({params.robot.v_max, 0.0}, params.sim.dt);
   ASSERT_NEAR(plant.state().twist.v, params.robot.v_max, 0.03);
@@ -206,7 +200,7 @@ TEST(MujocoPlant, BrakesFirstWhenAskedToBrakeAndTurnAtOnce) {
   const double v0 = 0.6, w = 4.0;  // the wheels stay inside their top speed throughout
   for (const double sign : {1.0, -1.0}) {
     SCOPED_TRACE(sign > 0 ? "turning left" : "turning right");
-    sim::MujocoPlant plant(emptyScenario(), params);
+    sim::MujocoPlant plant(test::emptyScenario(), params);
     plant.reset({0.0, 0.0, 0.0});
     for (int i = 0; i < 1000; ++i) plant.step({v0, 0.0}, params.sim.dt);
     ASSERT_NEAR(plant.state().twist.v, v0, 0.02);
@@ -226,7 +220,7 @@ TEST(MujocoPlant, BrakesFirstWhenAskedToBrakeAndTurnAtOnce) {
 
 TEST(MujocoPlant, ReportsItsBrakingLimitToTheGuidance) {
   const core::Params params = paperParams();
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params);
   EXPECT_DOUBLE_EQ(plant.brakingDeceleration(), params.robot.a_max);
   core::KinematicPlant kin(params.robot.radius, {});
   EXPECT_FALSE(std::isfinite(kin.brakingDeceleration()));  // eq. 8 stops at once
@@ -235,7 +229,7 @@ TEST(MujocoPlant, ReportsItsBrakingLimitToTheGuidance) {
 TEST(MujocoPlant, AgreesWithTheKinematicModelWithoutObstacles) {
   // A drivable profile within the limits: speed ramps at 0.5 m/s² to 0.6 m/s, the turn rate swings.
   const core::Params params = paperParams();
-  sim::MujocoPlant mj(emptyScenario(), params);
+  sim::MujocoPlant mj(test::emptyScenario(), params);
   core::KinematicPlant kin(params.robot.radius, {});
   const core::Pose2 start{-1.0, 0.5, 0.3};
   mj.reset(start);
@@ -255,7 +249,7 @@ TEST(MujocoPlant, AgreesWithTheKinematicModelWithoutObstacles) {
 
 TEST(MujocoPlant, ContactWithAnObstacleIsACollisionAndClearanceIsGeometric) {
   const core::Params params = paperParams();
-  sim::Scenario s = emptyScenario();
+  sim::Scenario s = test::emptyScenario();
   s.obstacles = {{core::Vec2(1.0, 0.0), 0.3}};
   sim::MujocoPlant plant(s, params);
   plant.reset({0.0, 0.0, 0.0});

@@ -21,6 +21,8 @@
 #include "conav/sim/mujoco_plant.hpp"
 #include "conav/sim/mujoco_scene.hpp"
 
+#include "support/scenes.hpp"
+
 namespace fs = std::filesystem;
 using namespace conav;
 
@@ -30,14 +32,6 @@ constexpr double kTolerance = 0.02;  // relative
 const char* const kRegenerate = "CONAV_UPDATE_FIDELITY=1 <build>/tests/sim/test_sim_mujoco_fidelity";
 
 fs::path referencePath() { return fs::path(CONAV_SOURCE_DIR) / "tests/sim/mujoco_fidelity_reference.json"; }
-
-sim::Scenario emptyScenario() {
-  sim::Scenario s;
-  s.start = {0.0, 0.0, 0.0};
-  s.goal = {2.0, 0.0, 0.0};
-  s.source = "fidelity test";
-  return s;
-}
 
 // sim.integrator of the measurements: implicit (configs/paper.yaml's), or the one a test sets.
 core::MujocoIntegrator g_integrator = core::MujocoIntegrator::Implicit;
@@ -68,7 +62,7 @@ double stoppingDistance(sim::MujocoPlant& plant, const core::Twist& brake, doubl
 double brakingDistanceFromTopSpeed() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
   drive(plant, {params.robot.v_max, 0.0}, 1000, dt);
   return stoppingDistance(plant, {0.0, 0.0}, 0.01, dt);
 }
@@ -78,7 +72,7 @@ double brakingDistanceFromTopSpeed() {
 double topSpeed() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
   drive(plant, {2.0 * params.robot.v_max, 0.0}, 2000, dt);
   double sum = 0.0;
   for (int i = 0; i < 500; ++i) {
@@ -94,7 +88,7 @@ double topSpeed() {
 double turnInPlaceRate() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
   drive(plant, {0.0, params.robot.w_max}, 1500, dt);
   double sum = 0.0;
   for (int i = 0; i < 500; ++i) {
@@ -109,7 +103,7 @@ double turnInPlaceRate() {
 double brakeAndTurnStop() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
   drive(plant, {0.6, 0.0}, 1000, dt);
   return stoppingDistance(plant, {0.0, 4.0}, 0.02, dt);
 }
