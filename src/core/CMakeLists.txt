@@ -15,6 +15,7 @@ add_library(conav_core
   nh_rrt_star.cpp
   realtime_planner.cpp
   supervisor.cpp
+  log.cpp
 )
 add_library(conav::core ALIAS conav_core)
 set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)
