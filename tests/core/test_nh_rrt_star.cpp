@@ -12,6 +12,8 @@
 #include "conav/core/pilot.hpp"
 #include "conav/core/random.hpp"
 
+#include "support/closed_loop.hpp"
+
 using namespace conav::core;
 
 namespace {
@@ -46,15 +48,23 @@ PlanBudget budget(std::uint64_t seed) {
   return b;
 }
 
+// Plans problems(n, problem_seed) with the default parameters and budget(budget_seed); `check` sees each plan found.
+template <class Check>
+void forEachFoundPlan(int n, std::uint64_t problem_seed, std::uint64_t budget_seed, Check check) {
+  const Params params;
+  NhRrtStarPlanner planner(params);
+  for (const Problem& p : problems(n, problem_seed, params)) {
+    const PlanResult r = planner.plan(p.request, budget(budget_seed));
+    if (r.found()) check(p, r);
+  }
+}
+
 }  // namespace
 
 TEST(NhRrtStar, EveryPathKeepsTheSafeDistance) {
   const Params params;
-  NhRrtStarPlanner planner(params);
   int found = 0;
-  for (const Problem& p : problems(200, 1, params)) {
-    const PlanResult r = planner.plan(p.request, budget(7));
-    if (!r.found()) continue;
+  forEachFoundPlan(200, 1, 7, [&](const Problem& p, const PlanResult& r) {
     ++found;
     for (const Pose2& q : r.path.poses())
       for (const Circle& c : p.obstacles)
@@ -62,17 +72,14 @@ TEST(NhRrtStar, EveryPathKeepsTheSafeDistance) {
     // The path starts at q_r and ends in the goal region.
     EXPECT_DOUBLE_EQ(r.path[0].x, p.request.pose.x);
     EXPECT_LE((r.path.back().position() - r.goal.goal.position()).norm(), params.planner.goal_tolerance + 1e-9);
-  }
+  });
   EXPECT_GT(found, 150);
 }
 
 TEST(NhRrtStar, PathsAreDrivableRollouts) {
   const Params params;
-  NhRrtStarPlanner planner(params);
   int checked = 0;
-  for (const Problem& p : problems(60, 2, params)) {
-    const PlanResult r = planner.plan(p.request, budget(3));
-    if (!r.found()) continue;
+  forEachFoundPlan(60, 2, 3, [&](const Problem& /*p*/, const PlanResult& r) {
     for (std::size_t i = 1; i < r.path.size(); ++i) {
       const Pose2 &a = r.path[i - 1], &b = r.path[i];
       const double ds = (b.position() - a.position()).norm();
@@ -87,7 +94,7 @@ TEST(NhRrtStar, PathsAreDrivableRollouts) {
       EXPECT_LE(turn, params.planner.max_curvature * ds + 0.15 + 1e-9);
       ++checked;
     }
-  }
+  });
   EXPECT_GT(checked, 1000);
 }
 
@@ -452,61 +459,20 @@ TEST(NhRrtStar, NearestNodeIsTheLinearScansAnswer) {
 
 namespace {
 
-// The closed loop of the episode runner (sim::EpisodeRunner) with core parts
-// only: kinematic plant, the eq. 9 pilot, Algorithm 2, NH-RRT* on the
-// deterministic schedule seeded as the runner seeds it.
-struct LoopResult {
-  bool reached = false, collided = false;
-  double min_lambda = INFINITY;
-};
-
-LoopResult closedLoop(const Params& params, const Pose2& start, const Pose2& goal, const std::vector<Circle>& obstacles,
-                      std::uint64_t seed) {
-  KinematicPlant plant(params.robot.radius, obstacles);
-  ReasonableHumanOperator op(params.pilot);
-  NhRrtStarPlanner planner(params);
-  GuidanceController guidance(params, GuidanceMode::Proposed);
-  plant.reset(start);
-  op.reset(start, goal);
-  const double dt = params.sim.dt;
-  const auto replan_every = std::max<long long>(1, std::llround(params.sim.replan_period / dt));
-  const auto max_steps = static_cast<long long>(std::ceil(params.sim.timeout / dt));
-  std::vector<Circle> active;
-  LoopResult out;
-  std::uint64_t plans = 0;
-  PlanResult plan;
-  for (long long step = 0;; ++step) {
-    const PlantState& s = plant.state();
-    out.min_lambda = std::min(out.min_lambda, nearestObstacle(s.pose.position(), obstacles).distance);
-    if (s.collided) {
-      out.collided = true;
-      break;
-    }
-    if ((s.pose.position() - goal.position()).norm() <= params.pilot.stop_distance) {
-      out.reached = true;
-      break;
-    }
-    if (op.finished() || step >= max_steps) break;
-    const Path* fresh = nullptr;
-    if (step % replan_every == 0) {
-      selectActive(s.pose.position(), obstacles, params.guidance.detection_radius, active);
-      PlanBudget b;
-      b.iterations = params.planner.iterations;
-      b.seed = mixSeed(seed ^ mixSeed(plans++));
-      plan = planner.plan({s.pose, s.velocity, active}, b);
-      if (plan.found()) fresh = &plan.path;
-    }
-    const GuidanceOutput& g = guidance.update({s.pose, s.velocity, obstacles, fresh});
-    plant.step(op.act({s.t, dt, s.pose, s.velocity, g.f}).command, dt);
-  }
-  return out;
-}
-
 struct Scene {
   std::uint64_t seed;
   Pose2 start, goal;
   std::vector<Circle> obstacles;
 };
+
+// The closed loop of the episode runner with core parts only (tests/support/closed_loop.hpp): kinematic plant,
+// the eq. 9 pilot, Algorithm 2, NH-RRT* on the deterministic schedule seeded as the runner seeds it.
+conav::test::LoopResult closedLoop(const Params& params, const Scene& sc) {
+  KinematicPlant plant(params.robot.radius, sc.obstacles);
+  ReasonableHumanOperator op(params.pilot);
+  NhRrtStarPlanner planner(params);
+  return conav::test::closedLoop(params, plant, op, planner, sc.start, sc.goal, sc.obstacles, sc.seed);
+}
 
 // Paper-protocol scenes (sim::randomScenario seeds 21, 38, 69, 76, 91) where
 // the pilot collides with f_ω = 5 F·n and a 0.2 m turning radius for the
@@ -570,7 +536,7 @@ TEST(NhRrtStarClosedLoop, CollidingScenesOfTheWeakMappingReachTheGoalAboveTheBou
   const Params params = paperParams(12.0, 8.0);
   const double bound = proposition3Bound(params.guidance.lambda_a, params.guidance.k, params.pilot.speed);
   for (const Scene& sc : failingScenes()) {
-    const LoopResult r = closedLoop(params, sc.start, sc.goal, sc.obstacles, sc.seed);
+    const conav::test::LoopResult r = closedLoop(params, sc);
     EXPECT_TRUE(r.reached) << "seed " << sc.seed << (r.collided ? ": collided" : ": did not arrive");
     EXPECT_FALSE(r.collided) << "seed " << sc.seed;
     EXPECT_GE(r.min_lambda, bound) << "seed " << sc.seed;
@@ -584,7 +550,7 @@ TEST(NhRrtStarClosedLoop, TheWeakMappingUndercutsTheBoundThere) {
   const double bound = proposition3Bound(params.guidance.lambda_a, params.guidance.k, params.pilot.speed);
   int below = 0;
   for (const Scene& sc : failingScenes())
-    below += closedLoop(params, sc.start, sc.goal, sc.obstacles, sc.seed).min_lambda < bound ? 1 : 0;
+    below += closedLoop(params, sc).min_lambda < bound ? 1 : 0;
   EXPECT_GE(below, 2);
 }
 
