@@ -6,22 +6,16 @@
 
 #include "conav/config/params_yaml.hpp"
 
+#include "support/errors.hpp"
+
 using namespace conav;
+
+using conav::test::mentions;
 
 namespace {
 // The problems of a YAML text, or an empty list when it parses.
 std::vector<std::string> problemsOf(const std::string& yaml) {
-  try {
-    config::parseParams(yaml, "test.yaml");
-  } catch (const config::ConfigError& e) {
-    return e.problems();
-  }
-  return {};
-}
-bool mentions(const std::vector<std::string>& problems, const std::string& a, const std::string& b = "") {
-  for (const auto& p : problems)
-    if (p.find(a) != std::string::npos && p.find(b) != std::string::npos) return true;
-  return false;
+  return test::problemsOf<config::ConfigError>([&] { config::parseParams(yaml, "test.yaml"); });
 }
 }  // namespace
 
@@ -98,12 +92,9 @@ TEST(ParamsYaml, RuleViolationsNameTheKey) {
 TEST(ParamsYaml, MalformedYamlAndMissingFile) {
   EXPECT_TRUE(mentions(problemsOf("guidance: {k: 3"), "not valid YAML"));
   EXPECT_TRUE(mentions(problemsOf("- 1\n- 2\n"), "top level"));
-  try {
-    config::loadParams("/nonexistent/conav.yaml");
-    FAIL() << "no error";
-  } catch (const config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/conav.yaml"), std::string::npos);
-  }
+  const std::string missing =
+      test::errorOf<config::ConfigError>([] { config::loadParams("/nonexistent/conav.yaml"); });
+  EXPECT_NE(missing.find("/nonexistent/conav.yaml"), std::string::npos) << missing;
 }
 
 TEST(ParamsYaml, ChoicesByName) {

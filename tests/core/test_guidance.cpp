@@ -237,17 +237,28 @@ TEST(Guidance, TangentialShareTurnsAStalledRobotAside) {
   EXPECT_NEAR(moving.fc_world.y(), 0.0, 1e-12);
 }
 
+namespace {
+
+// The defaults with every f_c departure on: the stopping point with `lead_time`, a 0.4 m merge gap, the sum, the
+// look-ahead point and a `tangential` share.
+Params everyDeparture(double lead_time, double tangential) {
+  Params p;
+  p.guidance.fc_reference = FcReference::StoppingPoint;
+  p.guidance.fc_lead_time = lead_time;
+  p.guidance.fc_merge_gap = 0.4;
+  p.guidance.fc_combine = FcCombine::Sum;
+  p.guidance.fc_point = FcPoint::Lookahead;
+  p.guidance.fc_tangential = tangential;
+  return p;
+}
+
+}  // namespace
+
 // Lemma 1 with every f_c departure at once: |f| ≤ 2k(e^{λ_a} − 1) in the world frame.
 TEST(Guidance, LemmaOneHoldsForEveryDeparture) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Params p;
-  p.guidance.fc_reference = FcReference::StoppingPoint;
-  p.guidance.fc_lead_time = 0.3;
-  p.guidance.fc_merge_gap = 0.4;
-  p.guidance.fc_combine = FcCombine::Sum;
-  p.guidance.fc_point = FcPoint::Lookahead;
-  p.guidance.fc_tangential = 0.2;
+  Params p = everyDeparture(0.3, 0.2);
   p.guidance.angular_gain = 12.0;
   GuidanceController c(p);
   c.setBrakingDeceleration(2.5);
@@ -403,13 +414,7 @@ TEST(Guidance, NonFinitePoseGivesZeroForce) {
 }
 
 TEST(Guidance, UpdateDoesNotAllocate) {
-  Params departures;  // every f_c departure on: the same promise
-  departures.guidance.fc_reference = FcReference::StoppingPoint;
-  departures.guidance.fc_lead_time = 0.2;
-  departures.guidance.fc_merge_gap = 0.4;
-  departures.guidance.fc_combine = FcCombine::Sum;
-  departures.guidance.fc_point = FcPoint::Lookahead;
-  departures.guidance.fc_tangential = 0.1;
+  const Params departures = everyDeparture(0.2, 0.1);  // every f_c departure on: the same promise
   for (const Params& params : {Params{}, departures}) {
     GuidanceController c(params);
     std::vector<Circle> obstacles;

@@ -13,9 +13,11 @@
 #include "conav/render/video.hpp"
 #include "conav/sim/log_reader.hpp"
 #include "support/conav_cli.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
+using conav::test::slurp;
 
 namespace {
 
@@ -27,11 +29,6 @@ fs::path tempDir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) / ("conav_render_cli_" + name);
   fs::remove_all(d);
   return d;
-}
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 bool anyVideoFile(const fs::path& dir) {
@@ -72,14 +69,14 @@ TEST(RenderCli, RunWithVideoWritesAPlayableVideoAndTheSummaryStill) {
   const Result rr = run("render --log " + out.string() + kSmall + " --out " + (out / "re.mp4").string() +
                         " --summary " + (out / "re.png").string());
   ASSERT_EQ(rr.code, 0) << rr.output;
-  EXPECT_TRUE(bytes(out / "re.mp4") == bytes(out / "episode.mp4"));
-  EXPECT_TRUE(bytes(out / "re.png") == bytes(out / "summary.png"));
+  EXPECT_TRUE(slurp(out / "re.mp4") == slurp(out / "episode.mp4"));
+  EXPECT_TRUE(slurp(out / "re.png") == slurp(out / "summary.png"));
   // Another camera from the same log.
   const Result chase = run("render --log " + out.string() + kSmall + " --camera chase --no-summary --out " +
                            (out / "chase.mp4").string());
   ASSERT_EQ(chase.code, 0) << chase.output;
   EXPECT_EQ(render::probeVideo(out / "chase.mp4").frames, info.frames);
-  EXPECT_FALSE(bytes(out / "chase.mp4") == bytes(out / "episode.mp4"));
+  EXPECT_FALSE(slurp(out / "chase.mp4") == slurp(out / "episode.mp4"));
 }
 
 TEST(RenderCli, BadResolutionsAndFrameRatesExit2BeforeAnythingIsWritten) {

@@ -13,22 +13,15 @@
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/logs.hpp"
 
+#include "support/files.hpp"
+
 namespace fs = std::filesystem;
 using namespace conav;
+using conav::test::slurp;
 
 namespace {
 
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("conav_episode_render_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+fs::path tempDir(const std::string& name) { return conav::test::freshDir("conav_episode_render_" + name); }
 
 sim::EpisodeSpec showcase(const std::string& name) {
   sim::EpisodeSpec spec;
@@ -104,12 +97,12 @@ TEST(EpisodeRender, ReplayGivesTheLiveFramesAndBytes) {
   }
   ASSERT_EQ(replayed.size(), live.frames.size());
   for (std::size_t i = 0; i < replayed.size(); ++i) ASSERT_EQ(replayed[i].rgb, live.frames[i].rgb) << "frame " << i;
-  EXPECT_TRUE(bytes(dir / "replay.mp4") == bytes(dir / "episode.mp4"));
-  EXPECT_TRUE(bytes(dir / "replay.png") == bytes(dir / "summary.png"));
+  EXPECT_TRUE(slurp(dir / "replay.mp4") == slurp(dir / "episode.mp4"));
+  EXPECT_TRUE(slurp(dir / "replay.png") == slurp(dir / "summary.png"));
 
   // The library's one-call replay gives the same video.
   render::renderEpisodeFiles(files, tiny(10), dir / "again.mp4", {});
-  EXPECT_TRUE(bytes(dir / "again.mp4") == bytes(dir / "episode.mp4"));
+  EXPECT_TRUE(slurp(dir / "again.mp4") == slurp(dir / "episode.mp4"));
 }
 
 TEST(EpisodeRender, DecodedFramesShowRobotAndObstaclesWhereTheLogSays) {

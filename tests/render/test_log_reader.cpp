@@ -17,17 +17,14 @@
 #include "conav/sim/log_reader.hpp"
 #include "conav/sim/logs.hpp"
 
+#include "support/files.hpp"
+
 namespace fs = std::filesystem;
 using namespace conav;
 
 namespace {
 
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("conav_log_reader_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path tempDir(const std::string& name) { return conav::test::freshDir("conav_log_reader_" + name); }
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
 

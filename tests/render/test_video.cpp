@@ -10,16 +10,23 @@
 
 #include "conav/render/video.hpp"
 
+#include "support/files.hpp"
+
 namespace fs = std::filesystem;
 using namespace conav;
+using conav::test::slurp;
 
 namespace {
 
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("conav_video_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+fs::path tempDir(const std::string& name) { return conav::test::freshDir("conav_video_" + name); }
+
+// The size and rate of the test videos.
+render::VideoOptions small() {
+  render::VideoOptions o;
+  o.width = 320;
+  o.height = 240;
+  o.fps = 30;
+  return o;
 }
 
 // Bottom-up RGB (OpenGL order): the top half red, the bottom half blue, and a
@@ -43,19 +50,6 @@ void writeVideo(const fs::path& path, int frames, render::VideoOptions o) {
   render::VideoWriter w(path, o);
   for (int i = 0; i < frames; ++i) w.addFrameBottomUp(testFrame(o.width, o.height, i).data());
   w.finish();
-}
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-render::VideoOptions small() {
-  render::VideoOptions o;
-  o.width = 320;
-  o.height = 240;
-  o.fps = 30;
-  return o;
 }
 
 }  // namespace
@@ -98,7 +92,7 @@ TEST(Video, SameFramesGiveTheSameBytes) {
   const fs::path dir = tempDir("determinism");
   writeVideo(dir / "a.mp4", 40, small());
   writeVideo(dir / "b.mp4", 40, small());
-  const std::string a = bytes(dir / "a.mp4"), b = bytes(dir / "b.mp4");
+  const std::string a = slurp(dir / "a.mp4"), b = slurp(dir / "b.mp4");
   EXPECT_GT(a.size(), 1000u);
   EXPECT_TRUE(a == b) << "two encodings of the same frames differ";
 }

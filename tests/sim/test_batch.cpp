@@ -38,15 +38,7 @@ Result run(const std::string& args) { return conav::test::runConav(CONAV_EXE, ar
 
 
 /// Per process, so that `ctest -j` can run these tests side by side.
-fs::path tmp(const std::string& name) {
-  static const fs::path dir = [] {
-    const fs::path d = fs::path(testing::TempDir()) / ("conav_batch_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path tmp(const std::string& name) { return conav::test::scratch("conav_batch", name); }
 
 /// configs/paper.yaml with a 10 s timeout (episodes of the protocol take ~5 s).
 const fs::path& testConfig() {
@@ -533,41 +525,25 @@ TEST(BatchCli, JobsShardsMergeReplayAndReport) {
 TEST(BatchCli, BadInputExits2WithAClearMessage) {
   const std::string base = "batch --config " + testConfig().string() + " -q ";
   const fs::path out = tmp("bad");
-  Result r = run(base + "--trials 4 --shard 3/2 --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("--shard 3/2"), std::string::npos) << r.output;
-
-  r = run(base + "--trials 0 --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("--trials 0"), std::string::npos) << r.output;
-
-  r = run(base + "--trials 2 --shard 2/3 --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("--shard 2/3"), std::string::npos) << r.output;
-
-  r = run(base + "--trials 2 --out /proc/conav-no");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("/proc/conav-no"), std::string::npos) << r.output;
-
-  r = run(base + "--trials 2 --condition half --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("half"), std::string::npos) << r.output;
-
-  r = run("batch --config /nonexistent.yaml --trials 2 --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("/nonexistent.yaml"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
-
-  r = run("report " + out.string() + "-missing");
-  EXPECT_EQ(r.code, 2) << r.output;
-
-  r = run(base + "--trials 2 --protocol narrow --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("unknown protocol 'narrow'"), std::string::npos) << r.output;
-  r = run(base + "--trials 2 --set guidance.k=1 --out " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("guidance.k = 1"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const struct {
+    std::string args, named;  // a command line, and what its message must name
+  } bad[] = {
+      {base + "--trials 4 --shard 3/2 --out " + out.string(), "--shard 3/2"},
+      {base + "--trials 0 --out " + out.string(), "--trials 0"},
+      {base + "--trials 2 --shard 2/3 --out " + out.string(), "--shard 2/3"},
+      {base + "--trials 2 --out /proc/conav-no", "/proc/conav-no"},
+      {base + "--trials 2 --condition half --out " + out.string(), "half"},
+      {"batch --config /nonexistent.yaml --trials 2 --out " + out.string(), "/nonexistent.yaml"},
+      {"report " + out.string() + "-missing", ""},
+      {base + "--trials 2 --protocol narrow --out " + out.string(), "unknown protocol 'narrow'"},
+      {base + "--trials 2 --set guidance.k=1 --out " + out.string(), "guidance.k = 1"},
+  };
+  for (const auto& b : bad) {
+    const Result r = run(b.args);
+    EXPECT_EQ(r.code, 2) << b.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(b.named), std::string::npos) << b.args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << b.args;
+  }
 }
 
 TEST(BatchCli, ProtocolAndSetGoIntoTheRecordAndTheReplays) {

@@ -25,15 +25,7 @@ using conav::test::slurp;
 namespace {
 
 
-fs::path tmp(const std::string& name) {
-  static const fs::path dir = [] {
-    const fs::path d = fs::path(testing::TempDir()) / ("conav_checkpoint_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path tmp(const std::string& name) { return conav::test::scratch("conav_checkpoint", name); }
 
 /// Exit status of `command` (through the shell), -1 if it did not exit.
 int shell(const std::string& command) {

@@ -14,28 +14,23 @@
 #include "conav/sim/episode.hpp"
 #include "conav/sim/logs.hpp"
 
+#include "support/errors.hpp"
+#include "support/files.hpp"
+#include "support/kinematic_episode.hpp"
+
 using namespace conav;
 namespace fs = std::filesystem;
+using conav::test::slurp;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 sim::EpisodeSummary runTo(const fs::path& dir, std::uint64_t seed, core::GuidanceMode mode = core::GuidanceMode::Proposed) {
   const core::Params params;
-  const sim::Scenario scenario = sim::randomScenario(seed, params);
-  core::KinematicPlant plant(params.robot.radius, scenario.obstacles);
-  core::ReasonableHumanOperator op(params.pilot);
-  core::DirectRolloutPlanner planner(params);
+  test::KinematicEpisode parts(params, seed);
   sim::EpisodeOptions opt;
   opt.seed = seed;
   opt.mode = mode;
-  sim::EpisodeRunner runner(params, plant, op, planner, scenario, opt);
+  sim::EpisodeRunner runner = parts.runner(params, opt);
   sim::prepareOutputDir(dir);
   sim::CsvLogWriter log(dir / "log.csv");
   runner.addObserver(&log);
@@ -146,12 +141,8 @@ TEST(Logs, SummaryJsonHasTheFields) {
 }
 
 TEST(Logs, UnwritableOutputIsAClearError) {
-  try {
-    sim::prepareOutputDir("/proc/conav-cannot-write-here");
-    FAIL() << "no error";
-  } catch (const sim::OutputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/proc/conav-cannot-write-here"), std::string::npos);
-  }
+  const std::string what = test::errorOf<sim::OutputError>([] { sim::prepareOutputDir("/proc/conav-cannot-write-here"); });
+  EXPECT_NE(what.find("/proc/conav-cannot-write-here"), std::string::npos) << what;
 }
 
 TEST(Standstill, LongestStayWithinFiveCentimetres) {

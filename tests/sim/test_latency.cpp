@@ -18,17 +18,14 @@
 #include "conav/sim/log_reader.hpp"
 #include "conav/sim/logs.hpp"
 
+#include "support/files.hpp"
+#include "support/kinematic_episode.hpp"
+
 using namespace conav;
 namespace fs = std::filesystem;
+using conav::test::slurp;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct PlansSeen final : sim::EpisodeObserver {
   std::vector<double> plan_t;      // when a plan reached Algorithm 2
@@ -46,13 +43,10 @@ struct EpisodeRun {
 };
 
 EpisodeRun runEpisode(const core::Params& params, std::uint64_t seed, const std::string& name) {
-  const sim::Scenario scenario = sim::randomScenario(seed, params);
-  core::KinematicPlant plant(params.robot.radius, scenario.obstacles);
-  core::ReasonableHumanOperator op(params.pilot);
-  core::DirectRolloutPlanner planner(params);
+  test::KinematicEpisode parts(params, seed);
   sim::EpisodeOptions opt;
   opt.seed = seed;
-  sim::EpisodeRunner runner(params, plant, op, planner, scenario, opt);
+  sim::EpisodeRunner runner = parts.runner(params, opt);
   const fs::path dir = fs::path(testing::TempDir()) / ("conav_latency_" + name);
   sim::prepareOutputDir(dir);
   EpisodeRun out;
@@ -164,31 +158,21 @@ TEST(Latency, APoseLatencyShiftsTheGuidancesLambdaOByTau) {
   core::Params p;
   p.guidance.detection_radius = 100.0;  // every obstacle active: the guidance's λ_o is over all of them
   p.latency.pose_delay = 0.1;
-  const sim::Scenario scenario = sim::randomScenario(7, p);
-  core::KinematicPlant plant(p.robot.radius, scenario.obstacles);
-  core::ReasonableHumanOperator op(p.pilot);
-  core::DirectRolloutPlanner planner(p);
-  sim::EpisodeStep step(p, plant, op, scenario);
-  sim::DeterministicPlans plans(p, planner, 7);
+  test::KinematicSteps rig(p, 7);
   sim::EpisodeSummary identity;
   identity.seed = 7;
-  step.reset(identity);
-  sim::StepInput in;
-  in.dt = p.sim.dt;
-  in.obstacles = core::Span<core::Circle>(scenario.obstacles);
+  rig.step.reset(identity);
   std::vector<double> truth, seen;
   std::vector<core::Pose2> poses, sensed;
-  while (truth.size() < 3000) {
-    in.t = plant.state().t;
-    if (!step.tick(in, &plans)) break;
-    truth.push_back(step.record().lambda_o);
-    seen.push_back(step.guidanceOutput().lambda_o);
-    poses.push_back(step.record().pose);
-    sensed.push_back(step.sensedState().pose);
+  while (truth.size() < 3000 && rig.tick()) {
+    truth.push_back(rig.step.record().lambda_o);
+    seen.push_back(rig.step.guidanceOutput().lambda_o);
+    poses.push_back(rig.step.record().pose);
+    sensed.push_back(rig.step.sensedState().pose);
   }
   const std::size_t shift = 100;
   ASSERT_GT(truth.size(), 2 * shift);
-  for (std::size_t k = 0; k < shift; ++k) EXPECT_EQ(sensed[k].x, scenario.start.x);  // the start until the first arrives
+  for (std::size_t k = 0; k < shift; ++k) EXPECT_EQ(sensed[k].x, rig.scenario.start.x);  // the start until the first arrives
   double moved = 0.0;
   for (std::size_t k = shift; k < truth.size(); ++k) {
     ASSERT_EQ(seen[k], truth[k - shift]) << "step " << k;
@@ -224,22 +208,13 @@ TEST(Latency, SameSeedAndNoiseSameLogByteForByte) {
 TEST(Latency, TheForceIsHeldBetweenForceLoopUpdates) {
   core::Params p;
   p.latency.force_rate = 350.0;
-  const sim::Scenario scenario = sim::randomScenario(4, p);
-  core::KinematicPlant plant(p.robot.radius, scenario.obstacles);
-  core::ReasonableHumanOperator op(p.pilot);
-  core::DirectRolloutPlanner planner(p);
-  sim::EpisodeStep step(p, plant, op, scenario);
-  sim::DeterministicPlans plans(p, planner, 4);
-  step.reset({});
-  sim::StepInput in;
-  in.dt = p.sim.dt;
-  in.obstacles = core::Span<core::Circle>(scenario.obstacles);
+  test::KinematicSteps rig(p, 4);
+  rig.step.reset({});
   core::ForceCommand last;
   int updates = 0, held = 0;
   for (int k = 0; k < 2000; ++k) {
-    in.t = plant.state().t;
-    if (!step.tick(in, &plans)) break;
-    const sim::StepRecord& r = step.record();
+    if (!rig.tick()) break;
+    const sim::StepRecord& r = rig.step.record();
     // Due where floor(k · dt · 350) moves on: steps 0, 3, 6, 9, 12, 15, 18, 20, ...
     EXPECT_EQ(r.force_updated, k == 0 || std::floor(k * 0.35 + 1e-9) != std::floor((k - 1) * 0.35 + 1e-9)) << k;
     if (r.force_updated) {

@@ -16,21 +16,16 @@
 #include "conav/sim/mujoco_plant.hpp"
 #include "conav/sim/mujoco_scene.hpp"
 
+#include "support/files.hpp"
 #include "support/scenes.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
+using conav::test::slurp;
 
 namespace {
 
 core::Params paperParams() { return config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml"); }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 }  // namespace
 

@@ -45,6 +45,21 @@ void expectSafeArrival(const sim::EpisodeSummary& s, double within_s) {
   EXPECT_GT(s.min_obstacle_distance, core::Params{}.robot.radius);
 }
 
+/// configs/paper.yaml on `scene` reaches the goal safely within `within_s` on both plants.
+void expectPaperYamlArrivesOnBothPlants(const std::string& scene, double within_s) {
+  for (const char* plant : {"kinematic", "mujoco"}) {
+    SCOPED_TRACE(plant);
+    expectSafeArrival(run(paperYaml(), scene, plant), within_s);
+  }
+}
+
+/// configs/paper.yaml without one mechanism (`override`, a --set line).
+core::Params paperYamlWith(const std::string& override) {
+  core::Params p = paperYaml();
+  config::applyOverrides(p, {override});
+  return p;
+}
+
 }  // namespace
 
 // Every collision of the 10,000-trial kinematic sweep under the paper's f_c was a gap narrower than the robot:
@@ -52,22 +67,14 @@ void expectSafeArrival(const sim::EpisodeSummary& s, double within_s) {
 // straight out of it.
 TEST(Safety, NarrowGapIsClosed) {
   EXPECT_TRUE(run(papersMethod(), "narrow_gap", "kinematic").collided);
-  for (const char* plant : {"kinematic", "mujoco"}) {
-    SCOPED_TRACE(plant);
-    expectSafeArrival(run(paperYaml(), "narrow_gap", plant), 20.0);
-  }
+  expectPaperYamlArrivesOnBothPlants("narrow_gap", 20.0);
 }
 
 // A pocket of three discs whose gaps are closed on two sides: one obstacle at a time, f_c alternates between
 // the two bridges of its corner and the robot stays there; the sum pushes out of the corner.
 TEST(Safety, PocketCornerNeedsTheSum) {
-  core::Params single = paperYaml();
-  config::applyOverrides(single, {"guidance.fc_combine=single"});
-  EXPECT_EQ(run(single, "pocket", "kinematic").outcome, sim::Outcome::Timeout);
-  for (const char* plant : {"kinematic", "mujoco"}) {
-    SCOPED_TRACE(plant);
-    expectSafeArrival(run(paperYaml(), "pocket", plant), 20.0);
-  }
+  EXPECT_EQ(run(paperYamlWith("guidance.fc_combine=single"), "pocket", "kinematic").outcome, sim::Outcome::Timeout);
+  expectPaperYamlArrivesOnBothPlants("pocket", 20.0);
 }
 
 // A 1 m disc head-on and symmetric: with the paper's method the kinematic robot stops at the Proposition 3
@@ -87,11 +94,7 @@ TEST(Safety, LargeObstacleHeadOnResolvesToOneSide) {
 // Starting 0.25 m from the disc, heading straight at its centre: no forward path exists from there, and the
 // radial f_c cannot turn the robot; the tangential share at a standstill does.
 TEST(Safety, StalledInFrontOfAnObstacleTurnsAside) {
-  core::Params radial = paperYaml();
-  config::applyOverrides(radial, {"guidance.fc_tangential=0"});
-  EXPECT_EQ(run(radial, "stalled_start", "kinematic").outcome, sim::Outcome::Timeout);
-  for (const char* plant : {"kinematic", "mujoco"}) {
-    SCOPED_TRACE(plant);
-    expectSafeArrival(run(paperYaml(), "stalled_start", plant), 15.0);
-  }
+  EXPECT_EQ(run(paperYamlWith("guidance.fc_tangential=0"), "stalled_start", "kinematic").outcome,
+            sim::Outcome::Timeout);
+  expectPaperYamlArrivesOnBothPlants("stalled_start", 15.0);
 }

@@ -8,21 +8,15 @@
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/scenario.hpp"
 
+#include "support/errors.hpp"
+
 using namespace conav;
+
+using conav::test::mentions;
 
 namespace {
 std::vector<std::string> problemsOf(const std::string& yaml) {
-  try {
-    sim::parseScenario(yaml, core::Params{}, "s.yaml");
-  } catch (const sim::ScenarioError& e) {
-    return e.problems();
-  }
-  return {};
-}
-bool mentions(const std::vector<std::string>& problems, const std::string& a, const std::string& b = "") {
-  for (const auto& p : problems)
-    if (p.find(a) != std::string::npos && p.find(b) != std::string::npos) return true;
-  return false;
+  return test::problemsOf<sim::ScenarioError>([&] { sim::parseScenario(yaml, core::Params{}, "s.yaml"); });
 }
 const char* kGood = "start: [0, 0, 0]\ngoal: [3, 0, 0]\nobstacles:\n  - {x: 1.5, y: 0.1, radius: 0.3}\n";
 }  // namespace
@@ -157,10 +151,6 @@ TEST(Scenario, AnArenaTooSmallForTheObstaclesSaysWhatToChange) {
   core::Params params;
   params.protocol.arena_width = params.protocol.arena_height = 1.0;
   params.protocol.min_start_goal = 0.5;
-  try {
-    sim::randomScenario(1, params);
-    FAIL() << "no error";
-  } catch (const sim::ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("protocol.arena_width"), std::string::npos) << e.what();
-  }
+  const std::string what = test::errorOf<sim::ScenarioError>([&] { sim::randomScenario(1, params); });
+  EXPECT_NE(what.find("protocol.arena_width"), std::string::npos) << what;
 }

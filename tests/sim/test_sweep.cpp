@@ -28,15 +28,7 @@ namespace {
 conav::test::CliResult run(const std::string& args) { return conav::test::runConav(CONAV_EXE, args); }
 
 
-fs::path tmp(const std::string& name) {
-  static const fs::path dir = [] {
-    const fs::path d = fs::path(testing::TempDir()) / ("conav_sweep_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path tmp(const std::string& name) { return conav::test::scratch("conav_sweep", name); }
 
 
 std::vector<std::vector<std::string>> csvRows(const fs::path& file) {

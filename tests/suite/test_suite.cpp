@@ -14,6 +14,7 @@
 #include "conav/render/video.hpp"
 #include "conav/suite/suite.hpp"
 #include "support/conav_cli.hpp"
+#include "support/errors.hpp"
 #include "support/files.hpp"
 
 namespace fs = std::filesystem;
@@ -44,15 +45,6 @@ const std::string kThreeCases =
     "  - {name: slalom, scenario: " CONAV_SOURCE_DIR "/configs/scenarios/showcase_slalom.yaml, plant: mujoco}\n"
     "  - {name: seed-7, random: 7}\n";
 
-std::string problem(const std::string& body) {
-  try {
-    suite::loadSuite(writeSuite("bad.yaml", body), "", {});
-  } catch (const suite::SuiteError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 suite::CaseMetrics reached(const std::string& name, double time, double closest) {
   suite::CaseMetrics m;
   m.name = name;
@@ -64,6 +56,11 @@ suite::CaseMetrics reached(const std::string& name, double time, double closest)
   m.max_force = 3.0;
   m.plans = 50;
   return m;
+}
+
+/// The message a suite file with `body` is refused with ("" when it loads).
+std::string problem(const std::string& body) {
+  return test::errorOf<suite::SuiteError>([&] { suite::loadSuite(writeSuite("bad.yaml", body), "", {}); });
 }
 
 }  // namespace
@@ -95,23 +92,25 @@ TEST(SuiteFile, CasesExpandPerPlantAndTakeTheirOwnOverrides) {
 
 TEST(SuiteFile, BadInputNamesTheCaseAndTheRule) {
   const std::string gap = CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml";
-  EXPECT_NE(problem("cases: []\n").find("non-empty list"), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1, scenario: " + gap + "}\n").find("one of `scenario: FILE`"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1}\n  - {name: a, random: 2}\n").find("a second case named 'a'"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1, plant: wheelchair}\n").find("plant: 'wheelchair'"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: 'a b', random: 1}\n").find("it names a folder"), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: -3}\n").find("not a whole number"), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1, set: {guidance.kk: 3}}\n").find("case a: "), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, scenario: " + gap + ", protocol: wide}\n").find("needs `random: SEED`"),
-            std::string::npos);
-  EXPECT_NE(problem("video: sometimes\ncases:\n  - {name: a, random: 1}\n").find("expected changed, all or none"),
-            std::string::npos);
-  EXPECT_NE(problem("tolerances: {closest: 1}\ncases:\n  - {name: a, random: 1}\n").find("unknown key 'closest'"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, scenario: nowhere.yaml}\n").find("nowhere.yaml"), std::string::npos);
+  const struct {
+    std::string body, named;  // a suite file, and what its message must name
+  } bad[] = {
+      {"cases: []\n", "non-empty list"},
+      {"cases:\n  - {name: a, random: 1, scenario: " + gap + "}\n", "one of `scenario: FILE`"},
+      {"cases:\n  - {name: a, random: 1}\n  - {name: a, random: 2}\n", "a second case named 'a'"},
+      {"cases:\n  - {name: a, random: 1, plant: wheelchair}\n", "plant: 'wheelchair'"},
+      {"cases:\n  - {name: 'a b', random: 1}\n", "it names a folder"},
+      {"cases:\n  - {name: a, random: -3}\n", "not a whole number"},
+      {"cases:\n  - {name: a, random: 1, set: {guidance.kk: 3}}\n", "case a: "},
+      {"cases:\n  - {name: a, scenario: " + gap + ", protocol: wide}\n", "needs `random: SEED`"},
+      {"video: sometimes\ncases:\n  - {name: a, random: 1}\n", "expected changed, all or none"},
+      {"tolerances: {closest: 1}\ncases:\n  - {name: a, random: 1}\n", "unknown key 'closest'"},
+      {"cases:\n  - {name: a, scenario: nowhere.yaml}\n", "nowhere.yaml"},
+  };
+  for (const auto& b : bad) {
+    const std::string what = problem(b.body);
+    EXPECT_NE(what.find(b.named), std::string::npos) << b.body << " gave: " << what;
+  }
 }
 
 TEST(SuiteCompare, ToleranceOutcomeAndDirection) {

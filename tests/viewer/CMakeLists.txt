@@ -16,6 +16,7 @@ add_executable(test_viewer_app test_viewer_app.cpp)
 target_link_libraries(test_viewer_app PRIVATE conav_sim conav_config GTest::gtest_main nlohmann_json::nlohmann_json
   ${CONAV_VIEW_LODEPNG_LIBRARY})
 target_include_directories(test_viewer_app SYSTEM PRIVATE ${CONAV_VIEW_LODEPNG_INCLUDE_DIR})
+target_include_directories(test_viewer_app PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
 target_compile_definitions(test_viewer_app PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}" CONAV_VIEW_EXE="$<TARGET_FILE:conav-view>" CONAV_EXE="$<TARGET_FILE:conav>")
 add_dependencies(test_viewer_app conav-view conav)

@@ -22,11 +22,13 @@
 #include "conav/sim/mujoco_scene.hpp"
 #include "conav/sim/scenario.hpp"
 #include "process.hpp"
+#include "support/files.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
 using conav::test::ProcessOptions;
 using conav::test::runProcess;
+using conav::test::slurp;
 
 namespace {
 
@@ -52,13 +54,6 @@ fs::path tempDir(const std::string& name) {
 fs::path writeFile(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
   return p;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 std::vector<std::string> view(std::vector<std::string> args) {
