@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "conav/core/local_planner.hpp"
 
@@ -52,14 +57,68 @@ TEST(ObstacleBoard, AReaderAlwaysSeesAWholeSet) {
   writer.join();
 }
 
+namespace {
+
+// A planner that records the obstacles of every request it gets (on the real-time planner's thread) and wakes
+// the test waiting for them.
+class ObstacleRecorder final : public conav::core::LocalPlanner {
+ public:
+  conav::core::PlanResult plan(const conav::core::PlanRequest& request, const conav::core::PlanBudget&) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    seen_.emplace_back(request.obstacles.begin(), request.obstacles.end());
+    arrived_.notify_all();
+    return {};
+  }
+  const char* name() const override { return "recorder"; }
+  /// The obstacles of the n-th request (1-based), once it has come; the bound only ends a broken run.
+  std::vector<Circle> request(std::size_t n) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    arrived_.wait_for(lock, std::chrono::seconds(30), [&] { return seen_.size() >= n; });
+    return seen_.size() >= n ? seen_[n - 1] : std::vector<Circle>{};
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::vector<std::vector<Circle>> seen_;
+};
+
+std::vector<std::pair<double, double>> centres(const std::vector<Circle>& circles) {
+  std::vector<std::pair<double, double>> out;
+  for (const Circle& c : circles) out.emplace_back(c.center.x(), c.center.y());
+  return out;
+}
+
+}  // namespace
+
+// The real-time planner plans with what the board forwarded: the set at attach(), every update after it, and
+// nothing after attach(nullptr). Each plan starts from a newly published state, so the n-th plan sees what the
+// board had forwarded before the n-th state.
 TEST(ObstacleBoard, ForwardsUpdatesToAnAttachedPlanner) {
   conav::core::Params params;
-  conav::core::DirectRolloutPlanner direct(params);
-  conav::core::RealtimePlanner rt(direct, params, {});
+  ObstacleRecorder recorder;
+  conav::core::RealtimePlanner rt(recorder, params, {});  // built without obstacles
   ObstacleBoard board({circle(0, 0, 0.3)});
   board.attach(&rt);
+  rt.start();
+  const conav::core::Pose2 near_both{0.5, 0.5, 0.0};  // within detection_radius of both circles
+  using Centres = std::vector<std::pair<double, double>>;
+
+  rt.publishState(near_both, {});
+  EXPECT_EQ(centres(recorder.request(1)), (Centres{{0.0, 0.0}}));  // the fixed set, forwarded at attach()
+
   board.setDynamic({circle(1, 1, 0.2)});
+  rt.publishState(near_both, {});
+  const std::vector<Circle> updated = recorder.request(2);
+  EXPECT_EQ(centres(updated), (Centres{{0.0, 0.0}, {1.0, 1.0}}));
+  ASSERT_EQ(updated.size(), 2u);
+  EXPECT_EQ(updated[1].radius, 0.2);
+
   board.attach(nullptr);
-  board.setDynamic({});  // no planner any more: fine
-  SUCCEED();
+  board.setDynamic({});  // no planner any more: the board changes, the planner keeps the last set
+  EXPECT_TRUE(board.refresh());
+  EXPECT_EQ(board.current().size(), 1u);
+  rt.publishState(near_both, {});
+  EXPECT_EQ(centres(recorder.request(3)), (Centres{{0.0, 0.0}, {1.0, 1.0}}));
+  rt.stop();
 }
