@@ -15,6 +15,7 @@
 
 #include "conav/plot/plot.hpp"
 #include "support/files.hpp"
+#include "support/references.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
@@ -137,27 +138,16 @@ TEST(Plot, BadSizeAndUnwritablePathAreNamed) {
 // The golden check. Fonts: text is at most a few per cent of the pixels, and a DejaVu or cairo version that
 // hints or kerns differently moves glyph edges by a pixel; the tolerance (at most 3 % of the pixels differing
 // by more than 64 in a channel) lets that through but not a moved bar, axis or mark, which the position
-// checks below pin down independently of the golden. CONAV_UPDATE_GOLDENS=1 rewrites the golden.
+// checks pin down independently of the golden. CONAV_UPDATE_REFERENCES=1 (scripts/update-references.sh)
+// rewrites the golden after the position checks, and skips the comparison.
 TEST(Plot, HistogramMatchesItsGoldenAndItsAxes) {
   const plot::DistanceHistogram h = fixedHistogram();
   const fs::path stem = tmp("golden-hist");
   plot::writeFigure(stem, kW, kH, [&](plot::Painter& p) { plot::drawDistanceHistogram(p, kBox, h); },
                     {plot::Format::Png}, 1.0);
-  const fs::path golden = CONAV_SOURCE_DIR "/tests/plot/golden/histogram.png";
-  if (std::getenv("CONAV_UPDATE_GOLDENS") != nullptr) fs::copy_file(stem.string() + ".png", golden, fs::copy_options::overwrite_existing);
-  const Png got = readPng(stem.string() + ".png"), want = readPng(golden);
+  const Png got = readPng(stem.string() + ".png");
   ASSERT_EQ(got.w, 480);
   ASSERT_EQ(got.h, 300);
-  ASSERT_EQ(want.w, got.w) << "golden " << golden << " missing or of another size";
-  ASSERT_EQ(want.h, got.h);
-  int differ = 0;
-  for (std::size_t i = 0; i < got.px.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      if (std::abs(channel(got.px[i], k) - channel(want.px[i], k)) > 64) {
-        ++differ;
-        break;
-      }
-  EXPECT_LT(static_cast<double>(differ) / static_cast<double>(got.px.size()), 0.03) << differ << " pixels differ";
 
   // The axes: the plot box is (box.x + 44, box.y + 40, box.w − 56, box.h − 76), x from 0 to x_max.
   const double left = kBox.x + 44, width = kBox.w - 56, bottom = kBox.y + 40 + kBox.h - 76;
@@ -170,4 +160,22 @@ TEST(Plot, HistogramMatchesItsGoldenAndItsAxes) {
   bool bound = false;
   for (int dx = -1; dx <= 1; ++dx) bound = bound || reddish(got.at(X(0.112) + dx, static_cast<int>(kBox.y + 40 + 60)));
   EXPECT_TRUE(bound);
+
+  const fs::path golden = CONAV_SOURCE_DIR "/tests/plot/golden/histogram.png";
+  if (test::updatingReferences()) {
+    ASSERT_FALSE(HasFailure()) << "not writing a golden whose bars or bound moved";
+    fs::copy_file(stem.string() + ".png", golden, fs::copy_options::overwrite_existing);
+    GTEST_SKIP() << "CONAV_UPDATE_REFERENCES=1: wrote " << golden << "; run again without it to compare";
+  }
+  const Png want = readPng(golden);
+  ASSERT_EQ(want.w, got.w) << "golden " << golden << " missing or of another size";
+  ASSERT_EQ(want.h, got.h);
+  int differ = 0;
+  for (std::size_t i = 0; i < got.px.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(channel(got.px[i], k) - channel(want.px[i], k)) > 64) {
+        ++differ;
+        break;
+      }
+  EXPECT_LT(static_cast<double>(differ) / static_cast<double>(got.px.size()), 0.03) << differ << " pixels differ";
 }

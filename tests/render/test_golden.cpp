@@ -1,9 +1,10 @@
 // Golden keyframes: the showcase episodes re-run deterministically and
 // rendered, compared with renders/*.png at the stated per-pixel tolerance
 // (render::kGoldenChannelTolerance, kGoldenMaxMismatchFraction). A failing
-// frame is written with a diff image into the build tree; regenerate the
-// goldens on purpose with `build/src/apps/conav render --update-goldens`
-// (from the repository root) and review them before committing.
+// frame is written with a diff image into the build tree. Regenerate the
+// goldens on purpose with scripts/update-references.sh (CONAV_UPDATE_REFERENCES=1:
+// each case writes its frames and skips the comparison) and review them
+// before committing.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <ostream>
 
 #include "conav/render/golden.hpp"
+
+#include "support/references.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
@@ -34,11 +37,18 @@ TEST_P(Golden, KeyframesMatchTheCommittedRenders) {
   const fs::path failures = fs::path(CONAV_BINARY_DIR) / "tests/render/golden-failures";
   const std::vector<render::GoldenFrame> frames = render::renderGoldenCase(c, CONAV_SOURCE_DIR);
   ASSERT_EQ(frames.size(), c.times.size() + (c.summary ? 1 : 0));
+  if (test::updatingReferences()) {
+    std::string wrote;
+    for (const auto& f : frames) {
+      render::writePng(goldens / f.file, f.image);
+      wrote += " " + f.file;
+    }
+    GTEST_SKIP() << "CONAV_UPDATE_REFERENCES=1: wrote" << wrote << " in " << goldens << "; run again without it to compare";
+  }
   for (const auto& f : frames) {
     SCOPED_TRACE(f.file);
     const fs::path golden = goldens / f.file;
-    ASSERT_TRUE(fs::exists(golden)) << golden << " is missing: run `build/src/apps/conav render --update-goldens` "
-                                       "from the repository root";
+    ASSERT_TRUE(fs::exists(golden)) << golden << " is missing: run scripts/update-references.sh";
     const render::Image expected = render::readPng(golden);
     const render::ImageDiff d = render::compareImages(expected, f.image, render::kGoldenChannelTolerance);
     const bool ok = d.same_size && d.fraction() <= render::kGoldenMaxMismatchFraction;
@@ -53,7 +63,7 @@ TEST_P(Golden, KeyframesMatchTheCommittedRenders) {
                     << render::kGoldenChannelTolerance << "/255 (max " << d.max_channel_diff << "; allowed "
                     << render::kGoldenMaxMismatchFraction * 100 << " %)" << (d.same_size ? "" : ", sizes differ")
                     << ".\n  rendered: " << actual << "\n  diff (red = differs): " << diff << "\n  golden: "
-                    << golden << "\n  if the change is intended: build/src/apps/conav render --update-goldens";
+                    << golden << "\n  if the change is intended: scripts/update-references.sh";
     }
   }
 }

@@ -2,7 +2,8 @@
 // distance, top speed, turn-in-place rate, brake-and-turn stop) must stay within 2 % of the
 // values in mujoco_fidelity_reference.json, so a cheaper contact or solver setting that changes
 // how the robot drives shows up as a failure. CONAV_MODELS_DIR points the test at another models
-// folder; CONAV_UPDATE_FIDELITY=1 measures the source tree's models and rewrites the reference.
+// folder; CONAV_UPDATE_REFERENCES=1 (scripts/update-references.sh) measures the source tree's models and
+// rewrites the reference, and the comparisons skip until a run without it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,6 +22,7 @@
 #include "conav/sim/mujoco_plant.hpp"
 #include "conav/sim/mujoco_scene.hpp"
 
+#include "support/references.hpp"
 #include "support/scenes.hpp"
 
 namespace fs = std::filesystem;
@@ -29,7 +31,7 @@ using namespace conav;
 namespace {
 
 constexpr double kTolerance = 0.02;  // relative
-const char* const kRegenerate = "CONAV_UPDATE_FIDELITY=1 <build>/tests/sim/test_sim_mujoco_fidelity";
+const char* const kRegenerate = "scripts/update-references.sh";
 
 fs::path referencePath() { return fs::path(CONAV_SOURCE_DIR) / "tests/sim/mujoco_fidelity_reference.json"; }
 
@@ -133,11 +135,6 @@ const Quantity& quantity(const std::string& key) {
   throw std::logic_error("no fidelity quantity " + key);
 }
 
-bool updating() {
-  const char* env = std::getenv("CONAV_UPDATE_FIDELITY");
-  return env != nullptr && std::string(env) == "1";
-}
-
 double sixDigits(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -155,6 +152,7 @@ nlohmann::json loadReference() {
 }
 
 void expectMatchesReference(const std::string& key) {
+  CONAV_SKIP_WHILE_UPDATING(referencePath());
   const nlohmann::json ref = loadReference();
   ASSERT_FALSE(ref.is_null());
   ASSERT_TRUE(ref["quantities"].contains(key)) << key << " is not in " << referencePath();
@@ -171,21 +169,22 @@ void expectMatchesReference(const std::string& key) {
 
 }  // namespace
 
-// Rewrites the reference when CONAV_UPDATE_FIDELITY=1 (run the binary itself: its tests then run in declaration
-// order, so the comparisons below read what it wrote); skipped in a normal run.
+// Rewrites the reference when CONAV_UPDATE_REFERENCES=1; skipped in a normal run. The tests that read the
+// reference skip in that mode: the run that writes it does not check it.
 TEST(MujocoFidelity, RewritesTheReferenceOnlyWhenAskedTo) {
-  if (!updating()) GTEST_SKIP() << "set CONAV_UPDATE_FIDELITY=1 to rewrite " << referencePath();
+  if (!test::updatingReferences()) GTEST_SKIP() << "set CONAV_UPDATE_REFERENCES=1 to rewrite " << referencePath();
   // The reference records the source tree's models, never a variant under test.
   std::error_code ec;
   ASSERT_TRUE(fs::equivalent(sim::modelsDir(), fs::path(CONAV_SOURCE_DIR) / "models", ec))
-      << "CONAV_UPDATE_FIDELITY=1 with CONAV_MODELS_DIR=" << sim::modelsDir() << ": unset CONAV_MODELS_DIR";
+      << "CONAV_UPDATE_REFERENCES=1 with CONAV_MODELS_DIR=" << sim::modelsDir() << ": unset CONAV_MODELS_DIR";
   nlohmann::json out;
   out["about"] =
       "Fidelity record of the Jetbot plant (sim::MujocoPlant on models/jetbot_robot.xml, MuJoCo 2.2.2, "
       "configs/paper.yaml, dt = sim.dt = 0.001 s, an empty scenario). tests/sim/test_mujoco_fidelity.cpp "
       "fails when a measured value leaves its reference by more than tolerance_relative.";
-  out["regenerate"] =
-      std::string(kRegenerate) + " (<build>: the CMake build folder; from any folder, with CONAV_MODELS_DIR unset)";
+  out["regenerate"] = std::string(kRegenerate) +
+                      " (from the repository root; or CONAV_UPDATE_REFERENCES=1 <build>/tests/sim/"
+                      "test_sim_mujoco_fidelity, with CONAV_MODELS_DIR unset)";
   out["mujoco_version"] = mj_version();
   out["tolerance_relative"] = kTolerance;
   for (const Quantity& q : kQuantities) {
@@ -200,6 +199,7 @@ TEST(MujocoFidelity, RewritesTheReferenceOnlyWhenAskedTo) {
 }
 
 TEST(MujocoFidelity, ReferenceFileSaysWhatEachValueIsItsUnitAndHowToRegenerateIt) {
+  CONAV_SKIP_WHILE_UPDATING(referencePath());
   const nlohmann::json ref = loadReference();
   ASSERT_FALSE(ref.is_null());
   EXPECT_TRUE(ref.contains("regenerate"));

@@ -11,4 +11,6 @@ add_test(NAME suite.repository_baseline
   COMMAND ${CMAKE_COMMAND} -DCONAV=$<TARGET_FILE:conav> -DSOURCE=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/repository -P ${CMAKE_CURRENT_SOURCE_DIR}/repository_baseline.cmake)
 # The baseline was accepted from a Release build; the sanitizer builds compile with other optimisations.
-set_tests_properties(suite.repository_baseline PROPERTIES LABELS "no-sanitizer;suite" TIMEOUT 600)
+# CONAV_UPDATE_REFERENCES=1 accepts the run instead (scripts/update-references.sh): reported as skipped.
+set_tests_properties(suite.repository_baseline PROPERTIES LABELS "no-sanitizer;suite" TIMEOUT 600
+                     SKIP_REGULAR_EXPRESSION "CONAV_UPDATE_REFERENCES=1: wrote")
