@@ -43,7 +43,8 @@ TEST_P(Golden, KeyframesMatchTheCommittedRenders) {
       render::writePng(goldens / f.file, f.image);
       wrote += " " + f.file;
     }
-    GTEST_SKIP() << "CONAV_UPDATE_REFERENCES=1: wrote" << wrote << " in " << goldens << "; run again without it to compare";
+    GTEST_SKIP() << "CONAV_UPDATE_REFERENCES=1: wrote" << wrote << " in " << goldens
+                 << "; run again without it to compare";
   }
   for (const auto& f : frames) {
     SCOPED_TRACE(f.file);

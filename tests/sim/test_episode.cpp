@@ -141,7 +141,8 @@ TEST(Logs, SummaryJsonHasTheFields) {
 }
 
 TEST(Logs, UnwritableOutputIsAClearError) {
-  const std::string what = test::errorOf<sim::OutputError>([] { sim::prepareOutputDir("/proc/conav-cannot-write-here"); });
+  const std::string what =
+      test::errorOf<sim::OutputError>([] { sim::prepareOutputDir("/proc/conav-cannot-write-here"); });
   EXPECT_NE(what.find("/proc/conav-cannot-write-here"), std::string::npos) << what;
 }
 

@@ -172,7 +172,8 @@ TEST(Latency, APoseLatencyShiftsTheGuidancesLambdaOByTau) {
   }
   const std::size_t shift = 100;
   ASSERT_GT(truth.size(), 2 * shift);
-  for (std::size_t k = 0; k < shift; ++k) EXPECT_EQ(sensed[k].x, rig.scenario.start.x);  // the start until the first arrives
+  // The start until the first measurement arrives.
+  for (std::size_t k = 0; k < shift; ++k) EXPECT_EQ(sensed[k].x, rig.scenario.start.x);
   double moved = 0.0;
   for (std::size_t k = shift; k < truth.size(); ++k) {
     ASSERT_EQ(seen[k], truth[k - shift]) << "step " << k;

@@ -5,6 +5,7 @@
 function(conav_viewer_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE conav_viewer GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} TEST_PREFIX viewer. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS viewer)
