@@ -5,6 +5,7 @@
 function(conav_viewer_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE conav_viewer GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} TEST_PREFIX viewer. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS viewer)
@@ -16,6 +17,7 @@ add_executable(test_viewer_app test_viewer_app.cpp)
 target_link_libraries(test_viewer_app PRIVATE conav_sim conav_config GTest::gtest_main nlohmann_json::nlohmann_json
   ${CONAV_VIEW_LODEPNG_LIBRARY})
 target_include_directories(test_viewer_app SYSTEM PRIVATE ${CONAV_VIEW_LODEPNG_INCLUDE_DIR})
+target_include_directories(test_viewer_app PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
 target_compile_definitions(test_viewer_app PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}" CONAV_VIEW_EXE="$<TARGET_FILE:conav-view>" CONAV_EXE="$<TARGET_FILE:conav>")
 add_dependencies(test_viewer_app conav-view conav)
