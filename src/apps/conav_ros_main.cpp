@@ -25,7 +25,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -38,7 +37,6 @@
 #include "conav/ros/ros_obstacles.hpp"
 #include "conav/ros/ros_plant.hpp"
 #include "conav/ros/ros_visualizer.hpp"
-#include "conav/sim/episode_setup.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/logs.hpp"
 #include "conav/sim/scenario.hpp"
@@ -77,24 +75,13 @@ nlohmann::json histogramJson(const conav::rt::Histogram& h) {
 conav::rt::Vec3 parseCenter(const std::string& text, bool& capture) {
   capture = text == "capture";
   if (capture) return conav::rt::Vec3::Zero();
-  std::stringstream in(text);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(in, item, ',')) v.push_back(std::stod(item));
-  if (v.size() != 3) throw std::invalid_argument("--stylus-center '" + text + "' is not X,Y,Z (metres) or 'capture'");
-  return {v[0], v[1], v[2]};
+  const auto v = conav::ros::parseVec3(text);
+  if (!v) throw std::invalid_argument("--stylus-center '" + text + "' is not X,Y,Z (metres) or 'capture'");
+  return *v;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // ros::init takes the ROS arguments (name:=value remappings, __name:=, __ns:=) out of argv.
-  ::ros::init(argc, argv, "conav_ros", ::ros::init_options::NoSigintHandler);
-  installSignalHandlers();
-
-  CLI::App app{"conav-ros: haptic-guided co-navigation on the real robot over ROS 1 (Jetbot + motion capture + "
-               "Geomagic Touch). Topics also take ROS remappings (cmd_vel:=/jetbot/cmd_vel).\nExample: conav-ros "
-               "--config configs/paper.yaml --scenario configs/scenarios/showcase_gap.yaml --out out/lab1"};
+/// Everything the command line sets.
+struct Cli {
   std::string config, scenario_file, out, condition = "proposed";
   std::int64_t seed = 1;
   double timeout = -1.0, wait_timeout = 0.0, rate = -1.0, max_age = 0.1, planner_budget = -1.0, planner_period = -1.0;
@@ -102,77 +89,88 @@ int main(int argc, char** argv) {
   bool quiet = false, arrival_times = false;
   conav::ros::RosPlantOptions plant_opts;
   conav::ros::RosHapticOptions haptic_opts;
-  conav::rt::HapticMapping& map = haptic_opts.mapping;
   std::string force_msg = "omni", center = "0,0,0", forward_axis = "+y", left_axis = "-x", obstacles_topic;
   std::string plant_name = "ros", op_name = "ros-haptic", obstacles_publisher;
   conav::ros::RosVisualizerOptions vis;
-  vis.sim_pose_topic = "conav/sim_pose";
+  Cli() { vis.sim_pose_topic = "conav/sim_pose"; }
+};
+
+/// The files, the episode and the force loop.
+void addRunOptions(CLI::App& app, Cli& c) {
   std::vector<std::string> plants{"ros"}, operators{"ros-haptic"};
   for (const auto& n : conav::sim::plantNames()) plants.push_back(n);
   for (const auto& n : conav::sim::operatorNames()) operators.push_back(n);
-
   app.set_version_flag("--version", "conav-ros " CONAV_VERSION);
-  app.add_option("--config", config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
-  app.add_option("--scenario", scenario_file, "scenario file (YAML): start, goal, obstacles (mocap frame, m)")
+  app.add_option("--config", c.config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
+  app.add_option("--scenario", c.scenario_file, "scenario file (YAML): start, goal, obstacles (mocap frame, m)")
       ->required();
-  app.add_option("--out", out, "output directory: log.csv, summary.json, scenario.yaml, ros_stats.json")->required();
-  app.add_option("--seed", seed, "seeds the planner")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--plant", plant_name,
+  app.add_option("--out", c.out, "output directory: log.csv, summary.json, scenario.yaml, ros_stats.json")->required();
+  app.add_option("--seed", c.seed, "seeds the planner")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--plant", c.plant_name,
                  "what is driven: ros (the real Jetbot: Twist out, motion capture in), or a simulated robot in real "
                  "time (hardware in the loop): mujoco (the Jetbot's physics), kinematic (eq. 8)")
       ->check(CLI::IsMember(plants))
       ->capture_default_str();
-  app.add_option("--operator", op_name,
+  app.add_option("--operator", c.op_name,
                  "who steers: ros-haptic (a Geomagic Touch on ROS: a person), pilot (eq. 9's virtual pilot), "
                  "stylus (the virtual pilot's hand on the MuJoCo stylus)")
       ->check(CLI::IsMember(operators))
       ->capture_default_str();
-  app.add_option("--condition", condition, "forces fed back: proposed (f_c + f_o), collision-only, none")
+  app.add_option("--condition", c.condition, "forces fed back: proposed (f_c + f_o), collision-only, none")
       ->check(CLI::IsMember(conav::sim::conditionNames()))
       ->capture_default_str();
-  app.add_option("--timeout", timeout, "episode time limit (s); default sim.timeout of the config");
-  app.add_option("--wait-timeout", wait_timeout,
+  app.add_option("--timeout", c.timeout, "episode time limit (s); default sim.timeout of the config");
+  app.add_option("--wait-timeout", c.wait_timeout,
                  "give up (exit 3) when the streams are not healthy this long after start (s); 0 waits")
       ->capture_default_str();
-  app.add_option("--rate", rate, "force-loop rate (Hz); default 1/sim.dt of the config (1 kHz)");
-  app.add_option("--max-age", max_age,
+  app.add_option("--rate", c.rate, "force-loop rate (Hz); default 1/sim.dt of the config (1 kHz)");
+  app.add_option("--max-age", c.max_age,
                  "watchdog: zero velocity and force when the pose or stylus stream is older than this (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the force loop, 1-99 (0: normal scheduling)")
+  app.add_option("--rt-priority", c.rt_priority, "SCHED_FIFO priority of the force loop, 1-99 (0: normal scheduling)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
-  app.add_option("--planner-budget", planner_budget, "wall-clock budget of one replan (s); default planner.time_budget");
-  app.add_option("--planner-period", planner_period, "at least this long between replans (s); default sim.replan_period");
+  app.add_option("--planner-budget", c.planner_budget, "wall-clock budget of one replan (s); default planner.time_budget");
+  app.add_option("--planner-period", c.planner_period, "at least this long between replans (s); default sim.replan_period");
+}
 
-  app.add_option("--pose-topic", plant_opts.pose_topic, "robot pose from motion capture (geometry_msgs/PoseStamped, Z-up)")
+/// The robot's streams: motion capture in, Twist out.
+void addRobotOptions(CLI::App& app, Cli& c) {
+  conav::ros::RosPlantOptions& p = c.plant_opts;
+  app.add_option("--pose-topic", p.pose_topic, "robot pose from motion capture (geometry_msgs/PoseStamped, Z-up)")
       ->capture_default_str();
-  app.add_option("--cmd-topic", plant_opts.cmd_topic, "robot command (geometry_msgs/Twist)")->capture_default_str();
-  app.add_option("--cmd-rate", plant_opts.cmd_rate_hz, "Twist publish rate (Hz, at most the loop rate)")
+  app.add_option("--cmd-topic", p.cmd_topic, "robot command (geometry_msgs/Twist)")->capture_default_str();
+  app.add_option("--cmd-rate", p.cmd_rate_hz, "Twist publish rate (Hz, at most the loop rate)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--yaw-offset", plant_opts.calibration.yaw_offset, "robot heading = rigid-body yaw + this (rad)")
+  app.add_option("--yaw-offset", p.calibration.yaw_offset, "robot heading = rigid-body yaw + this (rad)")
       ->capture_default_str();
-  app.add_option("--axle-offset", plant_opts.calibration.axle_offset,
+  app.add_option("--axle-offset", p.calibration.axle_offset,
                  "wheel-axle centre = rigid-body origin + this along the heading (m)")
       ->capture_default_str();
-  app.add_option("--velocity-tau", plant_opts.velocity_tau_s, "low-pass time constant of the q_r rate estimate (s)")
+  app.add_option("--velocity-tau", p.velocity_tau_s, "low-pass time constant of the q_r rate estimate (s)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--arrival-times", arrival_times,
+  app.add_flag("--arrival-times", c.arrival_times,
                "differentiate poses over their arrival times instead of their header stamps");
+}
 
-  app.add_option("--stylus-topic", haptic_opts.stylus_topic, "stylus tip pose (geometry_msgs/PoseStamped, m)")
+/// The haptic device's streams and the stylus mapping.
+void addStylusOptions(CLI::App& app, Cli& c) {
+  conav::ros::RosHapticOptions& h = c.haptic_opts;
+  conav::rt::HapticMapping& map = h.mapping;
+  app.add_option("--stylus-topic", h.stylus_topic, "stylus tip pose (geometry_msgs/PoseStamped, m)")
       ->capture_default_str();
-  app.add_option("--force-topic", haptic_opts.force_topic, "feedback force to the haptic driver")->capture_default_str();
-  app.add_option("--force-msg", force_msg, "omni (omni_msgs/OmniFeedback) or wrench (geometry_msgs/WrenchStamped)")
+  app.add_option("--force-topic", h.force_topic, "feedback force to the haptic driver")->capture_default_str();
+  app.add_option("--force-msg", c.force_msg, "omni (omni_msgs/OmniFeedback) or wrench (geometry_msgs/WrenchStamped)")
       ->check(CLI::IsMember({"omni", "wrench"}))
       ->capture_default_str();
-  app.add_option("--wrench-frame", haptic_opts.wrench_frame, "WrenchStamped frame_id (default: the stylus pose's)");
-  app.add_option("--stylus-center", center, "neutral stylus position X,Y,Z (m), or 'capture' (first pose received)")
+  app.add_option("--wrench-frame", h.wrench_frame, "WrenchStamped frame_id (default: the stylus pose's)");
+  app.add_option("--stylus-center", c.center, "neutral stylus position X,Y,Z (m), or 'capture' (first pose received)")
       ->capture_default_str();
-  app.add_option("--stylus-forward", forward_axis, "stylus axis for +v: +x, -x, +y, -y, +z, -z")->capture_default_str();
-  app.add_option("--stylus-left", left_axis, "stylus axis for +omega (turn left)")->capture_default_str();
+  app.add_option("--stylus-forward", c.forward_axis, "stylus axis for +v: +x, -x, +y, -y, +z, -z")->capture_default_str();
+  app.add_option("--stylus-left", c.left_axis, "stylus axis for +omega (turn left)")->capture_default_str();
   app.add_option("--forward-travel", map.forward_travel, "stylus half travel for |v| = --v-at-limit (m)")
       ->capture_default_str();
   app.add_option("--left-travel", map.left_travel, "stylus half travel for |omega| = --w-at-limit (m)")
@@ -183,12 +181,17 @@ int main(int argc, char** argv) {
   app.add_option("--force-scale", map.force_scale, "N rendered for a force worth a full-travel command")
       ->capture_default_str();
   app.add_option("--force-max", map.force_max, "stylus force clamp (N)")->capture_default_str();
-  app.add_option("--pose-publisher", plant_opts.publisher,
+}
+
+/// Whose messages count, what the lab's tooling sees (sim pose, RViz markers, TF) and the obstacle topic.
+void addLabOptions(CLI::App& app, Cli& c) {
+  conav::ros::RosVisualizerOptions& vis = c.vis;
+  app.add_option("--pose-publisher", c.plant_opts.publisher,
                  "the only node whose poses drive the robot (e.g. /vrpn_client_node); default: the first one seen. "
                  "Another publisher on the topic stops the robot until it is gone");
-  app.add_option("--stylus-publisher", haptic_opts.publisher,
+  app.add_option("--stylus-publisher", c.haptic_opts.publisher,
                  "the only node whose stylus poses steer (e.g. /omni_state); default: the first one seen");
-  app.add_option("--obstacles-publisher", obstacles_publisher,
+  app.add_option("--obstacles-publisher", c.obstacles_publisher,
                  "the only node whose obstacle sets are used; default: the first one seen");
   app.add_option("--sim-pose-topic", vis.sim_pose_topic,
                  "a simulated plant's pose, published as PoseStamped for the lab's tooling (never the motion-capture "
@@ -205,82 +208,82 @@ int main(int argc, char** argv) {
   app.add_option("--frame-id", vis.frame_id, "the world (motion-capture) frame of the markers and the TF")
       ->capture_default_str();
   app.add_option("--robot-frame", vis.robot_frame, "the robot's TF frame (empty: no TF)")->capture_default_str();
-  app.add_option("--obstacles-topic", obstacles_topic,
+  app.add_option("--obstacles-topic", c.obstacles_topic,
                  "extra obstacles (geometry_msgs/PolygonStamped: x, y centre, z radius; each message replaces the "
                  "last); off by default");
-  app.add_flag("--quiet", quiet, "no progress lines (watchdog trips are still reported)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help exits 0; every usage error is bad input (exit 2), as for conav.
-    return app.exit(e) == 0 ? 0 : kExitBadInput;
-  }
+  app.add_flag("--quiet", c.quiet, "no progress lines (watchdog trips are still reported)");
+}
 
+/// What the options and files make of the run.
+struct Setup {
   conav::core::Params params;
   conav::sim::Scenario scenario;
   conav::rt::RealtimeRunnerOptions run_opts;
-  try {
-    if (!std::isfinite(plant_opts.calibration.yaw_offset) || !std::isfinite(plant_opts.calibration.axle_offset))
-      throw std::invalid_argument("--yaw-offset and --axle-offset must be finite numbers");
-    params = conav::config::loadParams(config);
-    scenario = conav::sim::loadScenario(scenario_file, params);
-    run_opts.mode = conav::sim::parseCondition(condition);
-    map.center = parseCenter(center, haptic_opts.capture_center);
-    map.forward = conav::rt::parseAxis(forward_axis);
-    map.left = conav::rt::parseAxis(left_axis);
-    haptic_opts.force_message = conav::ros::parseForceMessage(force_msg);
-    const auto problems = map.problems();
-    if (!problems.empty()) {
-      std::string all;
-      for (const auto& p : problems) all += "\n  " + p;
-      throw std::invalid_argument("stylus mapping:" + all);
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav-ros: %s\n", e.what());
-    return kExitBadInput;
+  conav::sim::EpisodeSpec spec;  ///< the simulated plant and operator, as conav run builds them
+  bool real_plant = false, real_operator = false;
+};
+
+/// The config, the scenario and the stylus mapping; throws on bad input.
+void loadInputs(Cli& c, Setup& s) {
+  conav::rt::HapticMapping& map = c.haptic_opts.mapping;
+  if (!std::isfinite(c.plant_opts.calibration.yaw_offset) || !std::isfinite(c.plant_opts.calibration.axle_offset))
+    throw std::invalid_argument("--yaw-offset and --axle-offset must be finite numbers");
+  s.params = conav::config::loadParams(c.config);
+  s.scenario = conav::sim::loadScenario(c.scenario_file, s.params);
+  s.run_opts.mode = conav::sim::parseCondition(c.condition);
+  map.center = parseCenter(c.center, c.haptic_opts.capture_center);
+  map.forward = conav::rt::parseAxis(c.forward_axis);
+  map.left = conav::rt::parseAxis(c.left_axis);
+  c.haptic_opts.force_message = conav::ros::parseForceMessage(c.force_msg);
+  const auto problems = map.problems();
+  if (!problems.empty()) {
+    std::string all;
+    for (const auto& p : problems) all += "\n  " + p;
+    throw std::invalid_argument("stylus mapping:" + all);
   }
-  run_opts.condition = condition;
-  run_opts.seed = static_cast<std::uint64_t>(seed);
-  run_opts.rate_hz = rate > 0.0 ? rate : 1.0 / params.sim.dt;
-  run_opts.timeout_s = timeout > 0.0 ? timeout : params.sim.timeout;
-  run_opts.wait_timeout_s = wait_timeout;
-  run_opts.max_age_s = max_age;
-  run_opts.planner_budget_s = planner_budget > 0.0 ? planner_budget : params.planner.time_budget;
-  run_opts.planner_period_s = planner_period >= 0.0 ? planner_period : params.sim.replan_period;
-  run_opts.rt_priority = rt_priority;
-  run_opts.verbose = !quiet;
-  plant_opts.header_stamps = !arrival_times;
-  plant_opts.velocity_gap_s = max_age;
-  plant_opts.intruder_hold_s = max_age;
-  haptic_opts.intruder_hold_s = max_age;
-  const bool real_plant = plant_name == "ros", real_operator = op_name == "ros-haptic";
-  if (real_plant && params.latency.any())
+}
+
+/// The loop's, the streams' and the simulated parts' options from the command line and the config.
+void deriveOptions(Cli& c, Setup& s) {
+  const conav::core::Params& params = s.params;
+  conav::rt::RealtimeRunnerOptions& run_opts = s.run_opts;
+  run_opts.condition = c.condition;
+  run_opts.seed = static_cast<std::uint64_t>(c.seed);
+  run_opts.rate_hz = c.rate > 0.0 ? c.rate : 1.0 / params.sim.dt;
+  run_opts.timeout_s = c.timeout > 0.0 ? c.timeout : params.sim.timeout;
+  run_opts.wait_timeout_s = c.wait_timeout;
+  run_opts.max_age_s = c.max_age;
+  run_opts.planner_budget_s = c.planner_budget > 0.0 ? c.planner_budget : params.planner.time_budget;
+  run_opts.planner_period_s = c.planner_period >= 0.0 ? c.planner_period : params.sim.replan_period;
+  run_opts.rt_priority = c.rt_priority;
+  run_opts.verbose = !c.quiet;
+  c.plant_opts.header_stamps = !c.arrival_times;
+  c.plant_opts.velocity_gap_s = c.max_age;
+  c.plant_opts.intruder_hold_s = c.max_age;
+  c.haptic_opts.intruder_hold_s = c.max_age;
+  s.real_plant = c.plant_name == "ros";
+  s.real_operator = c.op_name == "ros-haptic";
+  if (s.real_plant && params.latency.any())
     std::fprintf(stderr, "conav-ros: warning: %s sets latency.* models, which add simulated delays on top of the "
-                 "robot's real ones (docs/latency.md); set them to 0 for a hardware run\n", config.c_str());
-  run_opts.catch_up = !real_plant;  // a simulated plant keeps its sim time on the wall clock
-  run_opts.view_rate_hz = vis.markers_topic.empty() && vis.robot_frame.empty() ? 0.0 : vis.rate_hz;
-  if (real_plant) vis.sim_pose_topic.clear();  // the real robot's pose is the motion capture's
-  conav::sim::EpisodeSpec spec;  // the simulated plant and operator, as conav run builds them
-  spec.params = params;
-  spec.scenario = scenario;
-  spec.plant = real_plant ? "kinematic" : plant_name;
-  spec.op = real_operator ? "pilot" : op_name;
-  spec.seed = static_cast<std::uint64_t>(seed);
-  plant_opts.robot_radius = params.robot.radius;
-  plant_opts.v_max = params.robot.v_max;
-  plant_opts.w_max = params.robot.w_max;
-  plant_opts.a_max = params.robot.a_max;
-  haptic_opts.v_max = params.robot.v_max;
-  haptic_opts.w_max = params.robot.w_max;
+                 "robot's real ones (docs/latency.md); set them to 0 for a hardware run\n", c.config.c_str());
+  run_opts.catch_up = !s.real_plant;  // a simulated plant keeps its sim time on the wall clock
+  run_opts.view_rate_hz = c.vis.markers_topic.empty() && c.vis.robot_frame.empty() ? 0.0 : c.vis.rate_hz;
+  if (s.real_plant) c.vis.sim_pose_topic.clear();  // the real robot's pose is the motion capture's
+  s.spec.params = params;
+  s.spec.scenario = s.scenario;
+  s.spec.plant = s.real_plant ? "kinematic" : c.plant_name;
+  s.spec.op = s.real_operator ? "pilot" : c.op_name;
+  s.spec.seed = static_cast<std::uint64_t>(c.seed);
+  c.plant_opts.robot_radius = params.robot.radius;
+  c.plant_opts.v_max = params.robot.v_max;
+  c.plant_opts.w_max = params.robot.w_max;
+  c.plant_opts.a_max = params.robot.a_max;
+  c.haptic_opts.v_max = params.robot.v_max;
+  c.haptic_opts.w_max = params.robot.w_max;
+}
 
-  try {
-    conav::sim::prepareOutputDir(out);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav-ros: %s\n", e.what());
-    return kExitBadInput;
-  }
-
-  // The master first: NodeHandle would block on it without a word.
+/// Waits for the ROS master (NodeHandle would block on it without a word); false when it never came.
+bool waitForMaster(double wait_timeout) {
   const auto wait0 = Clock::now();
   for (bool noted = false; !::ros::master::check();) {
     if (!noted) std::fprintf(stderr, "conav-ros: waiting for the ROS master at %s\n", ::ros::master::getURI().c_str());
@@ -288,180 +291,262 @@ int main(int argc, char** argv) {
     const double waited = std::chrono::duration<double>(Clock::now() - wait0).count();
     if (g_stop.load() || (wait_timeout > 0.0 && waited > wait_timeout)) {
       std::fprintf(stderr, "conav-ros: no ROS master at %s\n", ::ros::master::getURI().c_str());
-      return kExitNoData;
+      return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
+  return true;
+}
+
+/// The plant and the operator: on ROS (watched by the watchdog) or simulated in real time.
+struct Ends {
+  std::unique_ptr<conav::ros::RosPlant> ros_plant;
+  std::unique_ptr<conav::ros::RosHapticOperator> ros_op;
+  std::unique_ptr<conav::core::Plant> sim_plant;
+  std::unique_ptr<conav::core::Operator> sim_op;
+  std::vector<conav::rt::LiveInput*> inputs;
+  std::vector<std::string> input_names;  // "pose", "stylus": the streams' names in ros_stats.json
+
+  Ends(const Cli& c, const Setup& s, ::ros::NodeHandle& pose_nh, ::ros::NodeHandle& stylus_nh,
+       conav::rt::ObstacleBoard& board) {
+    if (s.real_plant) {
+      ros_plant = std::make_unique<conav::ros::RosPlant>(pose_nh, c.plant_opts, board);
+      inputs.push_back(ros_plant.get());
+      input_names.push_back("pose");
+    } else {
+      sim_plant = conav::sim::makePlant(s.spec);
+    }
+    if (s.real_operator) {
+      ros_op = std::make_unique<conav::ros::RosHapticOperator>(stylus_nh, c.haptic_opts);
+      inputs.push_back(ros_op.get());
+      input_names.push_back("stylus");
+    } else {
+      sim_op = conav::sim::makeOperator(s.spec);
+    }
+  }
+  conav::core::Plant& plant() { return ros_plant ? static_cast<conav::core::Plant&>(*ros_plant) : *sim_plant; }
+  conav::core::Operator& op() { return ros_op ? static_cast<conav::core::Operator&>(*ros_op) : *sim_op; }
+
+  /// Zero command and zero force, a few times so that they get through.
+  void halt() {
+    for (int i = 0; i < 5; ++i) {
+      if (ros_plant) ros_plant->halt();
+      if (ros_op) ros_op->halt();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+};
+
+/// The progress line at the start: the loop rate, what drives the robot and who steers.
+void printStart(const Cli& c, const Setup& s) {
+  const conav::ros::RosPlantOptions& p = c.plant_opts;
+  const conav::ros::RosHapticOptions& h = c.haptic_opts;
+  const std::string robot = s.real_plant ? "pose '" + p.pose_topic + "' -> Twist '" + p.cmd_topic + "' (" +
+                                               std::to_string(static_cast<int>(p.cmd_rate_hz)) + " Hz)"
+                                         : "simulated " + c.plant_name + " robot" +
+                                               (c.vis.sim_pose_topic.empty() ? "" : ", its pose on '" + c.vis.sim_pose_topic + "'");
+  const std::string hand = s.real_operator ? "stylus '" + h.stylus_topic + "' -> " +
+                                                 (c.force_msg == "omni" ? "OmniFeedback" : "WrenchStamped") + " '" +
+                                                 h.force_topic + "'"
+                                           : "the virtual " + c.op_name;
+  std::fprintf(stderr, "conav-ros: %.0f Hz force loop; %s; %s; watchdog %.0f ms; scenario %s\n", s.run_opts.rate_hz,
+               robot.c_str(), hand.c_str(), c.max_age * 1e3, s.scenario.source.c_str());
+}
+
+/// ros_stats.json: the force loop's timing, the link's latency, the watchdog's events and the streams' counts.
+nlohmann::json rosStats(const Cli& c, const Setup& s, const conav::sim::EpisodeSummary& sum,
+                        const conav::rt::LoopStats& st, const Ends& ends, const conav::ros::RosVisualizer& visualizer,
+                        const conav::ros::RosObstacleSubscriber* obstacles_sub) {
+  nlohmann::json j;
+  j["force_loop"]["rate_hz_nominal"] = s.run_opts.rate_hz;
+  j["force_loop"]["rate_hz"] = st.rate_hz;
+  j["force_loop"]["ticks"] = st.ticks;
+  j["force_loop"]["overruns"] = st.overruns;
+  j["force_loop"]["scheduler"] = st.scheduler;
+  j["force_loop"]["period_s"] = histogramJson(st.period);
+  j["force_loop"]["jitter_s"] = histogramJson(st.jitter);
+  j["force_loop"]["wake_latency_s"] = histogramJson(st.wake_latency);
+  j["force_loop"]["compute_s"] = histogramJson(st.compute);
+  j["plant"] = c.plant_name;
+  j["operator"] = c.op_name;
+  // A simulated plant advances one dt per tick: its sim time against the episode's wall time shows
+  // whether it kept up with the wall clock (the missed ticks are run back to back).
+  j["sim_time_s"] =
+      s.real_plant ? nlohmann::json() : nlohmann::json(static_cast<double>(sum.steps) / s.run_opts.rate_hz);
+  j["wall_time_s"] = sum.duration_s;
+  j["sim_pose_published"] = visualizer.posesPublished();
+  j["markers_published"] = visualizer.markersPublished();
+  if (ends.ros_plant) {
+    j["latency"]["pose_receipt_to_command_s"] = histogramJson(ends.ros_plant->latency().receipt_to_command);
+    j["latency"]["pose_stamp_to_command_s"] = histogramJson(ends.ros_plant->latency().stamp_to_command);
+    j["latency"]["pose_stamp_to_receipt_s"] = histogramJson(ends.ros_plant->latency().stamp_to_receipt);
+  }
+  j["watchdog"]["limit_s"] = c.max_age;
+  j["watchdog"]["trips"] = st.watchdog_trips;
+  j["watchdog"]["events"] = nlohmann::json::array();
+  for (const auto& e : st.events)
+    j["watchdog"]["events"].push_back(
+        {{"t", e.t},
+         {"tripped", e.tripped},
+         {"stream", e.stream >= 0 ? ends.input_names[static_cast<std::size_t>(e.stream)] : ""},
+         {"fault", conav::rt::toString(e.fault)},
+         {"age_s", std::isfinite(e.age_s) ? nlohmann::json(e.age_s) : nlohmann::json()},
+         {"text", e.text}});
+  if (ends.ros_plant) {
+    const conav::rt::StreamHealth& ph = ends.ros_plant->poll();
+    j["streams"]["pose"] = {{"topic", c.plant_opts.pose_topic}, {"messages", ph.messages}, {"invalid", ph.invalid_messages}};
+    j["commands_sent"] = ends.ros_plant->commandsSent();
+  }
+  if (ends.ros_op) {
+    const conav::rt::StreamHealth& sh = ends.ros_op->poll();
+    j["streams"]["stylus"] = {{"topic", c.haptic_opts.stylus_topic}, {"messages", sh.messages}, {"invalid", sh.invalid_messages}};
+    j["forces_sent"] = ends.ros_op->forcesSent();
+  }
+  if (obstacles_sub != nullptr) j["obstacles_refused"] = obstacles_sub->refused();
+  j["plans_completed"] = st.plans;
+  j["log_dropped"] = st.log_dropped;
+  j["started"] = st.started;
+  j["start_steady_s"] = st.start_steady_s;  // CLOCK_MONOTONIC at t = 0, to line events up with other processes
+  return j;
+}
+
+/// The result on stdout: the episode's outcome, then the force loop's and the robot link's figures.
+void printResult(const Cli& c, const Setup& s, const conav::sim::EpisodeSummary& sum, const conav::rt::LoopStats& st,
+                 const Ends& ends, const conav::ros::RosVisualizer& visualizer) {
+  std::printf("%s: %s after %.2f s (%lld ticks, %d plans, %d failed), min obstacle distance %.3f m, final goal "
+              "distance %.3f m, max |f| %.3f; wrote %s/{log.csv,summary.json,scenario.yaml,ros_stats.json}\n",
+              sum.scenario.c_str(), conav::sim::toString(sum.outcome), sum.duration_s,
+              static_cast<long long>(sum.steps), sum.plans, sum.plan_failures, sum.min_obstacle_distance,
+              sum.final_goal_distance, sum.max_force, c.out.c_str());
+  char link[160];  // the robot link: pose -> Twist over ROS, or the simulated plant's clock
+  if (ends.ros_plant)
+    std::snprintf(link, sizeof link, "pose -> command latency p50 %.3f ms p99 %.3f ms",
+                  ends.ros_plant->latency().receipt_to_command.percentile(50) * 1e3,
+                  ends.ros_plant->latency().receipt_to_command.percentile(99) * 1e3);
+  else
+    std::snprintf(link, sizeof link, "simulated %s: %.3f s of sim time in %.3f s of wall time, pose published %llu times",
+                  c.plant_name.c_str(), static_cast<double>(sum.steps) / s.run_opts.rate_hz, sum.duration_s,
+                  static_cast<unsigned long long>(visualizer.posesPublished()));
+  std::printf("force loop: %.1f Hz (nominal %.0f), period p50 %.3f ms p99 %.3f ms max %.3f ms, jitter p99 %.3f ms, "
+              "%llu overruns, %s; %s; watchdog trips %llu\n",
+              st.rate_hz, s.run_opts.rate_hz, st.period.percentile(50) * 1e3, st.period.percentile(99) * 1e3,
+              st.period.max() * 1e3, st.jitter.percentile(99) * 1e3, static_cast<unsigned long long>(st.overruns),
+              st.scheduler.c_str(), link, static_cast<unsigned long long>(st.watchdog_trips));
+  std::fflush(stdout);
+}
+
+/// One episode on the wall clock and its files; the exit code. Throws on a failure of the loop or an output.
+int runEpisode(const Cli& c, const Setup& s, Ends& ends, ::ros::NodeHandle& nh, conav::rt::ObstacleBoard& board,
+               conav::core::LocalPlanner& planner, const conav::ros::RosObstacleSubscriber* obstacles_sub) {
+  conav::sim::CsvLogWriter log(fs::path(c.out) / "log.csv", conav::sim::logExtras(s.params));
+  conav::sim::writeFileAtomic(fs::path(c.out) / "scenario.yaml", conav::sim::dumpScenario(s.scenario));
+  conav::rt::RealtimeRunner runner(s.params, ends.plant(), ends.op(), planner, s.scenario, board, ends.inputs,
+                                   s.run_opts);
+  conav::ros::RosVisualizer visualizer(nh, c.vis, s.params, runner);
+  runner.addObserver(&log);
+  runner.addObserver(&visualizer);
+  if (!c.quiet) printStart(c, s);
+  const conav::sim::EpisodeSummary sum = runner.run(g_stop);
+  ends.halt();
+  const conav::rt::LoopStats& st = runner.stats();
+  conav::sim::writeFileAtomic(fs::path(c.out) / "summary.json", conav::sim::summaryJson(sum));
+  const nlohmann::json stats = rosStats(c, s, sum, st, ends, visualizer, obstacles_sub);
+  conav::sim::writeFileAtomic(fs::path(c.out) / "ros_stats.json", stats.dump(2) + "\n");
+  printResult(c, s, sum, st, ends, visualizer);
+  return st.started ? 0 : kExitNoData;
+}
+
+/// The ROS side of the run: node handles, a callback queue and a spinner per stream, the plant and the
+/// operator, the obstacle topic; then the episode. The exit code.
+int runOnRos(const Cli& c, const Setup& s) {
+  // Each stream has its own callback queue and spinner thread: a late
+  // callback of one stream never delays the other (nor the obstacles).
+  ::ros::NodeHandle nh;
+  ::ros::CallbackQueue pose_queue, stylus_queue;
+  ::ros::NodeHandle pose_nh, stylus_nh;
+  pose_nh.setCallbackQueue(&pose_queue);
+  stylus_nh.setCallbackQueue(&stylus_queue);
+  conav::rt::ObstacleBoard board(s.scenario.obstacles);
+  std::unique_ptr<Ends> ends;
+  try {
+    ends = std::make_unique<Ends>(c, s, pose_nh, stylus_nh, board);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::unique_ptr<conav::ros::RosObstacleSubscriber> obstacles_sub;
+  if (!c.obstacles_topic.empty())
+    obstacles_sub =
+        std::make_unique<conav::ros::RosObstacleSubscriber>(nh, c.obstacles_topic, board, c.obstacles_publisher);
+  conav::core::NhRrtStarPlanner planner(s.params);
+  ::ros::AsyncSpinner pose_spinner(1, &pose_queue), stylus_spinner(1, &stylus_queue), spinner(1);
+  pose_spinner.start();
+  stylus_spinner.start();
+  spinner.start();
+  if (c.rt_priority > 1) conav::rt::setNormalPriority();
+
+  int rc = 0;
+  try {
+    rc = runEpisode(c, s, *ends, nh, board, planner, obstacles_sub.get());
+  } catch (const conav::sim::OutputError& e) {
+    ends->halt();
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    rc = kExitBadInput;
+  } catch (const std::exception& e) {
+    ends->halt();
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    rc = 1;
+  }
+  spinner.stop();
+  stylus_spinner.stop();
+  pose_spinner.stop();
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // ros::init takes the ROS arguments (name:=value remappings, __name:=, __ns:=) out of argv.
+  ::ros::init(argc, argv, "conav_ros", ::ros::init_options::NoSigintHandler);
+  installSignalHandlers();
+
+  CLI::App app{"conav-ros: haptic-guided co-navigation on the real robot over ROS 1 (Jetbot + motion capture + "
+               "Geomagic Touch). Topics also take ROS remappings (cmd_vel:=/jetbot/cmd_vel).\nExample: conav-ros "
+               "--config configs/paper.yaml --scenario configs/scenarios/showcase_gap.yaml --out out/lab1"};
+  Cli c;
+  addRunOptions(app, c);
+  addRobotOptions(app, c);
+  addStylusOptions(app, c);
+  addLabOptions(app, c);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; every usage error is bad input (exit 2), as for conav.
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+
+  Setup s;
+  try {
+    loadInputs(c, s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    return kExitBadInput;
+  }
+  deriveOptions(c, s);
+  try {
+    conav::sim::prepareOutputDir(c.out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-ros: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!waitForMaster(c.wait_timeout)) return kExitNoData;
 
   // With --rt-priority N, roscpp's own I/O threads (started with the first
   // NodeHandle) and the spinner run SCHED_FIFO at N-1, the force loop at N; the
   // planner and the log writer stay at normal priority.
-  if (rt_priority > 1) conav::rt::setRealtimePriority(rt_priority - 1);
-  int rc = 0;
-  {
-    // Each stream has its own callback queue and spinner thread: a late
-    // callback of one stream never delays the other (nor the obstacles).
-    ::ros::NodeHandle nh;
-    ::ros::CallbackQueue pose_queue, stylus_queue;
-    ::ros::NodeHandle pose_nh, stylus_nh;
-    pose_nh.setCallbackQueue(&pose_queue);
-    stylus_nh.setCallbackQueue(&stylus_queue);
-    conav::rt::ObstacleBoard board(scenario.obstacles);
-    // The plant and the operator: on ROS (watched by the watchdog) or simulated in real time.
-    std::unique_ptr<conav::ros::RosPlant> ros_plant;
-    std::unique_ptr<conav::ros::RosHapticOperator> ros_op;
-    std::unique_ptr<conav::core::Plant> sim_plant;
-    std::unique_ptr<conav::core::Operator> sim_op;
-    std::vector<conav::rt::LiveInput*> inputs;
-    std::vector<std::string> input_names;  // "pose", "stylus": the streams' names in ros_stats.json
-    try {
-      if (real_plant) {
-        ros_plant = std::make_unique<conav::ros::RosPlant>(pose_nh, plant_opts, board);
-        inputs.push_back(ros_plant.get());
-        input_names.push_back("pose");
-      } else {
-        sim_plant = conav::sim::makePlant(spec);
-      }
-      if (real_operator) {
-        ros_op = std::make_unique<conav::ros::RosHapticOperator>(stylus_nh, haptic_opts);
-        inputs.push_back(ros_op.get());
-        input_names.push_back("stylus");
-      } else {
-        sim_op = conav::sim::makeOperator(spec);
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "conav-ros: %s\n", e.what());
-      return kExitBadInput;
-    }
-    conav::core::Plant& plant = real_plant ? static_cast<conav::core::Plant&>(*ros_plant) : *sim_plant;
-    conav::core::Operator& op = real_operator ? static_cast<conav::core::Operator&>(*ros_op) : *sim_op;
-    std::unique_ptr<conav::ros::RosObstacleSubscriber> obstacles_sub;
-    if (!obstacles_topic.empty())
-      obstacles_sub =
-          std::make_unique<conav::ros::RosObstacleSubscriber>(nh, obstacles_topic, board, obstacles_publisher);
-    conav::core::NhRrtStarPlanner planner(params);
-    ::ros::AsyncSpinner pose_spinner(1, &pose_queue), stylus_spinner(1, &stylus_queue), spinner(1);
-    pose_spinner.start();
-    stylus_spinner.start();
-    spinner.start();
-    if (rt_priority > 1) conav::rt::setNormalPriority();
-
-    auto halt = [&] {  // zero command and zero force, a few times so that they get through
-      for (int i = 0; i < 5; ++i) {
-        if (ros_plant) ros_plant->halt();
-        if (ros_op) ros_op->halt();
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    };
-
-    try {
-      conav::sim::CsvLogWriter log(fs::path(out) / "log.csv", conav::sim::logExtras(params));
-      conav::sim::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::sim::dumpScenario(scenario));
-      conav::rt::RealtimeRunner runner(params, plant, op, planner, scenario, board, inputs, run_opts);
-      conav::ros::RosVisualizer visualizer(nh, vis, params, runner);
-      runner.addObserver(&log);
-      runner.addObserver(&visualizer);
-      if (!quiet) {
-        const std::string robot = real_plant ? "pose '" + plant_opts.pose_topic + "' -> Twist '" + plant_opts.cmd_topic +
-                                                   "' (" + std::to_string(static_cast<int>(plant_opts.cmd_rate_hz)) + " Hz)"
-                                             : "simulated " + plant_name + " robot" +
-                                                   (vis.sim_pose_topic.empty() ? "" : ", its pose on '" + vis.sim_pose_topic + "'");
-        const std::string hand = real_operator ? "stylus '" + haptic_opts.stylus_topic + "' -> " +
-                                                     (force_msg == "omni" ? "OmniFeedback" : "WrenchStamped") + " '" +
-                                                     haptic_opts.force_topic + "'"
-                                               : "the virtual " + op_name;
-        std::fprintf(stderr, "conav-ros: %.0f Hz force loop; %s; %s; watchdog %.0f ms; scenario %s\n", run_opts.rate_hz,
-                     robot.c_str(), hand.c_str(), max_age * 1e3, scenario.source.c_str());
-      }
-      const conav::sim::EpisodeSummary s = runner.run(g_stop);
-      halt();
-      const conav::rt::LoopStats& st = runner.stats();
-      conav::sim::writeFileAtomic(fs::path(out) / "summary.json", conav::sim::summaryJson(s));
-
-      nlohmann::json j;
-      j["force_loop"]["rate_hz_nominal"] = run_opts.rate_hz;
-      j["force_loop"]["rate_hz"] = st.rate_hz;
-      j["force_loop"]["ticks"] = st.ticks;
-      j["force_loop"]["overruns"] = st.overruns;
-      j["force_loop"]["scheduler"] = st.scheduler;
-      j["force_loop"]["period_s"] = histogramJson(st.period);
-      j["force_loop"]["jitter_s"] = histogramJson(st.jitter);
-      j["force_loop"]["wake_latency_s"] = histogramJson(st.wake_latency);
-      j["force_loop"]["compute_s"] = histogramJson(st.compute);
-      j["plant"] = plant_name;
-      j["operator"] = op_name;
-      // A simulated plant advances one dt per tick: its sim time against the episode's wall time shows
-      // whether it kept up with the wall clock (the missed ticks are run back to back).
-      j["sim_time_s"] = real_plant ? nlohmann::json() : nlohmann::json(static_cast<double>(s.steps) / run_opts.rate_hz);
-      j["wall_time_s"] = s.duration_s;
-      j["sim_pose_published"] = visualizer.posesPublished();
-      j["markers_published"] = visualizer.markersPublished();
-      if (ros_plant) {
-        j["latency"]["pose_receipt_to_command_s"] = histogramJson(ros_plant->latency().receipt_to_command);
-        j["latency"]["pose_stamp_to_command_s"] = histogramJson(ros_plant->latency().stamp_to_command);
-        j["latency"]["pose_stamp_to_receipt_s"] = histogramJson(ros_plant->latency().stamp_to_receipt);
-      }
-      j["watchdog"]["limit_s"] = max_age;
-      j["watchdog"]["trips"] = st.watchdog_trips;
-      j["watchdog"]["events"] = nlohmann::json::array();
-      for (const auto& e : st.events)
-        j["watchdog"]["events"].push_back({{"t", e.t},
-                                           {"tripped", e.tripped},
-                                           {"stream", e.stream >= 0 ? input_names[static_cast<std::size_t>(e.stream)] : ""},
-                                           {"fault", conav::rt::toString(e.fault)},
-                                           {"age_s", std::isfinite(e.age_s) ? nlohmann::json(e.age_s) : nlohmann::json()},
-                                           {"text", e.text}});
-      if (ros_plant) {
-        const conav::rt::StreamHealth& ph = ros_plant->poll();
-        j["streams"]["pose"] = {{"topic", plant_opts.pose_topic}, {"messages", ph.messages}, {"invalid", ph.invalid_messages}};
-        j["commands_sent"] = ros_plant->commandsSent();
-      }
-      if (ros_op) {
-        const conav::rt::StreamHealth& sh = ros_op->poll();
-        j["streams"]["stylus"] = {{"topic", haptic_opts.stylus_topic}, {"messages", sh.messages}, {"invalid", sh.invalid_messages}};
-        j["forces_sent"] = ros_op->forcesSent();
-      }
-      if (obstacles_sub) j["obstacles_refused"] = obstacles_sub->refused();
-      j["plans_completed"] = st.plans;
-      j["log_dropped"] = st.log_dropped;
-      j["started"] = st.started;
-      j["start_steady_s"] = st.start_steady_s;  // CLOCK_MONOTONIC at t = 0, to line events up with other processes
-      conav::sim::writeFileAtomic(fs::path(out) / "ros_stats.json", j.dump(2) + "\n");
-
-      std::printf("%s: %s after %.2f s (%lld ticks, %d plans, %d failed), min obstacle distance %.3f m, final goal "
-                  "distance %.3f m, max |f| %.3f; wrote %s/{log.csv,summary.json,scenario.yaml,ros_stats.json}\n",
-                  s.scenario.c_str(), conav::sim::toString(s.outcome), s.duration_s, static_cast<long long>(s.steps),
-                  s.plans, s.plan_failures, s.min_obstacle_distance, s.final_goal_distance, s.max_force, out.c_str());
-      char link[160];  // the robot link: pose -> Twist over ROS, or the simulated plant's clock
-      if (ros_plant)
-        std::snprintf(link, sizeof link, "pose -> command latency p50 %.3f ms p99 %.3f ms",
-                      ros_plant->latency().receipt_to_command.percentile(50) * 1e3,
-                      ros_plant->latency().receipt_to_command.percentile(99) * 1e3);
-      else
-        std::snprintf(link, sizeof link, "simulated %s: %.3f s of sim time in %.3f s of wall time, pose published %llu times",
-                      plant_name.c_str(), static_cast<double>(s.steps) / run_opts.rate_hz, s.duration_s,
-                      static_cast<unsigned long long>(visualizer.posesPublished()));
-      std::printf("force loop: %.1f Hz (nominal %.0f), period p50 %.3f ms p99 %.3f ms max %.3f ms, jitter p99 %.3f ms, "
-                  "%llu overruns, %s; %s; watchdog trips %llu\n",
-                  st.rate_hz, run_opts.rate_hz, st.period.percentile(50) * 1e3, st.period.percentile(99) * 1e3,
-                  st.period.max() * 1e3, st.jitter.percentile(99) * 1e3, static_cast<unsigned long long>(st.overruns),
-                  st.scheduler.c_str(), link, static_cast<unsigned long long>(st.watchdog_trips));
-      std::fflush(stdout);
-      if (!st.started) rc = kExitNoData;
-    } catch (const conav::sim::OutputError& e) {
-      halt();
-      std::fprintf(stderr, "conav-ros: %s\n", e.what());
-      rc = kExitBadInput;
-    } catch (const std::exception& e) {
-      halt();
-      std::fprintf(stderr, "conav-ros: %s\n", e.what());
-      rc = 1;
-    }
-    spinner.stop();
-    stylus_spinner.stop();
-    pose_spinner.stop();
-  }
+  if (c.rt_priority > 1) conav::rt::setRealtimePriority(c.rt_priority - 1);
+  const int rc = runOnRos(c, s);
   ::ros::shutdown();
   return rc;
 }

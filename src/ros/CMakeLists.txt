@@ -94,10 +94,14 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/launch/ DESTINATION ${CMAKE_INSTALL_DATA
 
 # The simulated lab: a unicycle robot behind a motion-capture stream, and the virtual pilot's hand on a
 # Geomagic Touch driver's topics (launch/loopback.launch, the loopback tests, a lab without hardware).
+# What the two nodes share (options, fault signals, the loop) is conav_ros_sim_node.
+add_library(conav_ros_sim_node STATIC sim_node.cpp)
+target_link_libraries(conav_ros_sim_node PUBLIC conav_ros PRIVATE CLI11::CLI11)
+conav_warnings(conav_ros_sim_node)
 add_executable(conav_ros_sim_robot sim_robot_node.cpp)
-target_link_libraries(conav_ros_sim_robot PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(conav_ros_sim_robot PRIVATE conav_ros_sim_node CLI11::CLI11 nlohmann_json::nlohmann_json)
 conav_warnings(conav_ros_sim_robot)
 add_executable(conav_ros_sim_stylus sim_stylus_node.cpp)
-target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros CLI11::CLI11)
+target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros_sim_node CLI11::CLI11)
 conav_warnings(conav_ros_sim_stylus)
 install(TARGETS conav_ros_sim_robot conav_ros_sim_stylus RUNTIME DESTINATION lib/conav)

@@ -7,7 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "conav/core/log.hpp"
 
 namespace conav::ros {
 
@@ -15,6 +19,15 @@ ForceMessage parseForceMessage(const std::string& name) {
   if (name == "omni") return ForceMessage::OmniFeedback;
   if (name == "wrench") return ForceMessage::WrenchStamped;
   throw std::invalid_argument("force message '" + name + "' is not one of omni, wrench");
+}
+
+std::optional<rt::Vec3> parseVec3(const std::string& text) {
+  std::stringstream in(text);
+  std::string item;
+  std::vector<double> v;
+  while (std::getline(in, item, ',')) v.push_back(std::stod(item));
+  if (v.size() != 3) return std::nullopt;
+  return rt::Vec3{v[0], v[1], v[2]};
 }
 
 RosHapticOperator::RosHapticOperator(::ros::NodeHandle& nh, const RosHapticOptions& options)
@@ -66,8 +79,8 @@ const rt::StreamHealth& RosHapticOperator::poll() {
         if (options_.capture_center && !center_captured_) {
           mapping_.center = position_;
           center_captured_ = true;
-          std::fprintf(stderr, "conav-ros: stylus centre captured at [%.4f, %.4f, %.4f] m\n", position_.x(),
-                       position_.y(), position_.z());
+          log::info("conav-ros", log::format("stylus centre captured at [%.4f, %.4f, %.4f] m", position_.x(),
+                                             position_.y(), position_.z()));
         }
         if (frame_.empty() && s.frame[0] != '\0') frame_ = s.frame;  // once: no allocation afterwards
       }

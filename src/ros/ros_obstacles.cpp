@@ -1,7 +1,8 @@
 #include "conav/ros/ros_obstacles.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include "conav/core/log.hpp"
 
 namespace conav::ros {
 
@@ -34,14 +35,14 @@ void RosObstacleSubscriber::onObstacles(const ::ros::MessageEvent<const geometry
   char why[256] = {};
   if (gate_.admit(event.getPublisherName(), rt::Clock::now(), why, sizeof why) != rt::PublisherGate::Verdict::Admit) {
     if (refused_.fetch_add(1, std::memory_order_relaxed) == 0)
-      std::fprintf(stderr, "conav-ros: obstacles '%s': refused: %s\n", topic_.c_str(), why);
+      log::warning("conav-ros", log::format("obstacles '%s': refused: %s", topic_.c_str(), why));
     return;
   }
   std::size_t dropped = 0;
   const std::vector<core::Circle> circles = circlesFromPolygon(*msg, &dropped);
   if (dropped > 0)
-    std::fprintf(stderr, "conav-ros: obstacles '%s': dropped %zu point(s) with a non-finite value or radius <= 0\n",
-                 topic_.c_str(), dropped);
+    log::warning("conav-ros", log::format("obstacles '%s': dropped %zu point(s) with a non-finite value or radius <= 0",
+                                          topic_.c_str(), dropped));
   board_.setDynamic(circles);
 }
 

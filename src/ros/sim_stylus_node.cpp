@@ -20,237 +20,226 @@
 #include <omni_msgs/OmniFeedback.h>
 #include <ros/ros.h>
 
-#include <signal.h>
-
-#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <mutex>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "conav/config/params_yaml.hpp"
 #include "conav/core/pilot.hpp"
+#include "conav/ros/ros_haptic_operator.hpp"
+#include "conav/ros/sim_node.hpp"
 #include "conav/rt/haptic_mapping.hpp"
-#include "conav/rt/timing.hpp"
-#include "conav/sim/scenario.hpp"
 
 namespace fs = std::filesystem;
-using conav::rt::Clock;
+using conav::ros::SimNode;
 using conav::rt::Vec3;
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_toggle_pause{0};
-std::atomic<int> g_inject_nan{0};
+struct StylusOptions {
+  std::string stylus_topic = "phantom/pose", force_topic = "phantom/force_feedback", pose_topic = "robot/pose",
+              force_msg = "omni", frame = "stylus";
+  std::string center = "0,0,0", forward_axis = "+y", left_axis = "-x";
+  double rate = 1000.0, hand_tau = 0.0;
+  conav::rt::HapticMapping map;
+};
 
-extern "C" void onSignal(int sig) {
-  if (sig == SIGUSR1) g_toggle_pause.fetch_add(1);
-  else if (sig == SIGUSR2) g_inject_nan.fetch_add(1);
-  else g_stop.store(true);
+void addStylusOptions(CLI::App& app, StylusOptions& o) {
+  app.add_option("--stylus-topic", o.stylus_topic)->capture_default_str();
+  app.add_option("--force-topic", o.force_topic)->capture_default_str();
+  app.add_option("--force-msg", o.force_msg, "omni | wrench")->check(CLI::IsMember({"omni", "wrench"}))->capture_default_str();
+  app.add_option("--pose-topic", o.pose_topic, "robot pose the pilot watches")->capture_default_str();
+  app.add_option("--frame", o.frame)->capture_default_str();
+  app.add_option("--rate", o.rate, "stylus publish rate (Hz)")->capture_default_str();
+  app.add_option("--hand-tau", o.hand_tau, "first-order lag of the hand (s; 0: eq. 9 exactly)")->capture_default_str();
+  app.add_option("--stylus-center", o.center)->capture_default_str();
+  app.add_option("--stylus-forward", o.forward_axis)->capture_default_str();
+  app.add_option("--stylus-left", o.left_axis)->capture_default_str();
+  app.add_option("--forward-travel", o.map.forward_travel)->capture_default_str();
+  app.add_option("--left-travel", o.map.left_travel)->capture_default_str();
+  app.add_option("--v-at-limit", o.map.v_at_limit)->capture_default_str();
+  app.add_option("--w-at-limit", o.map.w_at_limit)->capture_default_str();
+  app.add_option("--deadband", o.map.deadband)->capture_default_str();
+  app.add_option("--force-scale", o.map.force_scale)->capture_default_str();
 }
 
-double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
-
-Vec3 parseVec3(const std::string& text) {
-  std::stringstream in(text);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(in, item, ',')) v.push_back(std::stod(item));
-  if (v.size() != 3) throw std::invalid_argument("'" + text + "' is not X,Y,Z");
-  return {v[0], v[1], v[2]};
+/// The stylus mapping's centre and axes from their options; throws std::invalid_argument on a bad one.
+void parseMapping(StylusOptions& o) {
+  const auto center = conav::ros::parseVec3(o.center);
+  if (!center) throw std::invalid_argument("'" + o.center + "' is not X,Y,Z");
+  o.map.center = *center;
+  o.map.forward = conav::rt::parseAxis(o.forward_axis);
+  o.map.left = conav::rt::parseAxis(o.left_axis);
 }
 
-struct ForceRecord {
-  double t, magnitude;
+/// What the spinner thread hands the loop: the newest force and robot pose, and every force received.
+class Inbox {
+ public:
+  Inbox() { forces_.reserve(1 << 18); }
+
+  void onForce(const Vec3& F) {
+    const double t = SimNode::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    force_ = F.allFinite() ? F : Vec3::Zero();
+    forces_.push_back({t, F.norm()});
+  }
+  void onRobot(const conav::core::Pose2& p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    robot_ = p;
+    ++robot_poses_;
+  }
+  /// The newest force, robot pose and the number of robot poses seen so far.
+  void read(Vec3& F, conav::core::Pose2& p, std::uint64_t& n) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    F = force_;
+    p = robot_;
+    n = robot_poses_;
+  }
+  void write(const fs::path& file) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    conav::ros::writeCsv(file, "t,force", [&](std::ostream& f) {
+      for (const auto& r : forces_) f << r.t << ',' << r.magnitude << '\n';
+    });
+  }
+
+ private:
+  struct ForceRecord {
+    double t, magnitude;
+  };
+  mutable std::mutex mutex_;  // guards the four below
+  Vec3 force_ = Vec3::Zero();
+  conav::core::Pose2 robot_;
+  std::uint64_t robot_poses_ = 0;
+  std::vector<ForceRecord> forces_;
+};
+
+::ros::Subscriber subscribeForce(::ros::NodeHandle& nh, const StylusOptions& o, Inbox& inbox) {
+  if (o.force_msg == "omni")
+    return nh.subscribe<omni_msgs::OmniFeedback>(
+        o.force_topic, 10,
+        [&inbox](const omni_msgs::OmniFeedback::ConstPtr& m) { inbox.onForce({m->force.x, m->force.y, m->force.z}); },
+        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
+  return nh.subscribe<geometry_msgs::WrenchStamped>(
+      o.force_topic, 10,
+      [&inbox](const geometry_msgs::WrenchStamped::ConstPtr& m) {
+        inbox.onForce({m->wrench.force.x, m->wrench.force.y, m->wrench.force.z});
+      },
+      ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
+}
+
+::ros::Subscriber subscribeRobot(::ros::NodeHandle& nh, const StylusOptions& o, Inbox& inbox) {
+  return nh.subscribe<geometry_msgs::PoseStamped>(
+      o.pose_topic, 1,
+      [&inbox](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        const auto& q = m->pose.orientation;
+        conav::core::Pose2 p{m->pose.position.x, m->pose.position.y,
+                             std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
+        if (!p.isFinite()) return;  // the pilot looks away from a glitch
+        inbox.onRobot(p);
+      },
+      ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
+}
+
+/// The pilot's hand on the stylus and the stylus stream with its injected faults.
+class Hand {
+ public:
+  Hand(const StylusOptions& o, const conav::core::Params& params, const conav::sim::Scenario& scenario,
+       ::ros::Publisher& pub)
+      : o_(o), pub_(pub), pilot_(params.pilot), tip_(o.map.center) {
+    pilot_.reset(scenario.goal);
+  }
+
+  void tick(const Inbox& inbox, const conav::ros::FaultRequests& faults) {
+    Vec3 F;
+    conav::core::Pose2 p;
+    std::uint64_t n;
+    inbox.read(F, p, n);
+    const double t = SimNode::now();
+    if (n != seen_) {
+      intent_ = pilot_.intent(p, seen_ == 0 ? 0.0 : t - last_seen_t_);
+      seen_ = n;
+      last_seen_t_ = t;
+    }
+    conav::core::Twist command;  // eq. 9: q̇_tot = q̇_u + f; nothing once the pilot has stopped
+    if (seen_ > 0 && !pilot_.arrived()) {
+      const conav::core::ForceCommand f = o_.map.commandForce(F);
+      command = {intent_.v + f.v, intent_.w + f.w};
+    }
+    const double dt = 1.0 / o_.rate;
+    const Vec3 target = o_.map.position(command);
+    tip_ += (target - tip_) * (o_.hand_tau > 0.0 ? dt / (o_.hand_tau + dt) : 1.0);
+    if (faults.toggle_pause) {
+      paused_ = !paused_;
+      if (paused_) events_.emplace_back(last_publish_, "stylus_pause_after_last_publish");
+      else resume_pending_ = true;
+    }
+    if (faults.inject_nan) nan_pending_ = true;
+    if (!paused_) publish();
+  }
+
+  void writeEvents(const fs::path& file) const {
+    conav::ros::writeCsv(file, "t,event", [&](std::ostream& f) {
+      for (const auto& e : events_) f << e.first << ',' << e.second << '\n';
+    });
+  }
+
+ private:
+  void publish() {
+    geometry_msgs::PoseStamped msg;
+    msg.header.stamp = ::ros::Time::now();
+    msg.header.frame_id = o_.frame;
+    msg.pose.position.x = tip_.x();
+    msg.pose.position.y = tip_.y();
+    msg.pose.position.z = tip_.z();
+    msg.pose.orientation.w = 1.0;
+    if (nan_pending_) msg.pose.position.y = std::numeric_limits<double>::quiet_NaN();
+    pub_.publish(msg);
+    last_publish_ = SimNode::now();
+    if (nan_pending_) events_.emplace_back(last_publish_, "nan_stylus_published");
+    if (resume_pending_) events_.emplace_back(last_publish_, "stylus_resume_first_publish");
+    nan_pending_ = resume_pending_ = false;
+  }
+
+  const StylusOptions& o_;
+  ::ros::Publisher& pub_;
+  conav::core::VirtualPilot pilot_;
+  conav::core::Twist intent_;  // q̇_u, updated on each robot pose seen
+  std::uint64_t seen_ = 0;
+  double last_seen_t_ = 0.0;
+  Vec3 tip_;
+  std::vector<std::pair<double, std::string>> events_;
+  bool paused_ = false, nan_pending_ = false, resume_pending_ = false;
+  double last_publish_ = 0.0;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "conav_sim_stylus", ::ros::init_options::NoSigintHandler);
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  for (int s : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaction(s, &sa, nullptr);
-
-  int rt_priority = 0;
+  SimNode node(argc, argv, "conav_sim_stylus", "conav_ros_sim_stylus");
   CLI::App app{"conav_ros_sim_stylus: the virtual pilot's hand on a simulated Geomagic Touch"};
-  std::string config, scenario_file, out, stylus_topic = "phantom/pose", force_topic = "phantom/force_feedback",
-                                          pose_topic = "robot/pose", force_msg = "omni", frame = "stylus";
-  std::string center = "0,0,0", forward_axis = "+y", left_axis = "-x";
-  double rate = 1000.0, hand_tau = 0.0;
-  conav::rt::HapticMapping map;
-  app.add_option("--config", config, "parameter file (pilot)")->required();
-  app.add_option("--scenario", scenario_file, "scenario (goal)")->required();
-  app.add_option("--out", out, "directory for stylus_forces.csv, stylus_events.csv")->required();
-  app.add_option("--stylus-topic", stylus_topic)->capture_default_str();
-  app.add_option("--force-topic", force_topic)->capture_default_str();
-  app.add_option("--force-msg", force_msg, "omni | wrench")->check(CLI::IsMember({"omni", "wrench"}))->capture_default_str();
-  app.add_option("--pose-topic", pose_topic, "robot pose the pilot watches")->capture_default_str();
-  app.add_option("--frame", frame)->capture_default_str();
-  app.add_option("--rate", rate, "stylus publish rate (Hz)")->capture_default_str();
-  app.add_option("--hand-tau", hand_tau, "first-order lag of the hand (s; 0: eq. 9 exactly)")->capture_default_str();
-  app.add_option("--stylus-center", center)->capture_default_str();
-  app.add_option("--stylus-forward", forward_axis)->capture_default_str();
-  app.add_option("--stylus-left", left_axis)->capture_default_str();
-  app.add_option("--forward-travel", map.forward_travel)->capture_default_str();
-  app.add_option("--left-travel", map.left_travel)->capture_default_str();
-  app.add_option("--v-at-limit", map.v_at_limit)->capture_default_str();
-  app.add_option("--w-at-limit", map.w_at_limit)->capture_default_str();
-  app.add_option("--deadband", map.deadband)->capture_default_str();
-  app.add_option("--force-scale", map.force_scale)->capture_default_str();
-  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of every thread of this node (0: normal)")
-      ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  // Before the first NodeHandle: roscpp's threads inherit it.
-  if (rt_priority > 0) {
-    const std::string why = conav::rt::setRealtimePriority(rt_priority);
-    if (!why.empty()) std::fprintf(stderr, "%s: no SCHED_FIFO (%s)\n", argv[0], why.c_str());
-  }
+  StylusOptions o;
+  node.addFileOptions(app, "parameter file (pilot)", "scenario (goal)",
+                      "directory for stylus_forces.csv, stylus_events.csv");
+  addStylusOptions(app, o);
+  if (const auto rc = node.parse(app, argc, argv)) return *rc;
+  if (!node.load([&] { parseMapping(o); })) return 2;
 
-  conav::core::Params params;
-  conav::sim::Scenario scenario;
-  try {
-    params = conav::config::loadParams(config);
-    scenario = conav::sim::loadScenario(scenario_file, params);
-    map.center = parseVec3(center);
-    map.forward = conav::rt::parseAxis(forward_axis);
-    map.left = conav::rt::parseAxis(left_axis);
-    fs::create_directories(out);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav_ros_sim_stylus: %s\n", e.what());
-    return 2;
-  }
-
-  std::mutex mutex;  // guards the four below
-  Vec3 force = Vec3::Zero();
-  conav::core::Pose2 robot;
-  std::uint64_t robot_poses = 0;
-  std::vector<ForceRecord> forces;
-  forces.reserve(1 << 18);
-  auto onForce = [&](const Vec3& F) {
-    const double t = now_s();
-    std::lock_guard<std::mutex> lock(mutex);
-    force = F.allFinite() ? F : Vec3::Zero();
-    forces.push_back({t, F.norm()});
-  };
-
+  Inbox inbox;
   ::ros::NodeHandle nh;
-  ::ros::Publisher stylus_pub = nh.advertise<geometry_msgs::PoseStamped>(stylus_topic, 10);
-  ::ros::Subscriber force_sub;
-  if (force_msg == "omni")
-    force_sub = nh.subscribe<omni_msgs::OmniFeedback>(
-        force_topic, 10, [&](const omni_msgs::OmniFeedback::ConstPtr& m) { onForce({m->force.x, m->force.y, m->force.z}); },
-        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
-  else
-    force_sub = nh.subscribe<geometry_msgs::WrenchStamped>(
-        force_topic, 10,
-        [&](const geometry_msgs::WrenchStamped::ConstPtr& m) {
-          onForce({m->wrench.force.x, m->wrench.force.y, m->wrench.force.z});
-        },
-        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
-  ::ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
-      pose_topic, 1,
-      [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
-        const auto& q = m->pose.orientation;
-        conav::core::Pose2 p{m->pose.position.x, m->pose.position.y,
-                             std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
-        if (!p.isFinite()) return;  // the pilot looks away from a glitch
-        std::lock_guard<std::mutex> lock(mutex);
-        robot = p;
-        ++robot_poses;
-      },
-      ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
+  ::ros::Publisher stylus_pub = nh.advertise<geometry_msgs::PoseStamped>(o.stylus_topic, 10);
+  const ::ros::Subscriber force_sub = subscribeForce(nh, o, inbox);
+  const ::ros::Subscriber pose_sub = subscribeRobot(nh, o, inbox);
   ::ros::AsyncSpinner spinner(1);
   spinner.start();
 
-  conav::core::VirtualPilot pilot(params.pilot);
-  pilot.reset(scenario.goal);
-  conav::core::Twist intent;  // q̇_u, updated on each robot pose seen
-  std::uint64_t seen = 0;
-  double last_seen_t = 0.0;
-  Vec3 tip = map.center;
-  const double dt = 1.0 / rate;
-  const auto tick = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
-  std::vector<std::pair<double, std::string>> events;
-  int pause_handled = 0, nan_handled = 0;
-  bool paused = false, nan_pending = false, resume_pending = false;
-  double last_publish = 0.0;
-  auto deadline = Clock::now();
-
-  while (!g_stop.load()) {
-    deadline += tick;
-    conav::rt::sleepUntil(deadline);
-    Vec3 F;
-    conav::core::Pose2 p;
-    std::uint64_t n;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      F = force;
-      p = robot;
-      n = robot_poses;
-    }
-    const double t = now_s();
-    if (n != seen) {
-      intent = pilot.intent(p, seen == 0 ? 0.0 : t - last_seen_t);
-      seen = n;
-      last_seen_t = t;
-    }
-    conav::core::Twist command;  // eq. 9: q̇_tot = q̇_u + f; nothing once the pilot has stopped
-    if (seen > 0 && !pilot.arrived()) {
-      const conav::core::ForceCommand f = map.commandForce(F);
-      command = {intent.v + f.v, intent.w + f.w};
-    }
-    const Vec3 target = map.position(command);
-    tip += (target - tip) * (hand_tau > 0.0 ? dt / (hand_tau + dt) : 1.0);
-
-    const int toggles = g_toggle_pause.load();
-    if (toggles != pause_handled) {
-      pause_handled = toggles;
-      paused = !paused;
-      if (paused) events.emplace_back(last_publish, "stylus_pause_after_last_publish");
-      else resume_pending = true;
-    }
-    const int nans = g_inject_nan.load();
-    if (nans != nan_handled) {
-      nan_handled = nans;
-      nan_pending = true;
-    }
-    if (paused) continue;
-    geometry_msgs::PoseStamped msg;
-    msg.header.stamp = ::ros::Time::now();
-    msg.header.frame_id = frame;
-    msg.pose.position.x = tip.x();
-    msg.pose.position.y = tip.y();
-    msg.pose.position.z = tip.z();
-    msg.pose.orientation.w = 1.0;
-    if (nan_pending) msg.pose.position.y = std::numeric_limits<double>::quiet_NaN();
-    stylus_pub.publish(msg);
-    last_publish = now_s();
-    if (nan_pending) events.emplace_back(last_publish, "nan_stylus_published");
-    if (resume_pending) events.emplace_back(last_publish, "stylus_resume_first_publish");
-    nan_pending = resume_pending = false;
-  }
+  Hand hand(o, node.params(), node.scenario(), stylus_pub);
+  node.loop(1.0 / o.rate, [&] { hand.tick(inbox, node.pollFaults()); });
   spinner.stop();
 
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    std::ofstream f(fs::path(out) / "stylus_forces.csv");
-    f << "t,force\n";
-    f.precision(17);
-    for (const auto& r : forces) f << r.t << ',' << r.magnitude << '\n';
-  }
-  std::ofstream f(fs::path(out) / "stylus_events.csv");
-  f << "t,event\n";
-  f.precision(17);
-  for (const auto& e : events) f << e.first << ',' << e.second << '\n';
-  f.close();
+  inbox.write(node.out() / "stylus_forces.csv");
+  hand.writeEvents(node.out() / "stylus_events.csv");
   ::ros::shutdown();
   return 0;
 }
