@@ -1,13 +1,13 @@
 #include "conav/ros/sim_node.hpp"
 
 #include <CLI/CLI.hpp>
-#include <ros/ros.h>
 
 #include <signal.h>
 
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <string>
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/log.hpp"
@@ -30,78 +30,92 @@ extern "C" void onSignal(int sig) {
   else g_stop.store(true);
 }
 
-}  // namespace
-
-SimNode::SimNode(int& argc, char** argv, const char* node_name, std::string program)
-    : program_(std::move(program)), argv0_(argv[0]) {
-  ::ros::init(argc, argv, node_name, ::ros::init_options::NoSigintHandler);
+void installSignalHandlers() {
   struct sigaction sa {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   for (int s : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaction(s, &sa, nullptr);
 }
 
-void SimNode::addFileOptions(CLI::App& app, const char* config_help, const char* scenario_help,
-                             const char* out_help) {
-  app.add_option("--config", config_, config_help)->required();
-  app.add_option("--scenario", scenario_file_, scenario_help)->required();
-  app.add_option("--out", out_, out_help)->required();
-}
-
-std::optional<int> SimNode::parse(CLI::App& app, int argc, char** argv) {
-  app.add_option("--rt-priority", rt_priority_, "SCHED_FIFO priority of every thread of this node (0: normal)")
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+/// The faults asked for since the last call (several signals between two ticks count once).
+class FaultPoll {
+ public:
+  FaultRequests poll() {
+    FaultRequests f;
+    const int toggles = g_toggle_pause.load();
+    if (toggles != pauses_seen_) {
+      pauses_seen_ = toggles;
+      f.toggle_pause = true;
+    }
+    const int nans = g_inject_nan.load();
+    if (nans != nans_seen_) {
+      nans_seen_ = nans;
+      f.inject_nan = true;
+    }
+    return f;
   }
-  return std::nullopt;
-}
 
-bool SimNode::load(const std::function<void()>& checks) {
-  if (rt_priority_ > 0) {
-    const std::string why = rt::setRealtimePriority(rt_priority_);
-    if (!why.empty()) log::warning(argv0_, "no SCHED_FIFO (" + why + ")");
-  }
-  try {
-    params_ = config::loadParams(config_);
-    scenario_ = sim::loadScenario(scenario_file_, params_);
-    if (checks) checks();
-    fs::create_directories(out_);
-  } catch (const std::exception& e) {
-    log::error(program_, e.what());
-    return false;
-  }
-  return true;
-}
+ private:
+  int pauses_seen_ = 0, nans_seen_ = 0;
+};
 
-void SimNode::loop(double period_s, const std::function<void()>& tick) const {
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+/// Calls `body.tick` every period (absolute deadlines, no drift) until SIGINT or SIGTERM.
+void loop(SimNodeBody& body) {
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(body.period()));
+  FaultPoll faults;
   auto deadline = Clock::now();
   while (!g_stop.load()) {
     deadline += period;
     rt::sleepUntil(deadline);
-    tick();
+    body.tick(faults.poll());
   }
 }
 
-FaultRequests SimNode::pollFaults() {
-  FaultRequests f;
-  const int toggles = g_toggle_pause.load();
-  if (toggles != pauses_seen_) {
-    pauses_seen_ = toggles;
-    f.toggle_pause = true;
+}  // namespace
+
+int runSimNode(int argc, char** argv, const SimNodeInfo& info, SimNodeBody& body) {
+  ::ros::init(argc, argv, info.node_name, ::ros::init_options::NoSigintHandler);
+  installSignalHandlers();
+  CLI::App app{info.description};
+  std::string config, scenario_file;
+  fs::path out;
+  int rt_priority = 0;
+  app.add_option("--config", config, info.config_help)->required();
+  app.add_option("--scenario", scenario_file, info.scenario_help)->required();
+  app.add_option("--out", out, info.out_help)->required();
+  body.addOptions(app);
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of every thread of this node (0: normal)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  // Before the first NodeHandle: roscpp's threads inherit it.
+  if (rt_priority > 0) {
+    const std::string why = rt::setRealtimePriority(rt_priority);
+    if (!why.empty()) log::warning(argv[0], "no SCHED_FIFO (" + why + ")");
   }
-  const int nans = g_inject_nan.load();
-  if (nans != nans_seen_) {
-    nans_seen_ = nans;
-    f.inject_nan = true;
+  core::Params params;
+  sim::Scenario scenario;
+  try {
+    params = config::loadParams(config);
+    scenario = sim::loadScenario(scenario_file, params);
+    body.check();
+    fs::create_directories(out);
+  } catch (const std::exception& e) {
+    log::error(info.program, e.what());
+    return 2;
   }
-  return f;
+
+  ::ros::NodeHandle nh;
+  body.start(nh, params, scenario);
+  ::ros::AsyncSpinner spinner(1);
+  spinner.start();
+  loop(body);
+  spinner.stop();
+  body.writeFiles(out);
+  ::ros::shutdown();
+  return 0;
 }
 
-double SimNode::now() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+double steadyNow() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 void writeCsv(const fs::path& file, const char* header, const std::function<void(std::ostream&)>& rows) {
   std::ofstream f(file);

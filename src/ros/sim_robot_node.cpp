@@ -27,7 +27,7 @@
 #include "conav/ros/sim_node.hpp"
 
 namespace fs = std::filesystem;
-using conav::ros::SimNode;
+using conav::ros::steadyNow;
 
 namespace {
 
@@ -85,33 +85,49 @@ class CommandInbox {
 
 /// The robot, its motion-capture pipeline (measured poses wait `latency` before they are published) and
 /// what the loopback tests read afterwards.
-class SimRobot {
+class SimRobot final : public conav::ros::SimNodeBody {
  public:
-  SimRobot(const RobotOptions& o, const conav::core::Params& params, const conav::sim::Scenario& scenario,
-           ::ros::Publisher& pub)
-      : o_(o), params_(params), scenario_(scenario), pub_(pub), rng_(o.seed), pose_(scenario.start),
-        next_sample_(SimNode::now()) {}
+  void addOptions(CLI::App& app) override { addRobotOptions(app, o_); }
+
+  void start(::ros::NodeHandle& nh, const conav::core::Params& params, const conav::sim::Scenario& scenario) override {
+    params_ = &params;
+    scenario_ = &scenario;
+    rng_.seed(o_.seed);
+    pose_ = scenario.start;
+    pub_ = nh.advertise<geometry_msgs::PoseStamped>(o_.pose_topic, 10);
+    cmd_sub_ = nh.subscribe<geometry_msgs::Twist>(
+        o_.cmd_topic, 10,
+        [this](const geometry_msgs::Twist::ConstPtr& msg) {
+          inbox_.receive(steadyNow(), msg->linear.x, msg->angular.z);
+        },
+        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
+    next_sample_ = steadyNow();
+  }
+
+  double period() const override { return 1.0 / o_.physics_rate; }
 
   /// One physics tick: integrate, track the clearance, take the faults asked for, sample and publish.
-  void tick(const conav::core::Twist& u, const conav::ros::FaultRequests& faults) {
+  void tick(const conav::ros::FaultRequests& faults) override {
+    const conav::core::Twist u = inbox_.latest();
     pose_ = conav::core::unicycleStep(pose_, u, 1.0 / o_.physics_rate);  // eq. 8
-    for (const auto& c : scenario_.obstacles)
+    for (const auto& c : scenario_->obstacles)
       min_clearance_ =
-          std::min(min_clearance_, conav::core::distanceToEdge(pose_.position(), c) - params_.robot.radius);
+          std::min(min_clearance_, conav::core::distanceToEdge(pose_.position(), c) - params_->robot.radius);
     if (faults.toggle_pause) {
       paused_ = !paused_;
       if (paused_) events_.push_back({last_publish_, "pose_pause_after_last_publish"});
       else pause_noted_ = false;  // the next publish is the resume
     }
     if (faults.inject_nan) nan_pending_ = true;
-    const double t = SimNode::now();
+    const double t = steadyNow();
     if (prev_tick_ > 0.0) max_tick_ = std::max(max_tick_, t - prev_tick_);
     prev_tick_ = t;
     sample(t);
     publishDue(t);
   }
 
-  void writeFiles(const fs::path& out, std::size_t twists_received) const {
+  void writeFiles(const fs::path& out) override {
+    inbox_.write(out / "robot_twists.csv");
     conav::ros::writeCsv(out / "robot_events.csv", "t,event", [&](std::ostream& f) {
       for (const auto& e : events_) f << e.t << ',' << e.what << '\n';
     });
@@ -119,11 +135,11 @@ class SimRobot {
     j["min_clearance"] = min_clearance_;
     j["collided"] = min_clearance_ < 0.0;
     j["final_pose"] = {pose_.x, pose_.y, pose_.theta};
-    j["final_goal_distance"] = (pose_.position() - scenario_.goal.position()).norm();
+    j["final_goal_distance"] = (pose_.position() - scenario_->goal.position()).norm();
     j["poses_published"] = published_;
     j["max_publish_gap_s"] = max_publish_gap_;  // outside the injected pauses
     j["max_tick_s"] = max_tick_;
-    j["twists_received"] = twists_received;
+    j["twists_received"] = inbox_.count();
     std::ofstream(out / "robot_report.json") << j.dump(2) << '\n';
   }
 
@@ -170,7 +186,7 @@ class SimRobot {
       }
       pub_.publish(msg);
       ++published_;
-      const double tp = SimNode::now();
+      const double tp = steadyNow();
       if (published_ > 1 && pause_noted_) max_publish_gap_ = std::max(max_publish_gap_, tp - last_publish_);
       last_publish_ = tp;
       if (nan) events_.push_back({last_publish_, "nan_pose_published"});
@@ -181,17 +197,19 @@ class SimRobot {
     }
   }
 
-  const RobotOptions& o_;
-  const conav::core::Params& params_;
-  const conav::sim::Scenario& scenario_;
-  ::ros::Publisher& pub_;
+  RobotOptions o_;
+  const conav::core::Params* params_ = nullptr;
+  const conav::sim::Scenario* scenario_ = nullptr;
+  CommandInbox inbox_;
+  ::ros::Publisher pub_;
+  ::ros::Subscriber cmd_sub_;
   std::deque<Measured> pipeline_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
   std::vector<Event> events_;
   conav::core::Pose2 pose_;
   double min_clearance_ = std::numeric_limits<double>::infinity();
-  double next_sample_;
+  double next_sample_ = 0.0;
   bool paused_ = false, nan_pending_ = false, pause_noted_ = true;
   double last_publish_ = 0.0, max_publish_gap_ = 0.0, max_tick_ = 0.0, prev_tick_ = 0.0;
   std::uint64_t published_ = 0;
@@ -200,31 +218,12 @@ class SimRobot {
 }  // namespace
 
 int main(int argc, char** argv) {
-  SimNode node(argc, argv, "conav_sim_robot", "conav_ros_sim_robot");
-  CLI::App app{"conav_ros_sim_robot: a unicycle robot behind a simulated motion-capture stream"};
-  RobotOptions o;
-  node.addFileOptions(app, "parameter file (robot radius)", "scenario (start pose, obstacles)",
-                      "directory for robot_twists.csv, robot_events.csv, robot_report.json");
-  addRobotOptions(app, o);
-  if (const auto rc = node.parse(app, argc, argv)) return *rc;
-  if (!node.load()) return 2;
-
-  CommandInbox inbox;
-  ::ros::NodeHandle nh;
-  ::ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>(o.pose_topic, 10);
-  ::ros::Subscriber cmd_sub = nh.subscribe<geometry_msgs::Twist>(
-      o.cmd_topic, 10,
-      [&](const geometry_msgs::Twist::ConstPtr& msg) { inbox.receive(SimNode::now(), msg->linear.x, msg->angular.z); },
-      ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
-  ::ros::AsyncSpinner spinner(1);
-  spinner.start();
-
-  SimRobot robot(o, node.params(), node.scenario(), pose_pub);
-  node.loop(1.0 / o.physics_rate, [&] { robot.tick(inbox.latest(), node.pollFaults()); });
-  spinner.stop();
-
-  inbox.write(node.out() / "robot_twists.csv");
-  robot.writeFiles(node.out(), inbox.count());
-  ::ros::shutdown();
-  return 0;
+  SimRobot robot;
+  return conav::ros::runSimNode(
+      argc, argv,
+      {"conav_sim_robot", "conav_ros_sim_robot",
+       "conav_ros_sim_robot: a unicycle robot behind a simulated motion-capture stream",
+       "parameter file (robot radius)", "scenario (start pose, obstacles)",
+       "directory for robot_twists.csv, robot_events.csv, robot_report.json"},
+      robot);
 }

@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -33,7 +34,7 @@
 #include "conav/rt/haptic_mapping.hpp"
 
 namespace fs = std::filesystem;
-using conav::ros::SimNode;
+using conav::ros::steadyNow;
 using conav::rt::Vec3;
 
 namespace {
@@ -80,7 +81,7 @@ class Inbox {
   Inbox() { forces_.reserve(1 << 18); }
 
   void onForce(const Vec3& F) {
-    const double t = SimNode::now();
+    const double t = steadyNow();
     std::lock_guard<std::mutex> lock(mutex_);
     force_ = F.allFinite() ? F : Vec3::Zero();
     forces_.push_back({t, F.norm()});
@@ -143,27 +144,35 @@ class Inbox {
 }
 
 /// The pilot's hand on the stylus and the stylus stream with its injected faults.
-class Hand {
+class Hand final : public conav::ros::SimNodeBody {
  public:
-  Hand(const StylusOptions& o, const conav::core::Params& params, const conav::sim::Scenario& scenario,
-       ::ros::Publisher& pub)
-      : o_(o), pub_(pub), pilot_(params.pilot), tip_(o.map.center) {
-    pilot_.reset(scenario.goal);
+  void addOptions(CLI::App& app) override { addStylusOptions(app, o_); }
+  void check() override { parseMapping(o_); }
+
+  void start(::ros::NodeHandle& nh, const conav::core::Params& params, const conav::sim::Scenario& scenario) override {
+    pub_ = nh.advertise<geometry_msgs::PoseStamped>(o_.stylus_topic, 10);
+    force_sub_ = subscribeForce(nh, o_, inbox_);
+    pose_sub_ = subscribeRobot(nh, o_, inbox_);
+    pilot_ = std::make_unique<conav::core::VirtualPilot>(params.pilot);
+    pilot_->reset(scenario.goal);
+    tip_ = o_.map.center;
   }
 
-  void tick(const Inbox& inbox, const conav::ros::FaultRequests& faults) {
+  double period() const override { return 1.0 / o_.rate; }
+
+  void tick(const conav::ros::FaultRequests& faults) override {
     Vec3 F;
     conav::core::Pose2 p;
     std::uint64_t n;
-    inbox.read(F, p, n);
-    const double t = SimNode::now();
+    inbox_.read(F, p, n);
+    const double t = steadyNow();
     if (n != seen_) {
-      intent_ = pilot_.intent(p, seen_ == 0 ? 0.0 : t - last_seen_t_);
+      intent_ = pilot_->intent(p, seen_ == 0 ? 0.0 : t - last_seen_t_);
       seen_ = n;
       last_seen_t_ = t;
     }
     conav::core::Twist command;  // eq. 9: q̇_tot = q̇_u + f; nothing once the pilot has stopped
-    if (seen_ > 0 && !pilot_.arrived()) {
+    if (seen_ > 0 && !pilot_->arrived()) {
       const conav::core::ForceCommand f = o_.map.commandForce(F);
       command = {intent_.v + f.v, intent_.w + f.w};
     }
@@ -179,8 +188,9 @@ class Hand {
     if (!paused_) publish();
   }
 
-  void writeEvents(const fs::path& file) const {
-    conav::ros::writeCsv(file, "t,event", [&](std::ostream& f) {
+  void writeFiles(const fs::path& out) override {
+    inbox_.write(out / "stylus_forces.csv");
+    conav::ros::writeCsv(out / "stylus_events.csv", "t,event", [&](std::ostream& f) {
       for (const auto& e : events_) f << e.first << ',' << e.second << '\n';
     });
   }
@@ -196,19 +206,21 @@ class Hand {
     msg.pose.orientation.w = 1.0;
     if (nan_pending_) msg.pose.position.y = std::numeric_limits<double>::quiet_NaN();
     pub_.publish(msg);
-    last_publish_ = SimNode::now();
+    last_publish_ = steadyNow();
     if (nan_pending_) events_.emplace_back(last_publish_, "nan_stylus_published");
     if (resume_pending_) events_.emplace_back(last_publish_, "stylus_resume_first_publish");
     nan_pending_ = resume_pending_ = false;
   }
 
-  const StylusOptions& o_;
-  ::ros::Publisher& pub_;
-  conav::core::VirtualPilot pilot_;
+  StylusOptions o_;
+  Inbox inbox_;
+  ::ros::Publisher pub_;
+  ::ros::Subscriber force_sub_, pose_sub_;
+  std::unique_ptr<conav::core::VirtualPilot> pilot_;
   conav::core::Twist intent_;  // q̇_u, updated on each robot pose seen
   std::uint64_t seen_ = 0;
   double last_seen_t_ = 0.0;
-  Vec3 tip_;
+  Vec3 tip_ = Vec3::Zero();
   std::vector<std::pair<double, std::string>> events_;
   bool paused_ = false, nan_pending_ = false, resume_pending_ = false;
   double last_publish_ = 0.0;
@@ -217,29 +229,11 @@ class Hand {
 }  // namespace
 
 int main(int argc, char** argv) {
-  SimNode node(argc, argv, "conav_sim_stylus", "conav_ros_sim_stylus");
-  CLI::App app{"conav_ros_sim_stylus: the virtual pilot's hand on a simulated Geomagic Touch"};
-  StylusOptions o;
-  node.addFileOptions(app, "parameter file (pilot)", "scenario (goal)",
-                      "directory for stylus_forces.csv, stylus_events.csv");
-  addStylusOptions(app, o);
-  if (const auto rc = node.parse(app, argc, argv)) return *rc;
-  if (!node.load([&] { parseMapping(o); })) return 2;
-
-  Inbox inbox;
-  ::ros::NodeHandle nh;
-  ::ros::Publisher stylus_pub = nh.advertise<geometry_msgs::PoseStamped>(o.stylus_topic, 10);
-  const ::ros::Subscriber force_sub = subscribeForce(nh, o, inbox);
-  const ::ros::Subscriber pose_sub = subscribeRobot(nh, o, inbox);
-  ::ros::AsyncSpinner spinner(1);
-  spinner.start();
-
-  Hand hand(o, node.params(), node.scenario(), stylus_pub);
-  node.loop(1.0 / o.rate, [&] { hand.tick(inbox, node.pollFaults()); });
-  spinner.stop();
-
-  inbox.write(node.out() / "stylus_forces.csv");
-  hand.writeEvents(node.out() / "stylus_events.csv");
-  ::ros::shutdown();
-  return 0;
+  Hand hand;
+  return conav::ros::runSimNode(argc, argv,
+                                {"conav_sim_stylus", "conav_ros_sim_stylus",
+                                 "conav_ros_sim_stylus: the virtual pilot's hand on a simulated Geomagic Touch",
+                                 "parameter file (pilot)", "scenario (goal)",
+                                 "directory for stylus_forces.csv, stylus_events.csv"},
+                                hand);
 }

@@ -1,14 +1,15 @@
-// What the simulated lab's two nodes (conav_ros_sim_robot, conav_ros_sim_stylus) share: ROS set-up without
-// roscpp's SIGINT handler, fault injection by signal (SIGUSR1 toggles the node's stream, SIGUSR2 asks for one
-// NaN), the --config/--scenario/--out/--rt-priority options, SCHED_FIFO before the first NodeHandle, and the
-// fixed-rate loop on the steady clock until SIGINT or SIGTERM.
+// What the simulated lab's two nodes (conav_ros_sim_robot, conav_ros_sim_stylus) share: runSimNode does
+// ros::init without roscpp's SIGINT handler, fault injection by signal (SIGUSR1 toggles the node's stream,
+// SIGUSR2 asks for one NaN), the --config/--scenario/--out/--rt-priority options, SCHED_FIFO before the first
+// NodeHandle, one spinner thread and the fixed-rate loop on the steady clock until SIGINT or SIGTERM; a node
+// (SimNodeBody) adds its options, topics, tick and files.
 #pragma once
 
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
-#include <optional>
-#include <string>
+
+#include <ros/ros.h>
 
 #include "conav/core/params.hpp"
 #include "conav/sim/scenario.hpp"
@@ -19,49 +20,45 @@ class App;
 
 namespace conav::ros {
 
-/// The faults asked for by signal since the last poll.
+/// The faults asked for by signal since the last tick.
 struct FaultRequests {
   bool toggle_pause = false;  ///< SIGUSR1: turn the node's stream off, or back on
   bool inject_nan = false;    ///< SIGUSR2: the next message carries a NaN
 };
 
-class SimNode {
- public:
-  /// ros::init as `node_name` (taking the ROS arguments out of argv) and the signal handlers. `program` names
-  /// the node in its messages ("conav_ros_sim_robot: ...").
-  SimNode(int& argc, char** argv, const char* node_name, std::string program);
-
-  /// Adds --config, --scenario and --out with the node's own help texts.
-  void addFileOptions(CLI::App& app, const char* config_help, const char* scenario_help, const char* out_help);
-  /// Adds --rt-priority (the last option) and parses; the exit code when the program ends here (--help, a
-  /// usage error), else nothing.
-  std::optional<int> parse(CLI::App& app, int argc, char** argv);
-  /// SCHED_FIFO when asked for (before the first NodeHandle, so that roscpp's threads inherit it), then the
-  /// config, the scenario, the node's own `checks` (which throw on bad input) and the output folder; false
-  /// after saying why when one of them is bad.
-  bool load(const std::function<void()>& checks = {});
-
-  const core::Params& params() const { return params_; }
-  const sim::Scenario& scenario() const { return scenario_; }
-  const std::filesystem::path& out() const { return out_; }
-
-  /// Calls `tick` every `period_s` seconds (absolute deadlines, no drift) until SIGINT or SIGTERM.
-  void loop(double period_s, const std::function<void()>& tick) const;
-  /// The faults asked for since the last call.
-  FaultRequests pollFaults();
-
-  /// Seconds on the steady clock (CLOCK_MONOTONIC), the time base of the nodes' records.
-  static double now();
-
- private:
-  std::string program_, argv0_;
-  std::string config_, scenario_file_;
-  std::filesystem::path out_;
-  int rt_priority_ = 0;
-  core::Params params_;
-  sim::Scenario scenario_;
-  int pauses_seen_ = 0, nans_seen_ = 0;
+/// A node's names and the help texts of its shared options.
+struct SimNodeInfo {
+  const char* node_name;    ///< the ROS node name
+  const char* program;      ///< names the node in its messages ("conav_ros_sim_robot: ...")
+  const char* description;  ///< the --help text's first line
+  const char* config_help;
+  const char* scenario_help;
+  const char* out_help;
 };
+
+/// What one simulated node does, called by runSimNode in this order.
+class SimNodeBody {
+ public:
+  virtual ~SimNodeBody() = default;
+  /// The node's own options (after --config, --scenario and --out, before --rt-priority).
+  virtual void addOptions(CLI::App& app) = 0;
+  /// Checks of the node's own options once the config and the scenario loaded; throw on bad input.
+  virtual void check() {}
+  /// Advertises and subscribes the node's topics; the loaded config and scenario stay valid until the end.
+  virtual void start(::ros::NodeHandle& nh, const core::Params& params, const sim::Scenario& scenario) = 0;
+  /// The loop's period (s).
+  virtual double period() const = 0;
+  /// One loop tick (the spinner thread runs the callbacks meanwhile).
+  virtual void tick(const FaultRequests& faults) = 0;
+  /// After SIGINT or SIGTERM, with the spinner stopped: the node's records.
+  virtual void writeFiles(const std::filesystem::path& out) = 0;
+};
+
+/// Runs `body` as a ROS node; the exit code: 0, 2 on bad input, CLI11's for --help and usage errors.
+int runSimNode(int argc, char** argv, const SimNodeInfo& info, SimNodeBody& body);
+
+/// Seconds on the steady clock (CLOCK_MONOTONIC), the time base of the nodes' records.
+double steadyNow();
 
 /// Writes `file`: the header line, then what `rows` writes, with 17 significant digits.
 void writeCsv(const std::filesystem::path& file, const char* header, const std::function<void(std::ostream&)>& rows);
