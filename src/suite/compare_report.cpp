@@ -79,12 +79,52 @@ std::string cell(const MetricChange& m) {
   return m.baseline + " → " + m.now + (m.worse ? " (worse)" : m.better ? " (better)" : "");
 }
 
-}  // namespace
+/// The video, still and figure of one changed case (`after`: the new run's folder); throws when one cannot be made.
+void makeCaseMedia(const fs::path& dir, const CaseComparison& c, const SuiteResult& baseline, const fs::path& after,
+                   const render::RenderOptions& half, const std::function<void(const std::string&)>& log, Media& m) {
+  sim::prepareOutputDir(dir / "videos");
+  sim::prepareOutputDir(dir / "figures");
+  const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
+  const render::EpisodeFiles b_files = render::readEpisodeFiles(after, std::nullopt);
+  const auto before = c.baseline != nullptr && c.baseline->outcome != "error" ? runFolder(baseline, c.baseline)
+                                                                              : std::nullopt;
+  if (before) {
+    const render::EpisodeFiles a_files = render::readEpisodeFiles(*before, std::nullopt);
+    const render::RenderStats s = render::renderSideBySide(a_files, caption("baseline", *c.baseline), b_files,
+                                                           caption("new", *c.now), half, video, still);
+    m.note = "baseline left, new right";
+    if (log) log(c.name + ": side-by-side video, " + std::to_string(s.frames) + " frames");
+  } else {
+    render::EpisodeReplay replay(b_files, half, video, still);
+    replay.renderer().setCaption(caption("new", *c.now));
+    while (replay.advance()) {
+    }
+    replay.renderer().finish(caption("new", *c.now));
+    m.note = "the new run (the baseline holds metrics only)";
+    if (log) log(c.name + ": video of the new run, " + std::to_string(replay.renderer().stats().frames) + " frames");
+  }
+  m.video = "videos/" + c.name + ".mp4";
+  m.still = "videos/" + c.name + ".png";
+  // The paper's Fig. 5 of each run, baseline above new, in PNG and PDF.
+  std::vector<plot::EpisodeFigure> figures;
+  if (before) {
+    figures.push_back(plot::readEpisodeFigure(*before));
+    figures.back().title = "baseline — " + figures.back().title;
+  }
+  figures.push_back(plot::readEpisodeFigure(after));
+  figures.back().title = "new — " + figures.back().title;
+  const double w = plot::kEpisodeFigureWidth, h = plot::kEpisodeFigureHeight;
+  plot::writeFigure(dir / "figures" / c.name, w, h * static_cast<double>(figures.size()), [&](plot::Painter& p) {
+    for (std::size_t k = 0; k < figures.size(); ++k)
+      plot::drawEpisodeFigure(p, {0, h * static_cast<double>(k), w, h}, figures[k]);
+  });
+  m.figure = "figures/" + c.name + ".png";
+}
 
-void writeComparison(const fs::path& dir, const Comparison& comparison, const SuiteResult& baseline,
-                     const SuiteResult& now, const CompareOptions& options,
-                     const std::function<void(const std::string&)>& log) {
-  sim::prepareOutputDir(dir);
+/// The media of every regression and improvement (with --videos), or why a case has none.
+std::vector<Media> makeMedia(const fs::path& dir, const Comparison& comparison, const SuiteResult& baseline,
+                             const SuiteResult& now, const CompareOptions& options,
+                             const std::function<void(const std::string&)>& log) {
   std::vector<Media> media(comparison.cases.size());
   render::RenderOptions half;
   half.video.width = options.width;
@@ -107,43 +147,7 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
     }
     // A case whose media cannot be made says why in the tables; the verdict and the exit code stand.
     try {
-      sim::prepareOutputDir(dir / "videos");
-      sim::prepareOutputDir(dir / "figures");
-      const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
-      const render::EpisodeFiles b_files = render::readEpisodeFiles(*after, std::nullopt);
-      const auto before = c.baseline != nullptr && c.baseline->outcome != "error" ? runFolder(baseline, c.baseline)
-                                                                                  : std::nullopt;
-      if (before) {
-        const render::EpisodeFiles a_files = render::readEpisodeFiles(*before, std::nullopt);
-        const render::RenderStats s = render::renderSideBySide(a_files, caption("baseline", *c.baseline), b_files,
-                                                               caption("new", *c.now), half, video, still);
-        m.note = "baseline left, new right";
-        if (log) log(c.name + ": side-by-side video, " + std::to_string(s.frames) + " frames");
-      } else {
-        render::EpisodeReplay replay(b_files, half, video, still);
-        replay.renderer().setCaption(caption("new", *c.now));
-        while (replay.advance()) {
-        }
-        replay.renderer().finish(caption("new", *c.now));
-        m.note = "the new run (the baseline holds metrics only)";
-        if (log) log(c.name + ": video of the new run, " + std::to_string(replay.renderer().stats().frames) + " frames");
-      }
-      m.video = "videos/" + c.name + ".mp4";
-      m.still = "videos/" + c.name + ".png";
-      // The paper's Fig. 5 of each run, baseline above new, in PNG and PDF.
-      std::vector<plot::EpisodeFigure> figures;
-      if (before) {
-        figures.push_back(plot::readEpisodeFigure(*before));
-        figures.back().title = "baseline — " + figures.back().title;
-      }
-      figures.push_back(plot::readEpisodeFigure(*after));
-      figures.back().title = "new — " + figures.back().title;
-      const double w = plot::kEpisodeFigureWidth, h = plot::kEpisodeFigureHeight;
-      plot::writeFigure(dir / "figures" / c.name, w, h * static_cast<double>(figures.size()), [&](plot::Painter& p) {
-        for (std::size_t k = 0; k < figures.size(); ++k)
-          plot::drawEpisodeFigure(p, {0, h * static_cast<double>(k), w, h}, figures[k]);
-      });
-      m.figure = "figures/" + c.name + ".png";
+      makeCaseMedia(dir, c, baseline, *after, half, log, m);
     } catch (const std::exception& e) {
       m.note = std::string("no video: ") + e.what();
       m.video.clear();
@@ -152,22 +156,34 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
       if (log) log(c.name + ": " + m.note);
     }
   }
+  return media;
+}
 
-  // compare.md
+/// The counts line and the tolerances line that both reports open with.
+struct Headline {
+  std::string counts, tolerances;
+};
+
+Headline headline(const Comparison& comparison, const SuiteResult& now) {
   char head[256];
   std::snprintf(head, sizeof head, "%d regressions, %d improvements, %d unchanged, %d added, %d missing",
                 comparison.regressions, comparison.improvements, comparison.unchanged, comparison.added,
                 comparison.missing);
-  std::string text = "# Suite comparison\n\nBaseline: `" + md(baseline.suite) + "`" +
-                     (baseline.root.empty() ? " (metrics only)" : " (" + md(baseline.root.string()) + ")") +
-                     "\n\nNew: `" + md(now.suite) + "` (" + md(now.root.string()) + ")\n\n**" + head + "**\n";
   char tol[256];
   std::snprintf(tol, sizeof tol,
                 "\nTolerances: time to goal %g s, closest approach %g m, final goal distance %g m, max |f| %g, "
                 "plan failures %d.\n",
                 now.tolerances.time_to_goal_s, now.tolerances.closest_approach_m,
                 now.tolerances.final_goal_distance_m, now.tolerances.max_force, now.tolerances.plan_failures);
-  text += tol;
+  return {head, tol};
+}
+
+std::string markdownReport(const Comparison& comparison, const SuiteResult& baseline, const SuiteResult& now,
+                           const std::vector<Media>& media, const Headline& head) {
+  std::string text = "# Suite comparison\n\nBaseline: `" + md(baseline.suite) + "`" +
+                     (baseline.root.empty() ? " (metrics only)" : " (" + md(baseline.root.string()) + ")") +
+                     "\n\nNew: `" + md(now.suite) + "` (" + md(now.root.string()) + ")\n\n**" + head.counts + "**\n";
+  text += head.tolerances;
   const char* current = nullptr;
   for (std::size_t i = 0; i < comparison.cases.size(); ++i) {
     const CaseComparison& c = comparison.cases[i];
@@ -188,9 +204,31 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
     text += media[i].video.empty() ? " " + md(media[i].note) + " |\n"
                                    : " [video](" + media[i].video + "), [figure](" + media[i].figure + ") |\n";
   }
-  sim::writeFileAtomic(dir / "compare.md", text);
+  return text;
+}
 
-  // compare.html: one file, the media by relative path, so that a browser opens it from disk.
+/// A regression's or improvement's own section: its metrics, then its video, still and figure.
+std::string htmlChangedCase(const CaseComparison& c, const Media& media) {
+  std::string h = "<h3><code>" + html(c.name) + "</code> — " + html(c.now->scene) + ", " + html(c.now->plant) +
+                  "</h3>\n<table><tr>";
+  for (const MetricChange& m : c.metrics) h += "<th>" + html(m.metric) + "</th>";
+  h += "</tr><tr>";
+  for (const MetricChange& m : c.metrics)
+    h += std::string("<td") + (m.worse ? " class=\"worse\"" : m.better ? " class=\"better\"" : "") + ">" +
+         html(cell(m)) + "</td>";
+  h += "</tr></table>\n";
+  if (!media.video.empty())
+    h += "<p>" + html(media.note) + "</p>\n<video controls loop muted src=\"" + html(media.video) +
+         "\"></video>\n<br><img alt=\"" + html(c.name) + "\" src=\"" + html(media.still) + "\">\n<br><img alt=\"" +
+         html(c.name) + ": force and distances over time\" src=\"" + html(media.figure) + "\">\n";
+  else if (!media.note.empty())
+    h += "<p>" + html(media.note) + "</p>\n";
+  return h;
+}
+
+/// compare.html: one file, the media by relative path, so that a browser opens it from disk.
+std::string htmlReport(const Comparison& comparison, const SuiteResult& baseline, const SuiteResult& now,
+                       const std::vector<Media>& media, const Headline& head) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>conav suite comparison</title>\n"
                   "<style>body{font-family:DejaVu Sans,sans-serif;margin:2em;color:#222}table{border-collapse:collapse}"
                   "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.worse{color:#b00020;font-weight:bold}"
@@ -198,9 +236,9 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
                   "h2{margin-top:1.5em}</style></head><body>\n<h1>Suite comparison</h1>\n";
   h += "<p>Baseline: <code>" + html(baseline.suite) + "</code>" +
        (baseline.root.empty() ? " (metrics only)" : " (" + html(baseline.root.string()) + ")") + "<br>New: <code>" +
-       html(now.suite) + "</code> (" + html(now.root.string()) + ")</p>\n<p><b>" + html(head) + "</b></p>\n<p>" +
-       html(std::string(tol).substr(1)) + "</p>\n";
-  current = nullptr;
+       html(now.suite) + "</code> (" + html(now.root.string()) + ")</p>\n<p><b>" + html(head.counts) + "</b></p>\n<p>" +
+       html(head.tolerances.substr(1)) + "</p>\n";
+  const char* current = nullptr;
   bool open_table = false;
   for (std::size_t i = 0; i < comparison.cases.size(); ++i) {
     const CaseComparison& c = comparison.cases[i];
@@ -216,38 +254,27 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
            "</p>\n";
       continue;
     }
-    const bool changed = c.change == Change::Regression || c.change == Change::Improvement;
-    if (changed) {
-      h += "<h3><code>" + html(c.name) + "</code> — " + html(c.now->scene) + ", " + html(c.now->plant) + "</h3>\n<table><tr>";
-      for (const MetricChange& m : c.metrics) h += "<th>" + html(m.metric) + "</th>";
-      h += "</tr><tr>";
-      for (const MetricChange& m : c.metrics)
-        h += std::string("<td") + (m.worse ? " class=\"worse\"" : m.better ? " class=\"better\"" : "") + ">" +
-             html(cell(m)) + "</td>";
-      h += "</tr></table>\n";
-      if (!media[i].video.empty())
-        h += "<p>" + html(media[i].note) + "</p>\n<video controls loop muted src=\"" + html(media[i].video) +
-             "\"></video>\n<br><img alt=\"" + html(c.name) + "\" src=\"" + html(media[i].still) + "\">\n<br><img alt=\"" +
-             html(c.name) + ": force and distances over time\" src=\"" + html(media[i].figure) + "\">\n";
-      else if (!media[i].note.empty())
-        h += "<p>" + html(media[i].note) + "</p>\n";
-    } else {
-      if (!open_table) {
-        h += "<table><tr><th>case</th>";
-        for (const MetricChange& m : c.metrics) h += "<th>" + html(m.metric) + "</th>";
-        h += "</tr>\n";
-        open_table = true;
-      }
-      h += "<tr><td><code>" + html(c.name) + "</code></td>";
-      for (const MetricChange& m : c.metrics) h += "<td>" + html(cell(m)) + "</td>";
-      h += "</tr>\n";
+    if (c.change == Change::Regression || c.change == Change::Improvement) {
+      h += htmlChangedCase(c, media[i]);
+      continue;
     }
+    if (!open_table) {
+      h += "<table><tr><th>case</th>";
+      for (const MetricChange& m : c.metrics) h += "<th>" + html(m.metric) + "</th>";
+      h += "</tr>\n";
+      open_table = true;
+    }
+    h += "<tr><td><code>" + html(c.name) + "</code></td>";
+    for (const MetricChange& m : c.metrics) h += "<td>" + html(cell(m)) + "</td>";
+    h += "</tr>\n";
   }
   if (open_table) h += "</table>\n";
   h += "</body></html>\n";
-  sim::writeFileAtomic(dir / "compare.html", h);
+  return h;
+}
 
-  // compare.json, for a lab's own CI scripts.
+/// compare.json, for a lab's own CI scripts.
+json jsonReport(const Comparison& comparison, const std::vector<Media>& media) {
   json j;
   j["regressions"] = comparison.regressions;
   j["improvements"] = comparison.improvements;
@@ -268,6 +295,20 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
                           {"figure", media[i].figure},
                           {"still", media[i].still}});
   }
+  return j;
+}
+
+}  // namespace
+
+void writeComparison(const fs::path& dir, const Comparison& comparison, const SuiteResult& baseline,
+                     const SuiteResult& now, const CompareOptions& options,
+                     const std::function<void(const std::string&)>& log) {
+  sim::prepareOutputDir(dir);
+  const std::vector<Media> media = makeMedia(dir, comparison, baseline, now, options, log);
+  const Headline head = headline(comparison, now);
+  sim::writeFileAtomic(dir / "compare.md", markdownReport(comparison, baseline, now, media, head));
+  sim::writeFileAtomic(dir / "compare.html", htmlReport(comparison, baseline, now, media, head));
+  const json j = jsonReport(comparison, media);
   sim::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
