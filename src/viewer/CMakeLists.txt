@@ -11,7 +11,8 @@ if(NOT TARGET conav_render_overlays)
                       "configure with -DCONAV_BUILD_VIEWER=OFF to build without the viewer")
 endif()
 
-add_library(conav_viewer live_input.cpp input_script.cpp recorder.cpp session.cpp widgets.cpp viewer_app.cpp)
+add_library(conav_viewer live_input.cpp input_script.cpp recorder.cpp session.cpp widgets.cpp
+  window.cpp input_devices.cpp camera.cpp scene_view.cpp capture.cpp scenario_list.cpp viewer_app.cpp)
 add_library(conav::viewer ALIAS conav_viewer)
 target_include_directories(conav_viewer SYSTEM PRIVATE ${CONAV_VIEW_LODEPNG_INCLUDE_DIR})
 target_link_libraries(conav_viewer
