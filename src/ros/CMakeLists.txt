@@ -75,11 +75,12 @@ add_library(conav_ros STATIC
   ros_haptic_operator.cpp
   ros_obstacles.cpp
   ros_visualizer.cpp
+  sim_node.cpp  # what the simulated lab's nodes share (runSimNode)
 )
 add_library(conav::ros ALIAS conav_ros)
 # Everything that links conav_ros is ordered after the header generation.
 add_dependencies(conav_ros conav_ros_msgs_gen)
-target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp)
+target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp PRIVATE CLI11::CLI11)
 conav_warnings(conav_ros)
 
 add_executable(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp)
@@ -94,14 +95,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/launch/ DESTINATION ${CMAKE_INSTALL_DATA
 
 # The simulated lab: a unicycle robot behind a motion-capture stream, and the virtual pilot's hand on a
 # Geomagic Touch driver's topics (launch/loopback.launch, the loopback tests, a lab without hardware).
-# What the two nodes share (options, fault signals, the loop) is conav_ros_sim_node.
-add_library(conav_ros_sim_node STATIC sim_node.cpp)
-target_link_libraries(conav_ros_sim_node PUBLIC conav_ros PRIVATE CLI11::CLI11)
-conav_warnings(conav_ros_sim_node)
 add_executable(conav_ros_sim_robot sim_robot_node.cpp)
-target_link_libraries(conav_ros_sim_robot PRIVATE conav_ros_sim_node CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(conav_ros_sim_robot PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
 conav_warnings(conav_ros_sim_robot)
 add_executable(conav_ros_sim_stylus sim_stylus_node.cpp)
-target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros_sim_node CLI11::CLI11)
+target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros CLI11::CLI11)
 conav_warnings(conav_ros_sim_stylus)
 install(TARGETS conav_ros_sim_robot conav_ros_sim_stylus RUNTIME DESTINATION lib/conav)

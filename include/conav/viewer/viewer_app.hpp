@@ -45,7 +45,8 @@ struct ViewerOptions {
   int rt_priority = 0;             ///< SCHED_FIFO priority of the force loop (0: none)
 };
 
-/// Runs the viewer; returns the exit code. Messages go to stderr, the bench line to stdout.
+/// Runs the viewer; returns the exit code. Messages go to conav::log (standard error by default), the bench
+/// line to stdout.
 int runViewer(const ViewerOptions& options);
 
 }  // namespace conav::viewer
