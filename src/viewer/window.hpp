@@ -60,9 +60,7 @@ class Window {
 class ShutdownWatchdog {
  public:
   explicit ShutdownWatchdog(double seconds);
-  ~ShutdownWatchdog();
-  ShutdownWatchdog(const ShutdownWatchdog&) = delete;
-  ShutdownWatchdog& operator=(const ShutdownWatchdog&) = delete;
+  ~ShutdownWatchdog();  // not copyable (its mutex)
 
  private:
   std::mutex m_;

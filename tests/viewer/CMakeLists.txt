@@ -11,6 +11,8 @@ function(conav_viewer_test name)
 endfunction()
 conav_viewer_test(test_viewer_input test_live_input.cpp test_input_script.cpp)
 conav_viewer_test(test_viewer_session test_session.cpp)
+conav_viewer_test(test_viewer_pieces test_viewer_pieces.cpp)
+target_include_directories(test_viewer_pieces PRIVATE ${PROJECT_SOURCE_DIR}/src/viewer)  # the window's private pieces
 
 add_executable(test_viewer_app test_viewer_app.cpp)
 target_link_libraries(test_viewer_app PRIVATE conav_sim conav_config GTest::gtest_main nlohmann_json::nlohmann_json
