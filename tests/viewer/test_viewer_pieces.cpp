@@ -32,25 +32,24 @@ fs::path freshDir(const std::string& name) {
 }  // namespace
 
 TEST(ViewerToggles, TheViewersOwnNamesMixWithTheRenderersOverlays) {
-  const viewer::Toggles none = viewer::parseToggles("none,stylus");
-  EXPECT_TRUE(none.stylus);
-  EXPECT_FALSE(none.status);
-  EXPECT_FALSE(none.help);
-  EXPECT_FALSE(none.r.path);
-  EXPECT_FALSE(none.r.hud);
-
-  const viewer::Toggles t = viewer::parseToggles("all,-status,help,-path");
-  EXPECT_TRUE(t.stylus);
-  EXPECT_FALSE(t.status);
-  EXPECT_TRUE(t.help);
-  EXPECT_FALSE(t.r.path);
-  EXPECT_TRUE(t.r.forces);
-
-  const viewer::Toggles only = viewer::parseToggles("-stylus");  // the renderer's defaults stay
-  EXPECT_FALSE(only.stylus);
-  EXPECT_TRUE(only.status);
-  EXPECT_TRUE(only.r.path);
-  EXPECT_FALSE(only.r.force_marks);
+  struct Want {
+    const char* spec;
+    bool stylus, status, help, path, forces, force_marks;
+  };
+  const Want wants[] = {
+      {"none,stylus", true, false, false, false, false, false},
+      {"all,-status,help,-path", true, false, true, false, true, false},
+      {"-stylus", false, true, false, true, true, false},  // the renderer's defaults stay
+  };
+  for (const Want& w : wants) {
+    const viewer::Toggles t = viewer::parseToggles(w.spec);
+    EXPECT_EQ(t.stylus, w.stylus) << w.spec;
+    EXPECT_EQ(t.status, w.status) << w.spec;
+    EXPECT_EQ(t.help, w.help) << w.spec;
+    EXPECT_EQ(t.r.path, w.path) << w.spec;
+    EXPECT_EQ(t.r.forces, w.forces) << w.spec;
+    EXPECT_EQ(t.r.force_marks, w.force_marks) << w.spec;
+  }
 }
 
 TEST(ViewerCamera, NamesRoundTripAndCKeyCyclesThroughAllFour) {
