@@ -75,11 +75,12 @@ add_library(conav_ros STATIC
   ros_haptic_operator.cpp
   ros_obstacles.cpp
   ros_visualizer.cpp
+  sim_node.cpp  # what the simulated lab's nodes share (runSimNode)
 )
 add_library(conav::ros ALIAS conav_ros)
 # Everything that links conav_ros is ordered after the header generation.
 add_dependencies(conav_ros conav_ros_msgs_gen)
-target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp)
+target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp PRIVATE CLI11::CLI11)
 conav_warnings(conav_ros)
 
 add_executable(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp)
