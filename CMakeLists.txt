@@ -82,7 +82,7 @@ endif()
 # ---- install + CMake package -------------------------------------------------
 # Headers of the exported libraries only: the ROS backend and the viewer are
 # programs (conav-ros, conav-view), not libraries of the package.
-foreach(part core config sim)
+foreach(part core config io sim experiment)
   install(DIRECTORY include/conav/${part} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/conav)
 endforeach()
 if(TARGET conav_render)

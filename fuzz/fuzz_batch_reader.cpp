@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "conav/sim/batch.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/experiment/batch.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,10 +36,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   out.close();
   try {
-    const conav::sim::BatchResult b = conav::sim::readBatch(dir);
-    for (const auto& t : b.trials) (void)conav::sim::trialScenario(b, t);
-  } catch (const conav::sim::BatchError&) {
-  } catch (const conav::sim::ScenarioError&) {  // a folder without scenarios.json redraws random scenes
+    const conav::experiment::BatchResult b = conav::experiment::readBatch(dir);
+    for (const auto& t : b.trials) (void)conav::experiment::trialScenario(b, t);
+  } catch (const conav::experiment::BatchError&) {
+  } catch (const conav::io::ScenarioError&) {  // a folder without scenarios.json redraws random scenes
   }
   return 0;
 }

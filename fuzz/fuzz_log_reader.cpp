@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "conav/sim/log_reader.hpp"
+#include "conav/io/log_reader.hpp"
 
 namespace fs = std::filesystem;
 
@@ -40,16 +40,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!split) std::ofstream(dir / "log.csv", std::ios::binary) << text;
   try {
-    conav::sim::LogReader reader(dir / "log.csv");
-    conav::sim::LogRow row;
+    conav::io::LogReader reader(dir / "log.csv");
+    conav::io::LogRow row;
     while (reader.next(row)) {
     }
-  } catch (const conav::sim::LogError&) {
+  } catch (const conav::io::LogError&) {
   }
   try {
-    const conav::sim::PathLog log = conav::sim::readPathLog(dir);
+    const conav::io::PathLog log = conav::io::readPathLog(dir);
     for (const auto& p : log.paths) (void)p.poses.size();
-  } catch (const conav::sim::LogError&) {
+  } catch (const conav::io::LogError&) {
   }
   return 0;
 }

@@ -6,19 +6,19 @@
 #include <cstdlib>
 #include <string>
 
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const conav::core::Params params;
   try {
-    const conav::sim::Scenario s = conav::sim::parseScenario(text, params, "fuzz.yaml");
+    const conav::io::Scenario s = conav::io::parseScenario(text, params, "fuzz.yaml");
     if (!s.start.isFinite() || !s.goal.isFinite()) std::abort();
     for (const auto& c : s.obstacles)
       if (!(c.radius > 0.0) || !std::isfinite(c.center.x()) || !std::isfinite(c.center.y())) std::abort();
-    const conav::sim::Scenario back = conav::sim::parseScenario(conav::sim::dumpScenario(s), params, "dump");
+    const conav::io::Scenario back = conav::io::parseScenario(conav::io::dumpScenario(s), params, "dump");
     if (back.obstacles.size() != s.obstacles.size()) std::abort();
-  } catch (const conav::sim::ScenarioError&) {
+  } catch (const conav::io::ScenarioError&) {
   }
   return 0;
 }

@@ -1,6 +1,8 @@
 add_subdirectory(core)
 add_subdirectory(config)
+add_subdirectory(io)  # file formats: scenarios, logs, summaries (no simulation)
 add_subdirectory(sim)
+add_subdirectory(experiment)  # batches, checkpoints, merging, sweeps
 add_subdirectory(rt)  # the real-time loop, ROS-free
 add_subdirectory(plot)  # cairo figures
 if(CONAV_WITH_MUJOCO)

@@ -1,9 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# conav_test(NAME SOURCES... [LINKS LIBRARIES...]): a GoogleTest executable on conav_core and conav_config
+# and the LIBRARIES it tests (default: conav_sim). A test of a library that must not pull the simulation
+# in (conav_io, conav_plot, conav_suite_files) names it alone, so its link line shows what it needs.
 function(conav_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
+  cmake_parse_arguments(PARSE_ARGV 1 CT "" "" "LINKS")
+  if(NOT CT_LINKS)
+    set(CT_LINKS conav_sim)
+  endif()
+  add_executable(${name} ${CT_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE conav_core conav_config ${CT_LINKS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -13,7 +20,7 @@ endfunction()
 # A GoogleTest executable run as one ctest (for sweeps: one label, one timeout, all cores to itself).
 function(conav_sweep_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE conav_core conav_config conav_sim GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE conav_core conav_config conav_experiment GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
@@ -23,7 +30,9 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(config)
+add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(experiment)
 add_subdirectory(rt)
 add_subdirectory(plot)  # cairo figures
 if(TARGET conav_render)

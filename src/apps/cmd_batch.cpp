@@ -14,8 +14,8 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "conav/config/params_yaml.hpp"
-#include "conav/sim/batch.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/experiment/batch.hpp"
+#include "conav/io/logs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,9 +36,9 @@ struct BatchArgs {
   bool quiet = false, resume = false;
 };
 
-void printOutcome(const char* who, const sim::BatchResult& b, const std::string& out) {
-  const sim::BatchAggregate a = sim::aggregate(b);
-  const sim::TrialRange r = sim::shardTrials(b.meta.trials, b.meta.shard);
+void printOutcome(const char* who, const experiment::BatchResult& b, const std::string& out) {
+  const experiment::BatchAggregate a = experiment::aggregate(b);
+  const experiment::TrialRange r = experiment::shardTrials(b.meta.trials, b.meta.shard);
   const std::string scenes = b.meta.scenarios.empty()
                                  ? b.meta.protocol + " protocol"
                                  : std::to_string(b.meta.scenarios.size()) + " scenario files x " +
@@ -46,8 +46,8 @@ void printOutcome(const char* who, const sim::BatchResult& b, const std::string&
   std::printf("%s: %s, %s, %s, %s, %s plant, %s operator: %d trials (seeds %llu..%llu%s)\n", who,
               b.meta.config_path.c_str(), scenes.c_str(), b.meta.condition.c_str(), b.meta.planner.c_str(),
               b.meta.plant.c_str(), b.meta.op.c_str(), a.trials,
-              static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.begin)),
-              static_cast<unsigned long long>(sim::trialSeed(b.meta.seed, r.end - 1)),
+              static_cast<unsigned long long>(experiment::trialSeed(b.meta.seed, r.begin)),
+              static_cast<unsigned long long>(experiment::trialSeed(b.meta.seed, r.end - 1)),
               b.meta.shard.count > 1 ? (", shard " + b.meta.shard.str()).c_str() : "");
   std::printf("  reached the goal %d/%d, collided %d, timed out %d\n", a.reached_goal, a.trials, a.collisions,
               a.timeouts);
@@ -68,10 +68,10 @@ void printOutcome(const char* who, const sim::BatchResult& b, const std::string&
   std::printf("  acceptance: %s%s\n", a.passed ? "passed" : "FAILED: ", checks.c_str());
   constexpr std::size_t kShown = 10;
   for (std::size_t i = 0; i < a.failures.size() && i < kShown; ++i) {
-    const sim::TrialResult& t = b.trials[static_cast<std::size_t>(a.failures[i])];
-    std::printf("  %s seed %llu (min obstacle distance %.3f m): %s\n", sim::toString(t.summary.outcome),
+    const experiment::TrialResult& t = b.trials[static_cast<std::size_t>(a.failures[i])];
+    std::printf("  %s seed %llu (min obstacle distance %.3f m): %s\n", io::toString(t.summary.outcome),
                 static_cast<unsigned long long>(t.summary.seed), t.summary.min_obstacle_distance,
-                sim::replayCommand(b.meta, t).c_str());
+                experiment::replayCommand(b.meta, t).c_str());
   }
   if (a.failures.size() > kShown)
     std::printf("  ... %zu more failures in %s/summary.json\n", a.failures.size() - kShown, out.c_str());
@@ -83,9 +83,9 @@ void printOutcome(const char* who, const sim::BatchResult& b, const std::string&
 }
 
 int runBatchCmd(const BatchArgs& args) {
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   try {
-    if (args.seed < 0) throw sim::BatchError("--seed " + std::to_string(args.seed) + ": must be >= 0");
+    if (args.seed < 0) throw experiment::BatchError("--seed " + std::to_string(args.seed) + ": must be >= 0");
     spec.meta.config_path = args.config;
     spec.meta.plant = args.plant;
     spec.meta.op = args.op;
@@ -93,44 +93,49 @@ int runBatchCmd(const BatchArgs& args) {
     spec.meta.condition = args.condition;
     spec.meta.seed = static_cast<std::uint64_t>(args.seed);
     spec.meta.trials = args.trials;
-    spec.meta.shard = sim::parseShard(args.shard);
+    spec.meta.shard = experiment::parseShard(args.shard);
     spec.meta.trajectory_period = args.trajectory_period;
     spec.jobs = args.jobs;
-    sim::checkBatchSpec(spec);
+    experiment::checkBatchSpec(spec);
     // config.yaml records the parameters as run: the file's, with --protocol and --set applied.
     spec.params = loadEffectiveParams(args.config, args.protocol, args.sets);
     spec.meta.overrides = overridesText(args.protocol, args.sets);
     spec.config_text = effectiveConfigText(args.config, args.protocol, args.sets, spec.params);
     if (!args.scenarios.empty()) {
       if (args.trials_given)
-        throw sim::BatchError("--trials with --scenarios: the trials are the scenario files x --repeats");
+        throw experiment::BatchError("--trials with --scenarios: the trials are the scenario files x --repeats");
       if (!args.protocol.empty())
-        throw sim::BatchError("--protocol with --scenarios: the scenes come from the files, not a protocol");
-      sim::loadBatchScenarios(spec, args.scenarios, args.repeats);
-      sim::checkBatchSpec(spec);
+        throw experiment::BatchError("--protocol with --scenarios: the scenes come from the files, not a protocol");
+      experiment::loadBatchScenarios(spec, args.scenarios, args.repeats);
+      experiment::checkBatchSpec(spec);
     } else if (args.repeats != 1) {
-      throw sim::BatchError("--repeats " + std::to_string(args.repeats) + " needs --scenarios");
+      throw experiment::BatchError("--repeats " + std::to_string(args.repeats) + " needs --scenarios");
     }
-    sim::prepareOutputDir(args.out);  // fail before a long run, not after it
+    io::prepareOutputDir(args.out);  // fail before a long run, not after it
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav batch: %s\n", e.what());
     return kExitBadInput;
   }
   ProgressBar bar(args.quiet);
+  TestSignalAfter test_signal;
   installStopHandlers();
-  sim::BatchResult result;
+  experiment::BatchResult result;
   try {
-    result = sim::runBatchToDir(args.out, spec, args.resume ? sim::Resume::Same : sim::Resume::Fresh,
-                                [&bar](const sim::BatchProgress& p) { bar(p); }, &stopRequests());
-  } catch (const sim::BatchError& e) {
+    result = experiment::runBatchToDir(args.out, spec, args.resume ? experiment::Resume::Same : experiment::Resume::Fresh,
+                                       [&bar, &test_signal](const experiment::BatchProgress& p) {
+                                         bar(p);
+                                         test_signal(p.done - p.resumed);
+                                       },
+                                       &stopRequests());
+  } catch (const experiment::BatchError& e) {
     std::fprintf(stderr, "conav batch: %s\n", e.what());
     return kExitBadInput;
-  } catch (const sim::OutputError& e) {
+  } catch (const io::OutputError& e) {
     std::fprintf(stderr, "conav batch: %s\n", e.what());
     return kExitBadInput;
   }
   if (!result.complete) {
-    const sim::TrialRange r = sim::shardTrials(spec.meta.trials, spec.meta.shard);
+    const experiment::TrialRange r = experiment::shardTrials(spec.meta.trials, spec.meta.shard);
     std::fprintf(stderr,
                  "conav batch: stopped: %zu of %d trials are in %s (summary.json says \"complete\": false); the same "
                  "command with --resume runs the other %zu\n",
@@ -141,13 +146,13 @@ int runBatchCmd(const BatchArgs& args) {
     std::fprintf(stderr, "conav batch: resumed: %d trials were finished already, %zu run now\n", result.resumed,
                  result.trials.size() - static_cast<std::size_t>(result.resumed));
   printOutcome("conav batch", result, args.out);
-  const sim::BatchAggregate a = sim::aggregate(result);
+  const experiment::BatchAggregate a = experiment::aggregate(result);
   if (a.errors > 0) {
     std::fprintf(stderr, "conav batch: %d trials failed with an error (outcome `error` in trials.csv, listed in "
                  "summary.json's \"errors\"):\n", a.errors);
     int shown = 0;
     for (const auto& t : result.trials)
-      if (t.summary.outcome == sim::Outcome::Error && shown++ < 10)
+      if (t.summary.outcome == io::Outcome::Error && shown++ < 10)
         std::fprintf(stderr, "  trial %d (seed %llu): %s\n", t.trial, static_cast<unsigned long long>(t.summary.seed),
                      t.error.c_str());
     return 1;
@@ -156,22 +161,22 @@ int runBatchCmd(const BatchArgs& args) {
 }
 
 int runMergeCmd(const std::vector<std::string>& dirs, const std::string& out) {
-  sim::BatchResult merged;
+  experiment::BatchResult merged;
   try {
     std::error_code ec;
     const fs::path out_abs = fs::weakly_canonical(out, ec);
-    std::vector<sim::BatchResult> parts;
+    std::vector<experiment::BatchResult> parts;
     for (const auto& d : dirs) {
       if (!ec && fs::weakly_canonical(d, ec) == out_abs)
-        throw sim::BatchError("--out " + out + " is one of the inputs: merge into a new directory");
-      parts.push_back(sim::readBatch(d));
+        throw experiment::BatchError("--out " + out + " is one of the inputs: merge into a new directory");
+      parts.push_back(experiment::readBatch(d));
     }
-    merged = sim::mergeBatches(parts, dirs);
-    sim::writeBatch(out, merged);
-  } catch (const sim::BatchError& e) {
+    merged = experiment::mergeBatches(parts, dirs);
+    experiment::writeBatch(out, merged);
+  } catch (const experiment::BatchError& e) {
     std::fprintf(stderr, "conav merge: %s\n", e.what());
     return kExitBadInput;
-  } catch (const sim::OutputError& e) {
+  } catch (const io::OutputError& e) {
     std::fprintf(stderr, "conav merge: %s\n", e.what());
     return kExitBadInput;
   }

@@ -1,7 +1,7 @@
 // `conav bench planner`: the NH-RRT* local planner against the baseline (OMPL's
 // stock RRT* on a Reeds–Shepp space) on a fixed, seeded set of local planning
 // problems drawn from paper-protocol scenes (Section VI-A):
-//   - scene i: sim::randomScenario(mixSeed(seed ^ mixSeed(i))): 5 random
+//   - scene i: io::randomScenario(mixSeed(seed ^ mixSeed(i))): 5 random
 //     non-overlapping circles, start and goal at least λ_a from every obstacle;
 //   - q_r: a point along the way from start toward goal (10–90 % of the way,
 //     up to 0.5 m off the line), heading toward the goal ± 45°, at least λ_a
@@ -35,7 +35,7 @@
 #include "conav/core/obstacles.hpp"
 #include "conav/core/random.hpp"
 #include "conav/sim/episode.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::app {
 
@@ -70,7 +70,7 @@ std::vector<Problem> makeProblems(std::uint64_t seed, int count, const core::Par
   for (int i = 0; static_cast<int>(out.size()) < count; ++i) {
     Problem p;
     p.scene_seed = core::mixSeed(seed ^ core::mixSeed(static_cast<std::uint64_t>(i)));
-    const sim::Scenario sc = sim::randomScenario(p.scene_seed, params);
+    const io::Scenario sc = io::randomScenario(p.scene_seed, params);
     core::Random rng(p.scene_seed);
     const core::Vec2 a = sc.start.position(), b = sc.goal.position();
     const core::Vec2 along = (b - a).normalized(), side(-along.y(), along.x());
@@ -151,14 +151,14 @@ nlohmann::json stats(const std::vector<Outcome>& runs, const std::vector<Problem
   return {{"problems", runs.size()},
           {"found", found},
           {"success_rate", found / n},
-          {"first_solution_ms_median", sim::percentile(first_ms, 50)},
-          {"first_solution_ms_p99", sim::percentile(first_ms, 99)},
-          {"final_path_ms_median", sim::percentile(total_ms, 50)},
-          {"final_path_ms_p99", sim::percentile(total_ms, 99)},
-          {"cpu_ms_median", sim::percentile(cpu_ms, 50)},
-          {"cpu_ms_p99", sim::percentile(cpu_ms, 99)},
-          {"iterations_median", sim::percentile(iterations, 50)},
-          {"path_length_m_median", sim::percentile(length, 50)},
+          {"first_solution_ms_median", io::percentile(first_ms, 50)},
+          {"first_solution_ms_p99", io::percentile(first_ms, 99)},
+          {"final_path_ms_median", io::percentile(total_ms, 50)},
+          {"final_path_ms_p99", io::percentile(total_ms, 99)},
+          {"cpu_ms_median", io::percentile(cpu_ms, 50)},
+          {"cpu_ms_p99", io::percentile(cpu_ms, 99)},
+          {"iterations_median", io::percentile(iterations, 50)},
+          {"path_length_m_median", io::percentile(length, 50)},
           {"direct_rollout_blocked", hard},
           {"direct_rollout_blocked_found", hard_found}};
 }
@@ -184,8 +184,8 @@ nlohmann::json pairedLength(const std::vector<Outcome>& runs, const std::vector<
     shorter += runs[i].length <= reference[i].length ? 1 : 0;
   }
   return {{"both_found", ratio.size()},
-          {"ratio_median", sim::percentile(ratio, 50)},
-          {"ratio_p90", sim::percentile(ratio, 90)},
+          {"ratio_median", io::percentile(ratio, 50)},
+          {"ratio_p90", io::percentile(ratio, 90)},
           {"no_longer", shorter}};
 }
 

@@ -21,8 +21,8 @@
 #include "conav/config/params_yaml.hpp"
 #include "conav/render/episode_render.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -51,11 +51,11 @@ std::vector<double> ms(const std::vector<double>& s) {
 }
 
 int benchRender(const BenchRenderArgs& a) {
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   render::RenderOptions options;
   try {
     spec.params = config::loadParams(a.config);
-    spec.scenario = sim::loadScenario(a.scenario, spec.params);
+    spec.scenario = io::loadScenario(a.scenario, spec.params);
     options = toRenderOptions(a.video);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav bench render: %s\n", e.what());
@@ -67,14 +67,14 @@ int benchRender(const BenchRenderArgs& a) {
   }
   const fs::path work = a.work_dir.empty() ? fs::temp_directory_path() / "conav-bench-render" : fs::path(a.work_dir);
   try {
-    sim::prepareOutputDir(work);
+    io::prepareOutputDir(work);
     // 1. Replay: simulate once, render from the files R times.
     {
-      sim::CsvLogWriter log(work / "log.csv");
-      sim::PathLogWriter paths(work);
-      sim::writeFileAtomic(work / "scenario.yaml", sim::dumpScenario(spec.scenario));
-      const sim::EpisodeSummary s = sim::runEpisode(spec, {&log, &paths});
-      sim::writeFileAtomic(work / "summary.json", sim::summaryJson(s));
+      io::CsvLogWriter log(work / "log.csv");
+      io::PathLogWriter paths(work);
+      io::writeFileAtomic(work / "scenario.yaml", io::dumpScenario(spec.scenario));
+      const io::EpisodeSummary s = sim::runEpisode(spec, {&log, &paths});
+      io::writeFileAtomic(work / "summary.json", io::summaryJson(s));
     }
     const render::EpisodeFiles files = render::readEpisodeFiles(work, std::nullopt);
     std::vector<double> render_ms, encode_ms, fps;
@@ -87,7 +87,7 @@ int benchRender(const BenchRenderArgs& a) {
       fps.push_back(static_cast<double>(last.frames) / last.wall_s);
     }
     // 2. A ~20 s episode with the video, simulation included.
-    sim::EpisodeSpec slow = spec;
+    io::EpisodeSpec slow = spec;
     slow.params.pilot.speed = a.slow_pilot_speed;
     slow.params.sim.timeout = a.episode_seconds;
     if (const auto problems = core::validate(slow.params); !problems.empty())
@@ -95,12 +95,12 @@ int benchRender(const BenchRenderArgs& a) {
                                problems.front().message());
     std::fprintf(stderr, "\rconav bench render: long episode with --video      ");
     const double t0 = wallNow();
-    sim::EpisodeSummary es;
+    io::EpisodeSummary es;
     render::RenderStats ev;
     {
-      sim::prepareOutputDir(work / "slow");
-      sim::CsvLogWriter log(work / "slow" / "log.csv");
-      sim::PathLogWriter paths(work / "slow");
+      io::prepareOutputDir(work / "slow");
+      io::CsvLogWriter log(work / "slow" / "log.csv");
+      io::PathLogWriter paths(work / "slow");
       render::VideoRecorder video(slow.scenario, slow.params, options, work / "slow.mp4", work / "slow.png");
       es = sim::runEpisode(slow, {&log, &paths, &video});
       ev = video.renderer().stats();
@@ -118,17 +118,17 @@ int benchRender(const BenchRenderArgs& a) {
     out["replay"] = {{"scenario", a.scenario},
                      {"frames", last.frames},
                      {"repetitions", a.repetitions},
-                     {"frames_per_second_median", sim::percentile(fps, 50)},
-                     {"frames_per_second_min", sim::percentile(fps, 0)},
-                     {"render_ms_median", sim::percentile(render_ms, 50)},
-                     {"render_ms_p99", sim::percentile(render_ms, 99)},
-                     {"encode_ms_median", sim::percentile(encode_ms, 50)},
-                     {"encode_ms_p99", sim::percentile(encode_ms, 99)},
+                     {"frames_per_second_median", io::percentile(fps, 50)},
+                     {"frames_per_second_min", io::percentile(fps, 0)},
+                     {"render_ms_median", io::percentile(render_ms, 50)},
+                     {"render_ms_p99", io::percentile(render_ms, 99)},
+                     {"encode_ms_median", io::percentile(encode_ms, 50)},
+                     {"encode_ms_p99", io::percentile(encode_ms, 99)},
                      {"video", {{"codec", info.codec}, {"profile", info.profile}, {"pix_fmt", info.pix_fmt},
                                 {"frames", info.frames}, {"faststart", info.faststart}}}};
     out["episode"] = {{"pilot_speed", a.slow_pilot_speed},
                       {"simulated_s", es.duration_s},
-                      {"outcome", sim::toString(es.outcome)},
+                      {"outcome", io::toString(es.outcome)},
                       {"frames", ev.frames},
                       {"wall_s", episode_wall},
                       {"simulation_and_planning_s", es.wall_s - ev.render_s},
@@ -142,14 +142,14 @@ int benchRender(const BenchRenderArgs& a) {
                   last.encoder.c_str(), info.codec.c_str(), info.profile.c_str(), info.pix_fmt.c_str(),
                   info.faststart ? "yes" : "no");
       std::printf("  replay of %s, %lld frames x %d: %.1f frames/s median (slowest run %.1f)\n", a.scenario.c_str(),
-                  static_cast<long long>(last.frames), a.repetitions, sim::percentile(fps, 50),
-                  sim::percentile(fps, 0));
+                  static_cast<long long>(last.frames), a.repetitions, io::percentile(fps, 50),
+                  io::percentile(fps, 0));
       std::printf("  per frame: render %.2f ms median, %.2f ms p99; encode (own thread) %.2f ms median, %.2f ms p99\n",
-                  sim::percentile(render_ms, 50), sim::percentile(render_ms, 99), sim::percentile(encode_ms, 50),
-                  sim::percentile(encode_ms, 99));
+                  io::percentile(render_ms, 50), io::percentile(render_ms, 99), io::percentile(encode_ms, 50),
+                  io::percentile(encode_ms, 99));
       std::printf("  %.1f s episode (pilot at %.2f m/s, %s) with --video: %lld frames, %.2f s wall including the "
                   "simulation\n",
-                  es.duration_s, a.slow_pilot_speed, sim::toString(es.outcome), static_cast<long long>(ev.frames),
+                  es.duration_s, a.slow_pilot_speed, io::toString(es.outcome), static_cast<long long>(ev.frames),
                   episode_wall);
     }
     return 0;

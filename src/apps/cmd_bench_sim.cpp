@@ -25,10 +25,10 @@ struct BenchSimArgs {
 };
 
 int benchSim(const BenchSimArgs& a) {
-  sim::EpisodeSpec base;
+  io::EpisodeSpec base;
   try {
     base.params = config::loadParams(a.config);
-    base.scenario = sim::loadScenario(a.scenario, base.params);
+    base.scenario = io::loadScenario(a.scenario, base.params);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav bench sim: %s\n", e.what());
     return kExitBadInput;
@@ -42,11 +42,11 @@ int benchSim(const BenchSimArgs& a) {
                 "RTF w/o planner", "plan ms", "planner ms/s", "outcome");
   for (const auto& [plant, op] : std::vector<std::pair<std::string, std::string>>{
            {"kinematic", "pilot"}, {"mujoco", "pilot"}, {"mujoco", "stylus"}}) {
-    sim::EpisodeSpec spec = base;
+    io::EpisodeSpec spec = base;
     spec.plant = plant;
     spec.op = op;
     std::vector<double> rtf, rtf_physics, plan_ms, plan_ms_per_s;
-    sim::EpisodeSummary last;
+    io::EpisodeSummary last;
     for (int r = 0; r < a.repetitions; ++r) {
       std::fprintf(stderr, "\rconav bench sim: %s/%s %d/%d", plant.c_str(), op.c_str(), r + 1, a.repetitions);
       last = sim::runEpisode(spec);
@@ -58,9 +58,9 @@ int benchSim(const BenchSimArgs& a) {
     }
     std::fprintf(stderr, "\r%60s\r", "");
     // The slow tail of a real-time factor is its low percentile: report the 1st.
-    const double med = sim::percentile(rtf, 50), low = sim::percentile(rtf, 1);
-    const double med_phys = sim::percentile(rtf_physics, 50), plan_med = sim::percentile(plan_ms, 50);
-    const double per_s = sim::percentile(plan_ms_per_s, 50);
+    const double med = io::percentile(rtf, 50), low = io::percentile(rtf, 1);
+    const double med_phys = io::percentile(rtf_physics, 50), plan_med = io::percentile(plan_ms, 50);
+    const double per_s = io::percentile(plan_ms_per_s, 50);
     out["results"].push_back({{"plant", plant},
                               {"operator", op},
                               {"sim_seconds", last.duration_s},
@@ -70,12 +70,12 @@ int benchSim(const BenchSimArgs& a) {
                               {"rtf_p1", low},
                               {"rtf_without_planner_median", med_phys},
                               {"plan_ms_median", plan_med},
-                              {"plan_ms_p99", sim::percentile(plan_ms, 99)},
+                              {"plan_ms_p99", io::percentile(plan_ms, 99)},
                               {"planner_ms_per_sim_s_median", per_s},
-                              {"outcome", sim::toString(last.outcome)}});
+                              {"outcome", io::toString(last.outcome)}});
     if (!a.json)
       std::printf("%-10s %-8s %11.1fx %11.1fx %15.1fx %10.2f %14.2f %s\n", plant.c_str(), op.c_str(), med, low,
-                  med_phys, plan_med, per_s, sim::toString(last.outcome));
+                  med_phys, plan_med, per_s, io::toString(last.outcome));
   }
   if (a.json) std::printf("%s\n", out.dump(2).c_str());
   else

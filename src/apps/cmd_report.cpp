@@ -17,10 +17,10 @@
 
 #include "commands.hpp"
 #include "conav/plot/plot.hpp"
-#include "conav/sim/batch.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
-#include "conav/sim/sweep.hpp"
+#include "conav/experiment/batch.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
+#include "conav/experiment/sweep.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,7 +39,7 @@ void figure(const fs::path& stem, double w, double h, const std::function<void(p
   try {
     plot::writeFigure(stem, w, h, draw, {plot::Format::Png, plot::Format::Pdf}, 1.5);
   } catch (const plot::PlotError& e) {
-    throw sim::OutputError(e.what());
+    throw io::OutputError(e.what());
   }
 }
 
@@ -48,8 +48,8 @@ void figure(const fs::path& stem, double w, double h, const std::function<void(p
 struct Loaded {
   std::string dir, label;
   std::string cell;  ///< a sweep cell's axis labels ("eq5 lab"); empty for a plain batch
-  sim::BatchResult batch;
-  sim::BatchAggregate agg;
+  experiment::BatchResult batch;
+  experiment::BatchAggregate agg;
 };
 
 int conditionRank(const std::string& c) {
@@ -63,11 +63,11 @@ plot::OutcomeRow outcomeRow(const Loaded& l) {
   r.label = l.label;
   for (const auto& t : l.batch.trials) {
     switch (t.summary.outcome) {
-      case sim::Outcome::ReachedGoal: ++r.reached; break;
-      case sim::Outcome::Collided: ++r.collided; break;
-      case sim::Outcome::Timeout: ++r.timeout; break;
-      case sim::Outcome::OperatorStopped: ++r.stopped; break;
-      case sim::Outcome::Error: ++r.error; break;
+      case io::Outcome::ReachedGoal: ++r.reached; break;
+      case io::Outcome::Collided: ++r.collided; break;
+      case io::Outcome::Timeout: ++r.timeout; break;
+      case io::Outcome::OperatorStopped: ++r.stopped; break;
+      case io::Outcome::Error: ++r.error; break;
     }
   }
   return r;
@@ -91,22 +91,22 @@ void drawHistogram(const Loaded& l, double x_max, const fs::path& stem) {
   figure(stem, 480, 300, [&](plot::Painter& p) { plot::drawDistanceHistogram(p, {8, 6, 466, 288}, h); });
 }
 
-std::string outcomeWord(const sim::EpisodeSummary& s) {
+std::string outcomeWord(const io::EpisodeSummary& s) {
   switch (s.outcome) {
-    case sim::Outcome::ReachedGoal: return "reached after " + fmt("%.1f s", s.duration_s);
-    case sim::Outcome::Collided: return "collided";
-    case sim::Outcome::Timeout: return "timed out";
-    case sim::Outcome::OperatorStopped: return "stopped";
-    case sim::Outcome::Error: return "error";
+    case io::Outcome::ReachedGoal: return "reached after " + fmt("%.1f s", s.duration_s);
+    case io::Outcome::Collided: return "collided";
+    case io::Outcome::Timeout: return "timed out";
+    case io::Outcome::OperatorStopped: return "stopped";
+    case io::Outcome::Error: return "error";
   }
   return "?";
 }
 
-plot::TrajectoryTile tile(const Loaded& l, const sim::TrialResult& t, const std::string& heading) {
+plot::TrajectoryTile tile(const Loaded& l, const experiment::TrialResult& t, const std::string& heading) {
   plot::TrajectoryTile tl;
   tl.title = heading;
   tl.subtitle = outcomeWord(t.summary) + ", closest " + fmt("%.3f m", t.summary.min_obstacle_distance);
-  tl.scenario = sim::trialScenario(l.batch, t);  // the batch's own record of the scene
+  tl.scenario = experiment::trialScenario(l.batch, t);  // the batch's own record of the scene
   for (const auto& s : t.trajectory) {
     tl.x.push_back(s.x);
     tl.y.push_back(s.y);
@@ -165,7 +165,7 @@ std::vector<std::size_t> drawMontage(const Loaded& l, const fs::path& stem) {
 
 /// Same scenarios under each condition: rows = seeds, columns = conditions.
 std::vector<std::uint64_t> drawComparison(const std::vector<const Loaded*>& cols, const fs::path& stem) {
-  std::vector<std::map<std::uint64_t, const sim::TrialResult*>> by_seed(cols.size());
+  std::vector<std::map<std::uint64_t, const experiment::TrialResult*>> by_seed(cols.size());
   for (std::size_t c = 0; c < cols.size(); ++c)
     for (const auto& t : cols[c]->batch.trials) by_seed[c][t.summary.seed] = &t;
   std::vector<std::uint64_t> common;
@@ -327,9 +327,9 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
     constexpr std::size_t kListed = 25;
     for (std::size_t k = 0; k < l.agg.failures.size() && k < kListed; ++k) {
       const auto& t = l.batch.trials[static_cast<std::size_t>(l.agg.failures[k])];
-      r += "| " + std::to_string(t.summary.seed) + " | " + sim::toString(t.summary.outcome) + " | " +
+      r += "| " + std::to_string(t.summary.seed) + " | " + io::toString(t.summary.outcome) + " | " +
            md(t.summary.min_obstacle_distance) + " | " + md(t.summary.final_goal_distance) + " | `" +
-           sim::replayCommand(l.batch.meta, t) + "` |\n";
+           experiment::replayCommand(l.batch.meta, t) + "` |\n";
     }
     if (l.agg.failures.size() > kListed)
       r += "\n… and " + std::to_string(l.agg.failures.size() - kListed) + " more in `" + l.dir + "/summary.json`.\n";
@@ -341,15 +341,15 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
        "threads |\n|---|---|---|---|---|---|---|---|--:|--:|\n";
   for (const auto& l : loaded) {
     const auto& m = l.batch.meta;
-    const sim::TrialRange tr = sim::shardTrials(m.trials, m.shard);
+    const experiment::TrialRange tr = experiment::shardTrials(m.trials, m.shard);
     r += "| " + l.dir + " | " + m.config_path + " (" + m.config_hash + ") | " + m.plant + " | " + m.op + " | " +
-         m.planner + " | " + m.condition + " | " + std::to_string(sim::trialSeed(m.seed, tr.begin)) + ".." +
-         std::to_string(sim::trialSeed(m.seed, tr.end - 1)) + " | " +
+         m.planner + " | " + m.condition + " | " + std::to_string(experiment::trialSeed(m.seed, tr.begin)) + ".." +
+         std::to_string(experiment::trialSeed(m.seed, tr.end - 1)) + " | " +
          (m.merged_from.empty() ? m.shard.str() : "merged from " + std::to_string(m.merged_from.size())) + " | " +
          (l.batch.elapsed_s >= 0 ? fmt("%.1f s", l.batch.elapsed_s) : "–") + " | " +
          (m.jobs > 0 ? std::to_string(m.jobs) : "–") + " |\n";
   }
-  sim::writeFileAtomic(fs::path(out) / "report.md", r);
+  io::writeFileAtomic(fs::path(out) / "report.md", r);
 }
 
 int runReport(const std::vector<std::string>& dirs, std::string out) {
@@ -357,17 +357,17 @@ int runReport(const std::vector<std::string>& dirs, std::string out) {
   std::string sweeps;
   try {
     if (out.empty()) {
-      if (dirs.size() > 1) throw sim::BatchError("several batch directories: say where the report goes with --out DIR");
+      if (dirs.size() > 1) throw experiment::BatchError("several batch directories: say where the report goes with --out DIR");
       out = dirs.front();
     }
     // A sweep folder stands for its cells' batches, each labelled with its axes' values.
     std::vector<std::pair<std::string, std::string>> batches;  // directory, cell label
     for (const auto& d : dirs) {
-      if (!sim::isSweepDir(d)) {
+      if (!experiment::isSweepDir(d)) {
         batches.emplace_back(d, "");
         continue;
       }
-      const sim::SweepManifest m = sim::readSweepManifest(d);
+      const experiment::SweepManifest m = experiment::readSweepManifest(d);
       sweeps += "## Sweep " + d + "\n\n```\n" + m.command + "\n```\n\nCells: the rows below whose plant column starts "
                 "with the values of ";
       for (std::size_t i = 0; i < m.axes.size(); ++i) sweeps += (i > 0 ? ", " : "") + m.axes[i].name;
@@ -382,20 +382,20 @@ int runReport(const std::vector<std::string>& dirs, std::string out) {
       Loaded l;
       l.dir = d;
       l.cell = cell;
-      l.batch = sim::readBatch(d);
-      l.agg = sim::aggregate(l.batch);
+      l.batch = experiment::readBatch(d);
+      l.agg = experiment::aggregate(l.batch);
       const auto& m = l.batch.meta;
       l.label = (cell.empty() ? "" : cell + " ") + m.plant + " " + m.condition;
       if (m.op != "pilot") l.label += " " + m.op;
       if (m.planner != "nh-rrt") l.label += " " + m.planner;
       loaded.push_back(std::move(l));
     }
-    sim::prepareOutputDir(out);
+    io::prepareOutputDir(out);
     writeReport(loaded, dirs, out, sweeps);
-  } catch (const sim::BatchError& e) {
+  } catch (const experiment::BatchError& e) {
     std::fprintf(stderr, "conav report: %s\n", e.what());
     return kExitBadInput;
-  } catch (const sim::OutputError& e) {
+  } catch (const io::OutputError& e) {
     std::fprintf(stderr, "conav report: %s\n", e.what());
     return kExitBadInput;
   }

@@ -11,9 +11,9 @@
 #include "conav/config/params_yaml.hpp"
 #include "conav/plot/plot.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
 #ifdef CONAV_WITH_RENDER
 #include "conav/render/episode_render.hpp"
 #endif
@@ -31,18 +31,18 @@ void addEpisodeOptions(CLI::App* sub, EpisodeArgs& a, bool with_scenario) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--protocol", a.protocol, protocolHelp());
   addSetOption(sub, a.sets);
-  sub->add_option("--plant", a.plant, "what is driven: kinematic (eq. 8, the paper's model), mujoco (Jetbot physics)")->check(CLI::IsMember(sim::plantNames()))->capture_default_str();
+  sub->add_option("--plant", a.plant, "what is driven: kinematic (eq. 8, the paper's model), mujoco (Jetbot physics)")->check(CLI::IsMember(io::plantNames()))->capture_default_str();
   sub->add_option("--operator", a.op, "who steers: pilot (eq. 9 virtual pilot), stylus (the pilot's hand on the MuJoCo stylus)")
-      ->check(CLI::IsMember(sim::operatorNames()))
+      ->check(CLI::IsMember(io::operatorNames()))
       ->capture_default_str();
   sub->add_option("--condition", a.condition,
                   "which forces are fed back: proposed (f_c + f_o, the paper), collision-only (f_c), none")
-      ->check(CLI::IsMember(sim::conditionNames()))
+      ->check(CLI::IsMember(io::conditionNames()))
       ->capture_default_str();
   sub->add_option("--planner", a.planner,
                   "local planner: nh-rrt (the paper's NH-RRT*), rs-rrt (OMPL RRT* on Reeds-Shepp, baseline; "
                   "wall-clock budget, so not deterministic), direct (one control-law rollout)")
-      ->check(CLI::IsMember(sim::plannerNames()))
+      ->check(CLI::IsMember(io::plannerNames()))
       ->capture_default_str();
 }
 
@@ -95,17 +95,17 @@ std::string effectiveConfigText(const std::string& config_path, const std::strin
   return text.str();
 }
 
-sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& a) {
+io::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& a) {
   if (a.scenario.empty() && a.seed < 0)
     throw std::runtime_error("give a scenario: --scenario FILE, or --seed N for a random one");
   if (!a.scenario.empty() && !a.protocol.empty())
     throw std::runtime_error("--protocol " + a.protocol + " draws random scenes; it does not apply to --scenario " +
                              a.scenario + " (drop one of them)");
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   try {
     spec.params = loadEffectiveParams(a.config, a.protocol, a.sets);
-    spec.scenario = a.scenario.empty() ? sim::randomScenario(static_cast<std::uint64_t>(a.seed), spec.params)
-                                       : sim::loadScenario(a.scenario, spec.params);
+    spec.scenario = a.scenario.empty() ? io::randomScenario(static_cast<std::uint64_t>(a.seed), spec.params)
+                                       : io::loadScenario(a.scenario, spec.params);
   } catch (const std::exception& e) {
     throw std::runtime_error(e.what());
   }
@@ -124,7 +124,7 @@ void writeEpisodeFigure(const fs::path& run_dir) {
       plot::drawEpisodeFigure(p, {0, 0, plot::kEpisodeFigureWidth, plot::kEpisodeFigureHeight}, e);
     });
   } catch (const plot::PlotError& e) {
-    throw sim::OutputError(e.what());
+    throw io::OutputError(e.what());
   }
 }
 
@@ -138,7 +138,7 @@ struct RunArgs {
 
 int runOne(const EpisodeArgs& args, const RunArgs& run) {
   const std::string& out = run.out;
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   try {
     spec = loadEpisodeSpec(args);
   } catch (const std::exception& e) {
@@ -150,7 +150,7 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
     // Bad video options fail before anything is written (exit 2).
     const render::RenderOptions video_options = run.video ? toRenderOptions(run.video_args) : render::RenderOptions{};
 #endif
-    sim::prepareOutputDir(out);
+    io::prepareOutputDir(out);
 #ifdef CONAV_WITH_RENDER
     // Opened before the episode: an unwritable video fails fast. If the run
     // stops early, the recorder removes its episode.mp4.partial.
@@ -159,9 +159,9 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
       video = std::make_unique<render::VideoRecorder>(spec.scenario, spec.params, video_options,
                                                       fs::path(out) / "episode.mp4", fs::path(out) / "summary.png");
 #endif
-    sim::CsvLogWriter log(fs::path(out) / "log.csv", sim::logExtras(spec.params));
-    sim::PathLogWriter paths(out);  // what `conav render --log` needs besides log.csv
-    std::vector<sim::EpisodeObserver*> observers{&log, &paths};
+    io::CsvLogWriter log(fs::path(out) / "log.csv", io::logExtras(spec.params));
+    io::PathLogWriter paths(out);  // what `conav render --log` needs besides log.csv
+    std::vector<io::EpisodeObserver*> observers{&log, &paths};
     std::string wrote = "log.csv,plans.csv,paths.csv,config.yaml,summary.json,scenario.yaml";
 #ifdef CONAV_WITH_RENDER
     if (video) {
@@ -169,15 +169,15 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
       wrote += ",episode.mp4,summary.png,figure.png,figure.pdf";
     }
 #endif
-    sim::writeFileAtomic(fs::path(out) / "scenario.yaml", sim::dumpScenario(spec.scenario));
-    const sim::EpisodeSummary s = sim::runEpisode(spec, observers);
-    sim::writeFileAtomic(fs::path(out) / "summary.json", sim::summaryJson(s));
+    io::writeFileAtomic(fs::path(out) / "scenario.yaml", io::dumpScenario(spec.scenario));
+    const io::EpisodeSummary s = sim::runEpisode(spec, observers);
+    io::writeFileAtomic(fs::path(out) / "summary.json", io::summaryJson(s));
 #ifdef CONAV_WITH_RENDER
     if (video) writeEpisodeFigure(out);  // the paper's Fig. 5 for this episode, from the files just written
 #endif
     std::printf("%s: %s after %.2f s (%lld steps, %d plans, %d failed), min obstacle distance %.3f m, "
                 "final goal distance %.3f m, max |f| %.3f; wrote %s/{%s}\n",
-                spec.scenario.source.c_str(), sim::toString(s.outcome), s.duration_s,
+                spec.scenario.source.c_str(), io::toString(s.outcome), s.duration_s,
                 static_cast<long long>(s.steps), s.plans, s.plan_failures, s.min_obstacle_distance,
                 s.final_goal_distance, s.max_force, out.c_str(), wrote.c_str());
 #ifdef CONAV_WITH_RENDER
@@ -189,7 +189,7 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
     }
 #endif
     return 0;
-  } catch (const sim::OutputError& e) {
+  } catch (const io::OutputError& e) {
     std::fprintf(stderr, "conav run: %s\n", e.what());
     return kExitBadInput;
 #ifdef CONAV_WITH_RENDER

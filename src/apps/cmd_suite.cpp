@@ -10,7 +10,7 @@
 
 #include "commands.hpp"
 #include "conav/render/episode_render.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 #include "conav/suite/suite.hpp"
 #include "progress.hpp"
 
@@ -50,7 +50,7 @@ int runSuiteCommand(const SuiteRunArgs& a) {
   ProgressBar bar(a.quiet, "conav suite run");
   suite::SuiteResult r;
   try {
-    r = suite::runSuite(s, a.out, a.jobs, a.resume, [&bar](const sim::BatchProgress& p) { bar(p); }, &stopRequests());
+    r = suite::runSuite(s, a.out, a.jobs, a.resume, [&bar](const experiment::BatchProgress& p) { bar(p); }, &stopRequests());
   } catch (const std::exception& e) {  // OutputError, BatchError (another suite's folder on --resume), SuiteError
     std::fprintf(stderr, "conav suite run: %s\n", e.what());
     return kExitBadInput;
@@ -126,7 +126,7 @@ int acceptCommand(const SuiteAcceptArgs& a) {
     suite::SuiteResult r = suite::readSuiteResult(a.now);
     if (!r.complete) throw suite::SuiteError(a.now + ": an unfinished suite run cannot be a baseline");
     for (auto& c : r.cases) c.dir.clear();  // metrics only: the run folders stay where they are
-    sim::writeFileAtomic(a.to, suite::suiteJson(r));
+    io::writeFileAtomic(a.to, suite::suiteJson(r));
     std::printf("conav suite accept: %zu cases of %s are the baseline in %s\n", r.cases.size(), a.now.c_str(),
                 a.to.c_str());
     return 0;

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "conav/sim/batch.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/sweep.hpp"
+#include "conav/experiment/batch.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/experiment/sweep.hpp"
 #include "progress.hpp"
 
 namespace fs = std::filesystem;
@@ -38,7 +38,7 @@ std::vector<std::string> names(const std::string& list, const char* option) {
   for (;;) {
     const std::size_t c = list.find(',', start);
     const std::string n = list.substr(start, c == std::string::npos ? std::string::npos : c - start);
-    if (n.empty()) throw sim::BatchError(std::string(option) + " '" + list + "': an empty name");
+    if (n.empty()) throw experiment::BatchError(std::string(option) + " '" + list + "': an empty name");
     out.push_back(n);
     if (c == std::string::npos) return out;
     start = c + 1;
@@ -64,8 +64,8 @@ std::string commandLine(const SweepArgs& a) {
   return s + " --out " + a.out;
 }
 
-void record(sim::SweepRow& row, const sim::BatchResult& batch) {
-  row.agg = sim::aggregate(batch);
+void record(experiment::SweepRow& row, const experiment::BatchResult& batch) {
+  row.agg = experiment::aggregate(batch);
   row.elapsed_s = batch.elapsed_s;
   const int closest = row.agg.min_obstacle_distance_trial;
   row.closest_seed = closest >= 0 && closest < static_cast<int>(batch.trials.size())
@@ -75,19 +75,19 @@ void record(sim::SweepRow& row, const sim::BatchResult& batch) {
 }
 
 int runSweepCmd(const SweepArgs& a) {
-  std::vector<sim::SweepAxis> axes;
-  std::vector<sim::SweepCell> cells;
-  std::vector<sim::BatchSpec> specs;
+  std::vector<experiment::SweepAxis> axes;
+  std::vector<experiment::SweepCell> cells;
+  std::vector<experiment::BatchSpec> specs;
   const std::string command = commandLine(a);
   try {
-    if (a.seed < 0) throw sim::BatchError("--seed " + std::to_string(a.seed) + ": must be >= 0");
-    for (const auto& g : a.grids) axes.push_back(sim::parseGrid(g));
+    if (a.seed < 0) throw experiment::BatchError("--seed " + std::to_string(a.seed) + ": must be >= 0");
+    for (const auto& g : a.grids) axes.push_back(experiment::parseGrid(g));
     for (const auto& v : a.variants)
-      for (auto& axis : sim::readVariants(v)) axes.push_back(std::move(axis));
-    cells = sim::sweepCells(axes, names(a.plants, "--plants"), names(a.conditions, "--conditions"));
+      for (auto& axis : experiment::readVariants(v)) axes.push_back(std::move(axis));
+    cells = experiment::sweepCells(axes, names(a.plants, "--plants"), names(a.conditions, "--conditions"));
     // Every cell's parameters are checked before the first one runs: a typo fails now, not an hour in.
-    for (const sim::SweepCell& c : cells) {
-      sim::BatchSpec spec;
+    for (const experiment::SweepCell& c : cells) {
+      experiment::BatchSpec spec;
       spec.meta.config_path = a.config;
       spec.meta.plant = c.plant;
       spec.meta.op = a.op;
@@ -100,10 +100,10 @@ int runSweepCmd(const SweepArgs& a) {
       std::vector<std::string> sets = a.sets;
       sets.insert(sets.end(), c.sets.begin(), c.sets.end());
       try {
-        sim::checkBatchSpec(spec);
+        experiment::checkBatchSpec(spec);
         spec.params = loadEffectiveParams(a.config, a.protocol, sets);
       } catch (const std::exception& e) {
-        throw sim::BatchError("cell " + c.dir + ": " + e.what());
+        throw experiment::BatchError("cell " + c.dir + ": " + e.what());
       }
       spec.meta.overrides = overridesText(a.protocol, sets);
       spec.config_text = effectiveConfigText(a.config, a.protocol, sets, spec.params);
@@ -115,18 +115,18 @@ int runSweepCmd(const SweepArgs& a) {
       std::printf("conav sweep: %zu cells x %d trials (dry run: nothing run)\n", cells.size(), a.trials);
       return 0;
     }
-    sim::prepareOutputDir(a.out);
-    sim::writeFileAtomic(fs::path(a.out) / "sweep.json", sim::sweepManifestJson({command, axes, cells}));
+    io::prepareOutputDir(a.out);
+    io::writeFileAtomic(fs::path(a.out) / "sweep.json", experiment::sweepManifestJson({command, axes, cells}));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav sweep: %s\n", e.what());
     return kExitBadInput;
   }
 
-  std::vector<sim::SweepRow> rows(cells.size());
+  std::vector<experiment::SweepRow> rows(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i) rows[i].cell = cells[i];
   auto writeTables = [&]() {
-    sim::writeFileAtomic(fs::path(a.out) / "sweep.csv", sim::sweepCsv(axes, rows));
-    sim::writeFileAtomic(fs::path(a.out) / "sweep.md", sim::sweepMarkdown(axes, rows, command));
+    io::writeFileAtomic(fs::path(a.out) / "sweep.csv", experiment::sweepCsv(axes, rows));
+    io::writeFileAtomic(fs::path(a.out) / "sweep.md", experiment::sweepMarkdown(axes, rows, command));
   };
   int skipped = 0;
   installStopHandlers();
@@ -141,16 +141,16 @@ int runSweepCmd(const SweepArgs& a) {
       const fs::path dir = fs::path(a.out) / cells[i].dir;
       const std::string who = "conav sweep [" + std::to_string(i + 1) + "/" + std::to_string(cells.size()) + "] " +
                               cells[i].dir.substr(cells[i].dir.find('/') + 1);
-      if (sim::cellComplete(dir, specs[i])) {
-        record(rows[i], sim::readBatch(dir));
+      if (experiment::cellComplete(dir, specs[i])) {
+        record(rows[i], experiment::readBatch(dir));
         ++skipped;
         if (!a.quiet) std::fprintf(stderr, "%s: complete, skipped\n", who.c_str());
         continue;
       }
       ProgressBar bar(a.quiet, who);
       // A cell left unfinished by an earlier run of this sweep goes on from its finished trials.
-      const sim::BatchResult result = sim::runBatchToDir(
-          dir, specs[i], sim::Resume::IfSame, [&bar](const sim::BatchProgress& p) { bar(p); }, &stopRequests());
+      const experiment::BatchResult result = experiment::runBatchToDir(
+          dir, specs[i], experiment::Resume::IfSame, [&bar](const experiment::BatchProgress& p) { bar(p); }, &stopRequests());
       if (!result.complete) {
         writeTables();
         std::fprintf(stderr,
@@ -162,10 +162,10 @@ int runSweepCmd(const SweepArgs& a) {
       writeTables();  // after every cell: the table so far is on disk
     }
     writeTables();
-  } catch (const sim::OutputError& e) {
+  } catch (const io::OutputError& e) {
     std::fprintf(stderr, "conav sweep: %s\n", e.what());
     return kExitBadInput;
-  } catch (const sim::BatchError& e) {
+  } catch (const experiment::BatchError& e) {
     std::fprintf(stderr, "conav sweep: %s\n", e.what());
     return kExitBadInput;
   }

@@ -41,7 +41,7 @@ struct EpisodeArgs {
 void addEpisodeOptions(CLI::App* sub, EpisodeArgs& args, bool with_scenario = true);
 /// Loads config and scenario (file, or random from --seed). Throws std::runtime_error
 /// with the file, the offending value and the rule; callers exit kExitBadInput.
-sim::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& args);
+io::EpisodeSpec loadEpisodeSpec(const EpisodeArgs& args);
 /// Replaces params.protocol by the named preset (--protocol); throws
 /// std::invalid_argument naming the value and the accepted ones.
 void applyProtocol(core::Params& params, const std::string& name);
@@ -80,7 +80,7 @@ render::RenderOptions toRenderOptions(const VideoArgs& args);
 /// `conav render` (cmd_render.cpp) and `conav bench render` (cmd_bench_render.cpp).
 void addRenderCommand(CLI::App& app, Registry& registry);
 /// DIR/figure.png and DIR/figure.pdf: the paper's Fig. 5 for the episode in run folder DIR (conav::plot).
-/// Throws sim::OutputError.
+/// Throws io::OutputError.
 void writeEpisodeFigure(const std::filesystem::path& run_dir);
 void addBenchRenderCommand(CLI::App& bench, Registry& registry);
 /// `conav bench <what>`: registered on the `bench` subcommand.

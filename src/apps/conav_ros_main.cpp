@@ -40,8 +40,8 @@
 #include "conav/ros/ros_visualizer.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace fs = std::filesystem;
 using conav::rt::Clock;
@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
     if (!std::isfinite(plant_opts.calibration.yaw_offset) || !std::isfinite(plant_opts.calibration.axle_offset))
       throw std::invalid_argument("--yaw-offset and --axle-offset must be finite numbers");
     params = conav::config::loadParams(config);
-    scenario = conav::sim::loadScenario(scenario_file, params);
+    scenario = conav::io::loadScenario(scenario_file, params);
     run_opts.mode = conav::sim::parseCondition(condition);
     map.center = parseCenter(center, haptic_opts.capture_center);
     map.forward = conav::rt::parseAxis(forward_axis);
@@ -274,7 +274,7 @@ int main(int argc, char** argv) {
   haptic_opts.w_max = params.robot.w_max;
 
   try {
-    conav::sim::prepareOutputDir(out);
+    conav::io::prepareOutputDir(out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-ros: %s\n", e.what());
     return kExitBadInput;
@@ -356,8 +356,8 @@ int main(int argc, char** argv) {
     };
 
     try {
-      conav::sim::CsvLogWriter log(fs::path(out) / "log.csv", conav::sim::logExtras(params));
-      conav::sim::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::sim::dumpScenario(scenario));
+      conav::io::CsvLogWriter log(fs::path(out) / "log.csv", conav::io::logExtras(params));
+      conav::io::writeFileAtomic(fs::path(out) / "scenario.yaml", conav::io::dumpScenario(scenario));
       conav::rt::RealtimeRunner runner(params, plant, op, planner, scenario, board, inputs, run_opts);
       conav::ros::RosVisualizer visualizer(nh, vis, params, runner);
       runner.addObserver(&log);
@@ -377,7 +377,7 @@ int main(int argc, char** argv) {
       const conav::sim::EpisodeSummary s = runner.run(g_stop);
       halt();
       const conav::rt::LoopStats& st = runner.stats();
-      conav::sim::writeFileAtomic(fs::path(out) / "summary.json", conav::sim::summaryJson(s));
+      conav::io::writeFileAtomic(fs::path(out) / "summary.json", conav::io::summaryJson(s));
 
       nlohmann::json j;
       j["force_loop"]["rate_hz_nominal"] = run_opts.rate_hz;
@@ -427,7 +427,7 @@ int main(int argc, char** argv) {
       j["log_dropped"] = st.log_dropped;
       j["started"] = st.started;
       j["start_steady_s"] = st.start_steady_s;  // CLOCK_MONOTONIC at t = 0, to line events up with other processes
-      conav::sim::writeFileAtomic(fs::path(out) / "ros_stats.json", j.dump(2) + "\n");
+      conav::io::writeFileAtomic(fs::path(out) / "ros_stats.json", j.dump(2) + "\n");
 
       std::printf("%s: %s after %.2f s (%lld ticks, %d plans, %d failed), min obstacle distance %.3f m, final goal "
                   "distance %.3f m, max |f| %.3f; wrote %s/{log.csv,summary.json,scenario.yaml,ros_stats.json}\n",
@@ -449,7 +449,7 @@ int main(int argc, char** argv) {
                   st.scheduler.c_str(), link, static_cast<unsigned long long>(st.watchdog_trips));
       std::fflush(stdout);
       if (!st.started) rc = kExitNoData;
-    } catch (const conav::sim::OutputError& e) {
+    } catch (const conav::io::OutputError& e) {
       halt();
       std::fprintf(stderr, "conav-ros: %s\n", e.what());
       rc = kExitBadInput;

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
                  "(] and [ step through the seeds)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--plant", o.plant, "what is driven: kinematic (eq. 8) or mujoco (Jetbot physics)")
-      ->check(CLI::IsMember(conav::sim::plantNames()))
+      ->check(CLI::IsMember(conav::io::plantNames()))
       ->capture_default_str();
   app.add_option("--input", o.input,
                  "who steers: mouse (drag = the stylus), keyboard (arrows/WASD), gamepad (left stick; falls back to "
@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(conav::viewer::inputNames()))
       ->capture_default_str();
   app.add_option("--condition", o.condition, "feedback at start: proposed (f_c + f_o), collision-only, none (G cycles)")
-      ->check(CLI::IsMember(conav::sim::conditionNames()))
+      ->check(CLI::IsMember(conav::io::conditionNames()))
       ->capture_default_str();
   app.add_option("--planner", o.planner, "local planner: nh-rrt, rs-rrt, direct")
-      ->check(CLI::IsMember(conav::sim::plannerNames()))
+      ->check(CLI::IsMember(conav::io::plannerNames()))
       ->capture_default_str();
   app.add_option("--schedule", o.schedule,
                  "planner schedule: realtime (own thread, planner.time_budget of wall time per plan) or "

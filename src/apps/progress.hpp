@@ -7,11 +7,13 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <utility>
 
-#include "conav/sim/batch.hpp"
+#include "conav/experiment/batch.hpp"
 
 namespace conav::app {
 
@@ -30,7 +32,7 @@ class ProgressBar {
   explicit ProgressBar(bool quiet, std::string who = "conav batch")
       : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), who_(std::move(who)) {}
 
-  void operator()(const sim::BatchProgress& p) {
+  void operator()(const experiment::BatchProgress& p) {
     if (quiet_ || p.total == 0) return;
     const int ran = p.done - p.resumed;  // the rate of this run only: resumed trials took no time here
     const double left = ran > 0 ? p.elapsed_s / ran * (p.total - p.done) : 0.0;
@@ -99,6 +101,31 @@ inline void installStopHandlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
+/// A test's signal at a chosen moment instead of after a wall-clock delay: with CONAV_TEST_SIGNAL_AFTER="SIG K"
+/// (SIG: INT, TERM or KILL) the K-th trial this run finishes raises SIG in the process, from the progress
+/// callback (after its rows are written), so a test of stopping and resuming knows how many trials were kept
+/// on any machine. Unset (what every user sees): nothing.
+class TestSignalAfter {
+ public:
+  TestSignalAfter() {
+    const char* v = std::getenv("CONAV_TEST_SIGNAL_AFTER");
+    if (v == nullptr) return;
+    char name[8] = {};
+    int k = 0;
+    if (std::sscanf(v, "%7s %d", name, &k) != 2 || k < 1) return;
+    const std::string n = name;
+    signal_ = n == "INT" ? SIGINT : n == "TERM" ? SIGTERM : n == "KILL" ? SIGKILL : 0;
+    after_ = k;
+  }
+  /// `finished`: the trials this run has finished so far.
+  void operator()(int finished) {
+    if (signal_ != 0 && finished == after_) std::raise(signal_);
+  }
+
+ private:
+  int signal_ = 0, after_ = 0;
+};
+
 /// The exit status of work that a signal stopped: 130 (SIGINT), 143 (SIGTERM).
 inline int stoppedExitCode() { return 128 + (stopSignal() != 0 ? static_cast<int>(stopSignal()) : SIGINT); }
 

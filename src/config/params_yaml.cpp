@@ -13,13 +13,6 @@ namespace conav::config {
 
 namespace {
 
-std::string joinProblems(const std::string& source, const std::vector<std::string>& problems) {
-  std::ostringstream os;
-  os << source << ": " << problems.size() << (problems.size() == 1 ? " problem" : " problems");
-  for (const auto& p : problems) os << "\n  " << p;
-  return os.str();
-}
-
 // Levenshtein distance, for "did you mean" hints on typos.
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -53,9 +46,7 @@ bool isGroup(const std::string& name) {
   return false;
 }
 
-std::string lineOf(const YAML::Node& n) {
-  return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : "";
-}
+std::string lineOf(const YAML::Node& n) { return yamlLine(n); }
 
 bool parseNumber(const std::string& text, double& out) {
   // YAML spellings of special floats, so that `.nan` is caught as non-finite, not as a typo.
@@ -80,7 +71,7 @@ bool parseNumber(const std::string& text, double& out) {
 }  // namespace
 
 ConfigError::ConfigError(std::string source, std::vector<std::string> problems)
-    : std::runtime_error(joinProblems(source, problems)), source_(std::move(source)), problems_(std::move(problems)) {}
+    : std::runtime_error(config::problemsText(source, problems)), source_(std::move(source)), problems_(std::move(problems)) {}
 
 core::Params parseParams(const std::string& text, const std::string& source, const core::Params& base) {
   core::Params params = base;

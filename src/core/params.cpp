@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "conav/core/number_format.hpp"
+
 namespace conav::core {
 
 #define CONAV_REAL(group, name, unit, desc)                                                          \
@@ -202,12 +204,7 @@ double proposition3MinGain(double lambda_a, double v_u) { return v_u / forceComp
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return formatNumber(v, NumberFormat::General6); }
 
 class Checker {
  public:

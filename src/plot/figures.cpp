@@ -37,9 +37,9 @@ void legend(Painter& p, double right, double y, const std::vector<std::pair<Rgb,
 }
 
 /// The box around start, goal and obstacles (with a margin), or the scene's arena.
-sim::Arena bounds(const sim::Scenario& sc) {
+io::Arena bounds(const io::Scenario& sc) {
   if (sc.arena) return *sc.arena;
-  sim::Arena a{sc.start.x, sc.start.x, sc.start.y, sc.start.y};
+  io::Arena a{sc.start.x, sc.start.x, sc.start.y, sc.start.y};
   auto grow = [&](double x, double y, double r) {
     a.xmin = std::min(a.xmin, x - r);
     a.xmax = std::max(a.xmax, x + r);
@@ -52,7 +52,7 @@ sim::Arena bounds(const sim::Scenario& sc) {
 }
 
 /// The scene on `ax`: λ_a bands, obstacles, goal with its stop circle, start with its heading.
-void drawScene(Painter& p, const Axes& ax, const sim::Scenario& sc, double lambda_a, double stop_distance) {
+void drawScene(Painter& p, const Axes& ax, const io::Scenario& sc, double lambda_a, double stop_distance) {
   const double s = ax.scaleX();
   for (const auto& o : sc.obstacles) p.disc(ax.X(o.center.x()), ax.Y(o.center.y()), (o.radius + lambda_a) * s, colors::kActivation);
   for (const auto& o : sc.obstacles) p.disc(ax.X(o.center.x()), ax.Y(o.center.y()), o.radius * s, colors::kObstacle);
@@ -182,7 +182,7 @@ void drawDistanceHistogram(Painter& p, const Box& box, const DistanceHistogram& 
 void drawTrajectoryTile(Painter& p, const Box& box, const TrajectoryTile& t) {
   p.text(box.x + 2, box.y + 10, t.title, 8.5, t.failed ? colors::kCollided : colors::kText, Align::Left, true);
   p.text(box.x + 2, box.y + 21, t.subtitle, 7, colors::kAxis);
-  const sim::Arena a = bounds(t.scenario);
+  const io::Arena a = bounds(t.scenario);
   const Axes ax({box.x + 30, box.y + 28, box.w - 36, box.h - 50}, a.xmin, a.xmax, a.ymin, a.ymax, true);
   ax.draw(p, "x (m)", "", "%g", "%g", 5, 5);
   p.clip({ax.X(a.xmin), ax.Y(a.ymax), ax.X(a.xmax) - ax.X(a.xmin), ax.Y(a.ymin) - ax.Y(a.ymax)});
@@ -202,8 +202,8 @@ EpisodeFigure readEpisodeFigure(const fs::path& dir) {
   EpisodeFigure e;
   try {
     e.params = config::loadParams((dir / "config.yaml").string());
-    e.scenario = sim::loadScenario((dir / "scenario.yaml").string(), e.params);
-    e.rows = sim::readLog(dir / "log.csv");
+    e.scenario = io::loadScenario((dir / "scenario.yaml").string(), e.params);
+    e.rows = io::readLog(dir / "log.csv");
   } catch (const std::exception& ex) {
     throw PlotError(dir.string() + ": " + ex.what() + " (give a `conav run --out` folder)");
   }
@@ -224,7 +224,7 @@ void drawEpisodeFigure(Painter& p, const Box& box, const EpisodeFigure& e) {
   p.text(box.x + 4, box.y + 13, e.title, 10, colors::kText, Align::Left, true);
   const double map_w = std::min(box.h - 24, box.w * 0.45);
   // Left: the trajectory with f every 0.25 s (drawn at the robot, world frame, the force mapping inverted).
-  const sim::Arena a = bounds(e.scenario);
+  const io::Arena a = bounds(e.scenario);
   const Axes map({box.x + 30, box.y + 24, map_w - 34, box.h - 52}, a.xmin, a.xmax, a.ymin, a.ymax, true);
   map.draw(p, "x (m)", "y (m)", "%g", "%g", 5, 5);
   p.clip({map.X(a.xmin), map.Y(a.ymax), map.X(a.xmax) - map.X(a.xmin), map.Y(a.ymin) - map.Y(a.ymax)});
@@ -284,11 +284,11 @@ void drawEpisodeFigure(Painter& p, const Box& box, const EpisodeFigure& e) {
     p.polyline(sx, sy, c, width);
     p.unclip();
   };
-  series(forces, [](const sim::LogRow& r) { return r.fc.norm(); }, colors::kFc, 1.0);
-  series(forces, [](const sim::LogRow& r) { return r.fo.norm(); }, colors::kFo, 1.0);
-  series(forces, [](const sim::LogRow& r) { return r.f.norm(); }, colors::kForce, 1.2);
-  series(dist, [](const sim::LogRow& r) { return r.lambda_o; }, colors::kObstacle, 1.2);
-  series(dist, [](const sim::LogRow& r) { return r.lambda_p; }, colors::kPath, 1.0);
+  series(forces, [](const io::LogRow& r) { return r.fc.norm(); }, colors::kFc, 1.0);
+  series(forces, [](const io::LogRow& r) { return r.fo.norm(); }, colors::kFo, 1.0);
+  series(forces, [](const io::LogRow& r) { return r.f.norm(); }, colors::kForce, 1.2);
+  series(dist, [](const io::LogRow& r) { return r.lambda_o; }, colors::kObstacle, 1.2);
+  series(dist, [](const io::LogRow& r) { return r.lambda_p; }, colors::kPath, 1.0);
   const double la = e.params.guidance.lambda_a;
   if (la < 2.0) p.line(dist.X(0), dist.Y(la), dist.X(t_end), dist.Y(la), colors::kBound, 0.8, 3);
   legend(p, rx + rw, box.y + 26, {{colors::kForce, "|f|"}, {colors::kFc, "|k·f_c|"}, {colors::kFo, "|k·f_o|"}}, true);

@@ -34,7 +34,7 @@ std::string summaryCaption(const std::string& scenario, const std::string& outco
   return scenario + ": " + outcome + buf;
 }
 
-EpisodeRenderer::EpisodeRenderer(const sim::Scenario& scenario, const core::Params& params, RenderOptions options,
+EpisodeRenderer::EpisodeRenderer(const io::Scenario& scenario, const core::Params& params, RenderOptions options,
                                  fs::path video, fs::path summary_png)
     : options_((checkRenderOptions(options), options)),
       summary_path_(std::move(summary_png)),
@@ -55,10 +55,10 @@ EpisodeRenderer::EpisodeRenderer(const sim::Scenario& scenario, const core::Para
 
 EpisodeRenderer::~EpisodeRenderer() = default;  // an unfinished writer removes its .partial file
 
-void EpisodeRenderer::plan(const sim::PlanEvent& e) { trace_.plan(e); }
-void EpisodeRenderer::path(const sim::PathEvent& e) { trace_.path(e); }
+void EpisodeRenderer::plan(const io::PlanEvent& e) { trace_.plan(e); }
+void EpisodeRenderer::path(const io::PathEvent& e) { trace_.path(e); }
 
-void EpisodeRenderer::step(const sim::LogRow& row) {
+void EpisodeRenderer::step(const io::LogRow& row) {
   if (!started_) {
     started_ = true;
     t0_ = now();
@@ -97,26 +97,26 @@ void EpisodeRenderer::finish(const std::string& caption) {
   stats_.wall_s = now() - t0_;
 }
 
-VideoRecorder::VideoRecorder(const sim::Scenario& scenario, const core::Params& params, RenderOptions options,
+VideoRecorder::VideoRecorder(const io::Scenario& scenario, const core::Params& params, RenderOptions options,
                              fs::path video, fs::path summary_png)
     : renderer_(scenario, params, std::move(options), std::move(video), std::move(summary_png)) {}
 
 void VideoRecorder::onPlan(const core::PlanResult& result, double t) {
   // Through the text of plans.csv and paths.csv: the live frames equal `conav render --log`.
-  renderer_.plan(sim::parsePlanRow(sim::formatPlanRow(next_step_, t, result)));
+  renderer_.plan(io::parsePlanRow(io::formatPlanRow(next_step_, t, result)));
   planned_ = true;
 }
 
-void VideoRecorder::onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) {
+void VideoRecorder::onStep(const io::StepRecord& record, const core::GuidanceController& guidance) {
   if (tracker_.changed(guidance.path(), planned_))
-    renderer_.path(sim::parsePathRows(sim::formatPathRows(record.step, record.t, guidance.path())));
+    renderer_.path(io::parsePathRows(io::formatPathRows(record.step, record.t, guidance.path())));
   planned_ = false;
   next_step_ = record.step + 1;
-  renderer_.step(sim::quantizeRecord(record));
+  renderer_.step(io::quantizeRecord(record));
 }
 
-void VideoRecorder::onEnd(const sim::EpisodeSummary& summary) {
-  renderer_.finish(summaryCaption(summary.scenario, sim::toString(summary.outcome), summary.duration_s));
+void VideoRecorder::onEnd(const io::EpisodeSummary& summary) {
+  renderer_.finish(summaryCaption(summary.scenario, io::toString(summary.outcome), summary.duration_s));
 }
 
 EpisodeFiles readEpisodeFiles(const fs::path& dir, const std::optional<core::Params>& params) {
@@ -130,12 +130,12 @@ EpisodeFiles readEpisodeFiles(const fs::path& dir, const std::optional<core::Par
     throw RenderError("--log " + dir.string() + ": no log.csv in it (an unfinished run leaves log.csv.partial; "
                       "run `conav run ... --out " + dir.string() + "` again)");
   try {
-    sim::checkRunFormat(dir);
+    io::checkRunFormat(dir);
     if (fs::exists(dir / "plans.csv") && fs::exists(dir / "paths.csv")) {
-      f.paths = sim::readPathLog(dir);
+      f.paths = io::readPathLog(dir);
       f.has_paths = true;
     }
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     throw RenderError(e.what());
   }
   if (params) {
@@ -150,7 +150,7 @@ EpisodeFiles readEpisodeFiles(const fs::path& dir, const std::optional<core::Par
   if (!fs::exists(scenario))
     throw RenderError("--log " + dir.string() + ": no scenario.yaml in it (`conav run` writes one)");
   try {
-    f.scenario = sim::loadScenario(scenario.string(), f.params);
+    f.scenario = io::loadScenario(scenario.string(), f.params);
   } catch (const std::exception& e) {
     throw RenderError(e.what());
   }
@@ -173,17 +173,17 @@ EpisodeReplay::EpisodeReplay(const EpisodeFiles& files, const RenderOptions& opt
                              const fs::path& summary_png)
     : files_(files), renderer_(files.scenario, files.params, options, video, summary_png), log_([&] {
         try {
-          return sim::LogReader(files.log);
-        } catch (const sim::LogError& e) {
+          return io::LogReader(files.log);
+        } catch (const io::LogError& e) {
           throw RenderError(e.what());
         }
       }()) {}
 
 bool EpisodeReplay::advance() {
-  sim::LogRow row;
+  io::LogRow row;
   try {
     if (!log_.next(row)) return false;
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     throw RenderError(e.what());
   }
   // Episode order for step s: its plan, its path change, its row.

@@ -5,7 +5,7 @@
 
 namespace conav::render {
 
-EpisodeTrace::EpisodeTrace(const sim::Scenario& scenario, const core::Params& params, TraceOptions options)
+EpisodeTrace::EpisodeTrace(const io::Scenario& scenario, const core::Params& params, TraceOptions options)
     : params_(params), options_(options) {
   state_.start = scenario.start;
   state_.goal = scenario.goal;
@@ -27,7 +27,7 @@ EpisodeTrace::EpisodeTrace(const sim::Scenario& scenario, const core::Params& pa
   mark_every_ = std::max<std::int64_t>(1, std::llround(options_.mark_period / dt));
 }
 
-void EpisodeTrace::plan(const sim::PlanEvent& e) {
+void EpisodeTrace::plan(const io::PlanEvent& e) {
   state_.has_plan = true;
   state_.plan_status = e.status;
   state_.plan_t = e.t;
@@ -38,9 +38,9 @@ void EpisodeTrace::plan(const sim::PlanEvent& e) {
   if (e.status != core::PlanStatus::Found) ++state_.plan_failures;
 }
 
-void EpisodeTrace::path(const sim::PathEvent& e) { state_.path = e.poses; }
+void EpisodeTrace::path(const io::PathEvent& e) { state_.path = e.poses; }
 
-void EpisodeTrace::step(const sim::LogRow& r) {
+void EpisodeTrace::step(const io::LogRow& r) {
   OverlayState& s = state_;
   s.t = r.t;
   s.step = r.step;

@@ -37,10 +37,10 @@ Image halve(const Image& in) {
 }
 
 std::vector<GoldenFrame> renderGoldenCase(const GoldenCase& golden, const fs::path& source_dir) {
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   try {
     spec.params = config::loadParams((source_dir / "configs/paper.yaml").string());
-    spec.scenario = sim::loadScenario((source_dir / golden.scenario).string(), spec.params);
+    spec.scenario = io::loadScenario((source_dir / golden.scenario).string(), spec.params);
   } catch (const std::exception& e) {
     throw RenderError(std::string("golden case ") + golden.name + ": " + e.what());
   }

@@ -88,7 +88,7 @@ struct OffscreenRenderer::Gl {
   }
 };
 
-OffscreenRenderer::OffscreenRenderer(const sim::Scenario& scenario, const core::Params& params, int width, int height,
+OffscreenRenderer::OffscreenRenderer(const io::Scenario& scenario, const core::Params& params, int width, int height,
                                      const std::string& models_dir)
     : params_(params), width_(width), height_(height) {
   checkResolution(width, height);

@@ -31,7 +31,7 @@
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/obstacles.hpp"
 #include "conav/rt/timing.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace fs = std::filesystem;
 using conav::rt::Clock;
@@ -95,10 +95,10 @@ int main(int argc, char** argv) {
   }
 
   conav::core::Params params;
-  conav::sim::Scenario scenario;
+  conav::io::Scenario scenario;
   try {
     params = conav::config::loadParams(config);
-    scenario = conav::sim::loadScenario(scenario_file, params);
+    scenario = conav::io::loadScenario(scenario_file, params);
     fs::create_directories(out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav_ros_sim_robot: %s\n", e.what());

@@ -37,7 +37,7 @@
 #include "conav/core/pilot.hpp"
 #include "conav/rt/haptic_mapping.hpp"
 #include "conav/rt/timing.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace fs = std::filesystem;
 using conav::rt::Clock;
@@ -115,10 +115,10 @@ int main(int argc, char** argv) {
   }
 
   conav::core::Params params;
-  conav::sim::Scenario scenario;
+  conav::io::Scenario scenario;
   try {
     params = conav::config::loadParams(config);
-    scenario = conav::sim::loadScenario(scenario_file, params);
+    scenario = conav::io::loadScenario(scenario_file, params);
     map.center = parseVec3(center);
     map.forward = conav::rt::parseAxis(forward_axis);
     map.left = conav::rt::parseAxis(left_axis);

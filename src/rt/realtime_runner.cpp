@@ -12,7 +12,7 @@
 #include "conav/core/realtime_planner.hpp"
 #include "conav/rt/spsc_queue.hpp"
 #include "conav/sim/episode_step.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 
 namespace conav::rt {
 
@@ -332,7 +332,7 @@ sim::EpisodeSummary RealtimeRunner::run(const std::atomic<bool>& stop) {
   }
   const std::string log_error = writer->error();
   writer.reset();
-  if (!log_error.empty()) throw sim::OutputError(log_error);
+  if (!log_error.empty()) throw io::OutputError(log_error);
   for (auto* o : observers_) o->onEnd(sum);
   return sum;
 }

@@ -1,16 +1,11 @@
-# conav::sim — scenarios, the episode runner and its logs; the MuJoCo plant
-# and stylus operator join here (needs core, yaml-cpp, nlohmann-json, MuJoCo).
+# conav::sim — the episode runner and its step, the lab's latency models; the MuJoCo plant and stylus
+# operator join here (needs core, io, MuJoCo). Scenarios and logs are conav::io's.
 add_library(conav_sim
-  scenario.cpp
   episode.cpp
   episode_step.cpp
-  logs.cpp
-  log_reader.cpp
   episode_setup.cpp
   velocity_estimator.cpp
   latency.cpp
-  batch.cpp
-  sweep.cpp
 )
 if(CONAV_WITH_MUJOCO)
   find_package(mujoco REQUIRED)  # Debian: libmujoco-dev (+ libqhull-dev to configure)
@@ -25,7 +20,7 @@ if(CONAV_WITH_MUJOCO)
 endif()
 add_library(conav::sim ALIAS conav_sim)
 set_target_properties(conav_sim PROPERTIES EXPORT_NAME sim)
-target_link_libraries(conav_sim PUBLIC conav_core conav_config PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(conav_sim PUBLIC conav_core conav_config conav_io)
 conav_warnings(conav_sim)
 install(TARGETS conav_sim EXPORT conavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

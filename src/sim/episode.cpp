@@ -50,25 +50,6 @@ void StandstillTracker::add(double t, const core::Vec2& p) {
   longest_ = std::max(longest_, t - since_);
 }
 
-const char* toString(Outcome o) {
-  switch (o) {
-    case Outcome::ReachedGoal: return "reached_goal";
-    case Outcome::Collided: return "collided";
-    case Outcome::Timeout: return "timeout";
-    case Outcome::OperatorStopped: return "operator_stopped";
-    case Outcome::Error: return "error";
-  }
-  return "unknown";
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()));
-  const std::size_t i = rank < 1.0 ? 0 : std::min(v.size() - 1, static_cast<std::size_t>(rank) - 1);
-  return v[i];
-}
-
 DeterministicPlanSchedule::DeterministicPlanSchedule(const core::Params& params, std::uint64_t seed,
                                                      bool skip_discarded)
     : every_(std::max<std::int64_t>(1, std::llround(params.sim.replan_period / params.sim.dt))),

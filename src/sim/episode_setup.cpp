@@ -13,60 +13,13 @@
 
 namespace conav::sim {
 
-namespace {
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-[[noreturn]] void unknown(const char* what, const std::string& value, const std::vector<std::string>& names) {
-  throw std::invalid_argument(std::string("unknown ") + what + " '" + value + "' (expected one of: " +
-                              joined(names) + ")");
-}
-
-}  // namespace
-
-const std::vector<std::string>& plantNames() {
-  #ifdef CONAV_WITH_MUJOCO
-  static const std::vector<std::string> n{"kinematic", "mujoco"};
-#else
-  static const std::vector<std::string> n{"kinematic"};
-#endif
-  return n;
-}
-const std::vector<std::string>& operatorNames() {
-  #ifdef CONAV_WITH_MUJOCO
-  static const std::vector<std::string> n{"pilot", "stylus"};
-#else
-  static const std::vector<std::string> n{"pilot"};
-#endif
-  return n;
-}
-const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> n{"nh-rrt", "rs-rrt", "direct"};
-  return n;
-}
-const std::vector<std::string>& conditionNames() {
-  static const std::vector<std::string> n{"proposed", "collision-only", "none"};
-  return n;
-}
-
-core::GuidanceMode parseCondition(const std::string& c) {
-  if (c == "proposed") return core::GuidanceMode::Proposed;
-  if (c == "collision-only") return core::GuidanceMode::CollisionOnly;
-  if (c == "none") return core::GuidanceMode::None;
-  unknown("condition", c, conditionNames());
-}
-
 std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec) {
   if (spec.plant == "kinematic")
     return std::make_unique<core::KinematicPlant>(spec.params.robot.radius, spec.scenario.obstacles);
 #ifdef CONAV_WITH_MUJOCO
   if (spec.plant == "mujoco") return std::make_unique<MujocoPlant>(spec.scenario, spec.params);
 #endif
-  unknown("plant", spec.plant, plantNames());
+  io::unknownName("plant", spec.plant, plantNames());
 }
 
 std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
@@ -74,14 +27,14 @@ std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
 #ifdef CONAV_WITH_MUJOCO
   if (spec.op == "stylus") return std::make_unique<StylusOperator>(spec.params, spec.seed);
 #endif
-  unknown("operator", spec.op, operatorNames());
+  io::unknownName("operator", spec.op, operatorNames());
 }
 
 std::unique_ptr<core::LocalPlanner> makePlanner(const EpisodeSpec& spec) {
   if (spec.planner == "nh-rrt") return std::make_unique<core::NhRrtStarPlanner>(spec.params);
   if (spec.planner == "rs-rrt") return std::make_unique<core::ReedsSheppRrtStarPlanner>(spec.params);
   if (spec.planner == "direct") return std::make_unique<core::DirectRolloutPlanner>(spec.params);
-  unknown("planner", spec.planner, plannerNames());
+  io::unknownName("planner", spec.planner, plannerNames());
 }
 
 EpisodeSummary runEpisode(const EpisodeSpec& spec, const std::vector<EpisodeObserver*>& observers) {

@@ -16,7 +16,7 @@ void keepWarning(const char* text) { t_last_warning = text != nullptr ? text : "
 
 }  // namespace
 
-MujocoPlant::MujocoPlant(const Scenario& scenario, const core::Params& params, const std::string& models_dir)
+MujocoPlant::MujocoPlant(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir)
     : params_(params), scene_(std::make_unique<MujocoScene>(scenario, params, models_dir)) {
   mju_user_warning = keepWarning;
   reset(scenario.start);

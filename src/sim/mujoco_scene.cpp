@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "conav/core/number_format.hpp"
+
 namespace fs = std::filesystem;
 
 namespace conav::sim {
@@ -23,12 +25,7 @@ std::string readFile(const fs::path& path) {
   return os.str();
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return core::formatNumber(v, core::NumberFormat::General10); }
 
 // mjVFS is ~2 MB: keep it on the heap and always delete its files.
 struct Vfs {
@@ -104,8 +101,8 @@ ModelPtr loadModelText(const std::string& text, const std::vector<std::pair<std:
   return ModelPtr(m, mj_deleteModel);
 }
 
-std::string composeSceneXml(const Scenario& sc, const core::Params& params) {
-  const Arena a = sc.arena.value_or(Arena{-3.0, 3.0, -3.0, 3.0});
+std::string composeSceneXml(const io::Scenario& sc, const core::Params& params) {
+  const io::Arena a = sc.arena.value_or(io::Arena{-3.0, 3.0, -3.0, 3.0});
   const double cx = 0.5 * (a.xmin + a.xmax), cy = 0.5 * (a.ymin + a.ymax);
   const double hx = 0.5 * (a.xmax - a.xmin) + 1.0, hy = 0.5 * (a.ymax - a.ymin) + 1.0;
   // Top camera (fovy 45°): high enough that the arena plus 0.3 m fits a 4:3 frame.
@@ -154,7 +151,7 @@ std::string composeSceneXml(const Scenario& sc, const core::Params& params) {
   return x.str();
 }
 
-MujocoScene::MujocoScene(const Scenario& scenario, const core::Params& params, const std::string& models_dir)
+MujocoScene::MujocoScene(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir)
     : obstacles_(scenario.obstacles) {
   const fs::path dir(models_dir);
   auto m = loadModelText(composeSceneXml(scenario, params),

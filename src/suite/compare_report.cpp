@@ -6,7 +6,7 @@
 
 #include "conav/plot/plot.hpp"
 #include "conav/render/episode_render.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 #include "conav/suite/suite.hpp"
 
 namespace conav::suite {
@@ -84,7 +84,7 @@ std::string cell(const MetricChange& m) {
 void writeComparison(const fs::path& dir, const Comparison& comparison, const SuiteResult& baseline,
                      const SuiteResult& now, const CompareOptions& options,
                      const std::function<void(const std::string&)>& log) {
-  sim::prepareOutputDir(dir);
+  io::prepareOutputDir(dir);
   std::vector<Media> media(comparison.cases.size());
   render::RenderOptions half;
   half.video.width = options.width;
@@ -107,8 +107,8 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
     }
     // A case whose media cannot be made says why in the tables; the verdict and the exit code stand.
     try {
-      sim::prepareOutputDir(dir / "videos");
-      sim::prepareOutputDir(dir / "figures");
+      io::prepareOutputDir(dir / "videos");
+      io::prepareOutputDir(dir / "figures");
       const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
       const render::EpisodeFiles b_files = render::readEpisodeFiles(*after, std::nullopt);
       const auto before = c.baseline != nullptr && c.baseline->outcome != "error" ? runFolder(baseline, c.baseline)
@@ -188,7 +188,7 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
     text += media[i].video.empty() ? " " + md(media[i].note) + " |\n"
                                    : " [video](" + media[i].video + "), [figure](" + media[i].figure + ") |\n";
   }
-  sim::writeFileAtomic(dir / "compare.md", text);
+  io::writeFileAtomic(dir / "compare.md", text);
 
   // compare.html: one file, the media by relative path, so that a browser opens it from disk.
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>conav suite comparison</title>\n"
@@ -245,7 +245,7 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
   }
   if (open_table) h += "</table>\n";
   h += "</body></html>\n";
-  sim::writeFileAtomic(dir / "compare.html", h);
+  io::writeFileAtomic(dir / "compare.html", h);
 
   // compare.json, for a lab's own CI scripts.
   json j;
@@ -268,7 +268,7 @@ void writeComparison(const fs::path& dir, const Comparison& comparison, const Su
                           {"figure", media[i].figure},
                           {"still", media[i].still}});
   }
-  sim::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  io::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace conav::suite

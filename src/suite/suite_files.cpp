@@ -16,9 +16,11 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/config/yaml_key.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
+#include "conav/io/csv.hpp"
+#include "conav/core/number_format.hpp"
 
 namespace conav::suite {
 
@@ -42,21 +44,13 @@ VideoPolicy parseVideo(const std::string& s, const std::string& where) {
   throw SuiteError(where + "video: '" + s + "' (expected changed, all or none)");
 }
 
-std::string at(const YAML::Node& n) {
-  return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : "";
-}
+std::string at(const YAML::Node& n) { return config::yamlLine(n); }
 
-/// The keys of `map`, each checked to be a plain name in `allowed`.
+/// The keys of `map`, each checked to be a plain name in `allowed`; the first that is not throws.
 void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) {
-  for (const auto& kv : map) {
-    std::string k, why;
-    if (!config::scalarKey(kv.first, k, why)) throw SuiteError(where + why);
-    if (!allowed.count(k)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw SuiteError(where + "unknown key '" + k + "'" + at(kv.first) + " (allowed: " + list + ")");
-    }
-  }
+  std::vector<std::string> problems;
+  config::checkKeys(map, allowed, where, problems);
+  if (!problems.empty()) throw SuiteError(problems.front());
 }
 
 std::string scalar(const YAML::Node& n, const std::string& what) {
@@ -137,12 +131,41 @@ fs::path relativeTo(const fs::path& file, const std::string& p) {
   return path.is_absolute() ? path : (file.parent_path() / path).lexically_normal();
 }
 
+/// The suite file's `tolerances:` into `tol` (keys left out keep their defaults).
+void readTolerances(const YAML::Node& t, const std::string& src, Tolerances& tol) {
+  if (!t.IsMap()) throw SuiteError(src + "tolerances: expected a map" + at(t));
+  checkKeys(t, {"time_to_goal_s", "closest_approach_m", "final_goal_distance_m", "max_force", "plan_failures"},
+            src + "tolerances: ");
+  if (t["time_to_goal_s"]) tol.time_to_goal_s = number(t["time_to_goal_s"], src + "tolerances.time_to_goal_s");
+  if (t["closest_approach_m"])
+    tol.closest_approach_m = number(t["closest_approach_m"], src + "tolerances.closest_approach_m");
+  if (t["final_goal_distance_m"])
+    tol.final_goal_distance_m = number(t["final_goal_distance_m"], src + "tolerances.final_goal_distance_m");
+  if (t["max_force"]) tol.max_force = number(t["max_force"], src + "tolerances.max_force");
+  if (t["plan_failures"])
+    tol.plan_failures = static_cast<int>(std::min<std::uint64_t>(
+        unsignedValue(t["plan_failures"], src + "tolerances.plan_failures"), 1000000));
+}
+
+/// The suite file's `defaults:` (plant, operator, planner, condition) over EpisodeSpec's.
+io::EpisodeSpec readDefaults(const YAML::Node& d, const std::string& src) {
+  io::EpisodeSpec defaults;
+  if (!d) return defaults;
+  if (!d.IsMap()) throw SuiteError(src + "defaults: expected a map" + at(d));
+  checkKeys(d, {"plant", "operator", "planner", "condition"}, src + "defaults: ");
+  if (d["plant"]) defaults.plant = scalar(d["plant"], src + "defaults.plant");
+  if (d["operator"]) defaults.op = scalar(d["operator"], src + "defaults.operator");
+  if (d["planner"]) defaults.planner = scalar(d["planner"], src + "defaults.planner");
+  if (d["condition"]) defaults.condition = scalar(d["condition"], src + "defaults.condition");
+  return defaults;
+}
+
 }  // namespace
 
 std::string Suite::identity() const {
   std::string s;
   for (const Case& c : cases)
-    s += c.name + "\n" + sim::dumpScenario(c.spec.scenario) + c.spec.plant + " " + c.spec.op + " " +
+    s += c.name + "\n" + io::dumpScenario(c.spec.scenario) + c.spec.plant + " " + c.spec.op + " " +
          c.spec.planner + " " + c.spec.condition + " " + std::to_string(c.spec.seed) + "\n" +
          config::dumpParams(c.spec.params) + "---\n";
   return s;
@@ -175,30 +198,8 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
   }
   s.config_text = config::dumpParams(s.params);
   if (root["video"]) s.video = parseVideo(scalar(root["video"], src + "video"), src);
-  if (const YAML::Node t = root["tolerances"]) {
-    if (!t.IsMap()) throw SuiteError(src + "tolerances: expected a map" + at(t));
-    checkKeys(t, {"time_to_goal_s", "closest_approach_m", "final_goal_distance_m", "max_force", "plan_failures"},
-              src + "tolerances: ");
-    Tolerances& tol = s.tolerances;
-    if (t["time_to_goal_s"]) tol.time_to_goal_s = number(t["time_to_goal_s"], src + "tolerances.time_to_goal_s");
-    if (t["closest_approach_m"])
-      tol.closest_approach_m = number(t["closest_approach_m"], src + "tolerances.closest_approach_m");
-    if (t["final_goal_distance_m"])
-      tol.final_goal_distance_m = number(t["final_goal_distance_m"], src + "tolerances.final_goal_distance_m");
-    if (t["max_force"]) tol.max_force = number(t["max_force"], src + "tolerances.max_force");
-    if (t["plan_failures"])
-      tol.plan_failures = static_cast<int>(std::min<std::uint64_t>(
-          unsignedValue(t["plan_failures"], src + "tolerances.plan_failures"), 1000000));
-  }
-  sim::EpisodeSpec defaults;
-  if (const YAML::Node d = root["defaults"]) {
-    if (!d.IsMap()) throw SuiteError(src + "defaults: expected a map" + at(d));
-    checkKeys(d, {"plant", "operator", "planner", "condition"}, src + "defaults: ");
-    if (d["plant"]) defaults.plant = scalar(d["plant"], src + "defaults.plant");
-    if (d["operator"]) defaults.op = scalar(d["operator"], src + "defaults.operator");
-    if (d["planner"]) defaults.planner = scalar(d["planner"], src + "defaults.planner");
-    if (d["condition"]) defaults.condition = scalar(d["condition"], src + "defaults.condition");
-  }
+  if (const YAML::Node t = root["tolerances"]) readTolerances(t, src, s.tolerances);
+  const io::EpisodeSpec defaults = readDefaults(root["defaults"], src);
   const YAML::Node cases = root["cases"];
   if (!cases || !cases.IsSequence() || cases.size() == 0)
     throw SuiteError(src + "cases: expected a non-empty list of {name, scenario | random, ...}");
@@ -239,12 +240,12 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
     try {
       if (c["random"]) {
         const std::uint64_t scene = unsignedValue(c["random"], where + "random");
-        base.spec.scenario = sim::randomScenario(scene, base.spec.params);
+        base.spec.scenario = io::randomScenario(scene, base.spec.params);
         base.scene = "random seed " + std::to_string(scene);
         base.spec.seed = scene;  // as `conav run --seed N`
       } else {
         const fs::path f = relativeTo(file, scalar(c["scenario"], where + "scenario"));
-        base.spec.scenario = sim::loadScenario(f.string(), base.spec.params);
+        base.spec.scenario = io::loadScenario(f.string(), base.spec.params);
         base.scene = f.string();
       }
     } catch (const SuiteError&) {
@@ -256,15 +257,15 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
     if (c["operator"]) base.spec.op = scalar(c["operator"], where + "operator");
     if (c["planner"]) base.spec.planner = scalar(c["planner"], where + "planner");
     if (c["condition"]) base.spec.condition = scalar(c["condition"], where + "condition");
-    checkName(base.spec.op, sim::operatorNames(), where + "operator");
-    checkName(base.spec.planner, sim::plannerNames(), where + "planner");
-    checkName(base.spec.condition, sim::conditionNames(), where + "condition");
+    checkName(base.spec.op, io::operatorNames(), where + "operator");
+    checkName(base.spec.planner, io::plannerNames(), where + "planner");
+    checkName(base.spec.condition, io::conditionNames(), where + "condition");
     const bool several = static_cast<bool>(c["plants"]);
     const std::vector<std::string> plants =
         several ? names(c["plants"], where + "plants")
                 : std::vector<std::string>{c["plant"] ? scalar(c["plant"], where + "plant") : defaults.plant};
     for (const std::string& plant : plants) {
-      checkName(plant, sim::plantNames(), where + "plant");
+      checkName(plant, io::plantNames(), where + "plant");
       Case k = base;
       k.spec.plant = plant;
       k.name = several ? name + "-" + plant : name;  // one case per plant
@@ -301,19 +302,7 @@ json tolerancesJson(const Tolerances& t) {
           {"plan_failures", t.plan_failures}};
 }
 
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
+std::string num(double v) { return core::formatNumber(v, core::NumberFormat::General9Words); }
 
 }  // namespace
 
@@ -354,11 +343,11 @@ std::string suiteCsv(const SuiteResult& r) {
       "case,scene,plant,operator,planner,condition,seed,outcome,duration_s,time_to_goal_s,closest_approach_m,"
       "final_goal_distance_m,max_force,plans,plan_failures,error,dir\n";
   for (const CaseMetrics& c : r.cases)
-    s += csvField(c.name) + "," + csvField(c.scene) + "," + c.plant + "," + c.op + "," + c.planner + "," +
+    s += io::csvField(c.name) + "," + io::csvField(c.scene) + "," + c.plant + "," + c.op + "," + c.planner + "," +
          c.condition + "," + std::to_string(c.seed) + "," + c.outcome + "," + num(c.duration_s) + "," +
          (c.time_to_goal_s >= 0 ? num(c.time_to_goal_s) : "") + "," + num(c.closest_approach_m) + "," +
          num(c.final_goal_distance_m) + "," + num(c.max_force) + "," + std::to_string(c.plans) + "," +
-         std::to_string(c.plan_failures) + "," + csvField(c.error) + "," + csvField(c.dir) + "\n";
+         std::to_string(c.plan_failures) + "," + io::csvField(c.error) + "," + io::csvField(c.dir) + "\n";
   return s;
 }
 

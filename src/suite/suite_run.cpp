@@ -4,10 +4,11 @@
 #include <memory>
 #include <vector>
 
+#include "conav/experiment/batch.hpp"
 #include "conav/render/episode_render.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
 #include "conav/suite/suite.hpp"
 
 namespace conav::suite {
@@ -19,18 +20,18 @@ namespace fs = std::filesystem;
 namespace {
 
 /// summary.json of a case's run folder, with the whole summary (plan times included).
-class SummaryWriter final : public sim::EpisodeObserver {
+class SummaryWriter final : public io::EpisodeObserver {
  public:
   explicit SummaryWriter(fs::path path) : path_(std::move(path)) {}
-  void onEnd(const sim::EpisodeSummary& summary) override { sim::writeFileAtomic(path_, sim::summaryJson(summary)); }
+  void onEnd(const io::EpisodeSummary& summary) override { io::writeFileAtomic(path_, io::summaryJson(summary)); }
 
  private:
   fs::path path_;
 };
 
-CaseMetrics metricsOf(const Case& c, const sim::TrialResult& r) {
+CaseMetrics metricsOf(const Case& c, const experiment::TrialResult& r) {
   CaseMetrics m;
-  const sim::EpisodeSummary& s = r.summary;
+  const io::EpisodeSummary& s = r.summary;
   m.name = c.name;
   m.scene = c.scene;
   m.plant = c.spec.plant;
@@ -39,7 +40,7 @@ CaseMetrics metricsOf(const Case& c, const sim::TrialResult& r) {
   m.condition = c.spec.condition;
   m.seed = c.spec.seed;
   m.sets = c.sets;
-  m.outcome = sim::toString(s.outcome);
+  m.outcome = io::toString(s.outcome);
   m.error = r.error;
   m.reached_goal = s.reached_goal;
   m.collided = s.collided;
@@ -56,10 +57,10 @@ CaseMetrics metricsOf(const Case& c, const sim::TrialResult& r) {
 
 }  // namespace
 
-SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool resume, const sim::ProgressFn& progress,
+SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool resume, const experiment::ProgressFn& progress,
                      const std::atomic<int>* stop) {
-  sim::prepareOutputDir(dir);
-  sim::BatchSpec spec;
+  io::prepareOutputDir(dir);
+  experiment::BatchSpec spec;
   spec.params = suite.params;
   spec.config_text = suite.config_text;
   spec.jobs = jobs;
@@ -70,18 +71,18 @@ SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool res
   fs::remove(dir / "suite.json", ec);
   fs::remove(dir / "suite.csv", ec);
   spec.meta.trials = static_cast<int>(suite.cases.size());
-  spec.meta.scenarios_hash = sim::textHash(suite.identity());  // the cases, so that --resume knows its suite
-  spec.run_trial = [&suite, &dir](const sim::BatchSpec& /*batch*/, int trial) {
+  spec.meta.scenarios_hash = experiment::textHash(suite.identity());  // the cases, so that --resume knows its suite
+  spec.run_trial = [&suite, &dir](const experiment::BatchSpec& /*batch*/, int trial) {
     const Case& c = suite.cases.at(static_cast<std::size_t>(trial));
     const fs::path out = dir / "cases" / c.name;
     std::error_code gone;
     fs::remove_all(out, gone);  // nothing of an earlier run of this case survives
-    sim::prepareOutputDir(out);
-    sim::writeFileAtomic(out / "scenario.yaml", sim::dumpScenario(c.spec.scenario));
-    sim::CsvLogWriter log(out / "log.csv", sim::logExtras(c.spec.params));
-    sim::PathLogWriter paths(out);
+    io::prepareOutputDir(out);
+    io::writeFileAtomic(out / "scenario.yaml", io::dumpScenario(c.spec.scenario));
+    io::CsvLogWriter log(out / "log.csv", io::logExtras(c.spec.params));
+    io::PathLogWriter paths(out);
     SummaryWriter summary(out / "summary.json");
-    std::vector<sim::EpisodeObserver*> observers{&log, &paths, &summary};
+    std::vector<io::EpisodeObserver*> observers{&log, &paths, &summary};
     std::unique_ptr<render::VideoRecorder> video;
     if (suite.video == VideoPolicy::All) {
       video = std::make_unique<render::VideoRecorder>(c.spec.scenario, c.spec.params, render::RenderOptions{},
@@ -89,12 +90,12 @@ SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool res
       observers.push_back(video.get());
     }
     try {
-      return sim::recordTrial(trial, c.spec, 0.05, observers);
+      return experiment::recordTrial(trial, c.spec, 0.05, observers);
     } catch (const std::exception& e) {  // an error row with the case's own identity; the suite goes on
-      return sim::errorTrial(trial, c.spec.seed, c.scene, c.spec, e.what());
+      return experiment::errorTrial(trial, c.spec.seed, c.scene, c.spec, e.what());
     }
   };
-  const sim::BatchResult b = sim::runBatchToDir(dir / "batch", spec, resume ? sim::Resume::Same : sim::Resume::Fresh,
+  const experiment::BatchResult b = experiment::runBatchToDir(dir / "batch", spec, resume ? experiment::Resume::Same : experiment::Resume::Fresh,
                                                 progress, stop);
   SuiteResult r;
   r.suite = suite.file.string();
@@ -102,9 +103,9 @@ SuiteResult runSuite(const Suite& suite, const fs::path& dir, int jobs, bool res
   r.video = suite.video;
   r.complete = b.complete;
   r.root = dir;
-  for (const sim::TrialResult& t : b.trials) r.cases.push_back(metricsOf(suite.cases.at(static_cast<std::size_t>(t.trial)), t));
-  sim::writeFileAtomic(dir / "suite.csv", suiteCsv(r));
-  sim::writeFileAtomic(dir / "suite.json", suiteJson(r));  // last: a folder with it holds its cases
+  for (const experiment::TrialResult& t : b.trials) r.cases.push_back(metricsOf(suite.cases.at(static_cast<std::size_t>(t.trial)), t));
+  io::writeFileAtomic(dir / "suite.csv", suiteCsv(r));
+  io::writeFileAtomic(dir / "suite.json", suiteJson(r));  // last: a folder with it holds its cases
   return r;
 }
 

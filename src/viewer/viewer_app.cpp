@@ -26,7 +26,7 @@
 #include "conav/render/overlays.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/mujoco_scene.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 #include "conav/viewer/input_script.hpp"
 #include "conav/viewer/live_input.hpp"
 #include "conav/viewer/session.hpp"
@@ -162,8 +162,8 @@ class ScenarioList {
 
  private:
   sim::Scenario loadCurrent() const {
-    return seeds_ ? sim::randomScenario(static_cast<std::uint64_t>(seed_), params_)
-                  : sim::loadScenario(files_[index_].string(), params_);
+    return seeds_ ? io::randomScenario(static_cast<std::uint64_t>(seed_), params_)
+                  : io::loadScenario(files_[index_].string(), params_);
   }
   core::Params params_;
   bool seeds_ = false;

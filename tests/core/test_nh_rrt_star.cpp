@@ -508,7 +508,7 @@ struct Scene {
   std::vector<Circle> obstacles;
 };
 
-// Paper-protocol scenes (sim::randomScenario seeds 21, 38, 69, 76, 91) where
+// Paper-protocol scenes (io::randomScenario seeds 21, 38, 69, 76, 91) where
 // the pilot collides with f_ω = 5 F·n and a 0.2 m turning radius for the
 // rollouts, on the paper's f_c.
 const std::vector<Scene>& failingScenes() {

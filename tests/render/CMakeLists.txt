@@ -5,7 +5,6 @@ function(conav_render_test name)
   target_link_libraries(${name} PRIVATE conav_render)
 endfunction()
 
-conav_render_test(test_render_log_reader test_log_reader.cpp)
 conav_render_test(test_render_overlays test_overlays.cpp)
 conav_render_test(test_render_offscreen test_offscreen.cpp)
 conav_render_test(test_render_video test_video.cpp)

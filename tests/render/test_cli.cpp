@@ -11,7 +11,7 @@
 
 #include "conav/render/episode_trace.hpp"
 #include "conav/render/video.hpp"
-#include "conav/sim/log_reader.hpp"
+#include "conav/io/log_reader.hpp"
 #include "support/conav_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -64,7 +64,7 @@ TEST(RenderCli, RunWithVideoWritesAPlayableVideoAndTheSummaryStill) {
   EXPECT_EQ(info.width, 160);
   EXPECT_EQ(info.height, 120);
   EXPECT_TRUE(info.faststart);
-  const double t_last = sim::readLog(out / "log.csv").back().t;
+  const double t_last = io::readLog(out / "log.csv").back().t;
   EXPECT_EQ(info.frames, render::FrameClock::frameCount(t_last, 10));
   EXPECT_NE(r.output.find("episode.mp4"), std::string::npos) << r.output;
 

@@ -11,7 +11,7 @@
 #include "conav/config/params_yaml.hpp"
 #include "conav/render/episode_render.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
@@ -30,10 +30,10 @@ std::string bytes(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-sim::EpisodeSpec showcase(const std::string& name) {
-  sim::EpisodeSpec spec;
+io::EpisodeSpec showcase(const std::string& name) {
+  io::EpisodeSpec spec;
   spec.params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
-  spec.scenario = sim::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/" + name + ".yaml", spec.params);
+  spec.scenario = io::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/" + name + ".yaml", spec.params);
   return spec;
 }
 
@@ -47,21 +47,21 @@ render::RenderOptions tiny(double fps) {
 
 // Runs the episode as `conav run --video` does and keeps every frame.
 struct LiveRun {
-  sim::EpisodeSummary summary;
+  io::EpisodeSummary summary;
   std::vector<render::Image> frames;
   render::RenderStats stats;
 };
 
-LiveRun runLive(const sim::EpisodeSpec& spec, const fs::path& dir, const render::RenderOptions& o) {
+LiveRun runLive(const io::EpisodeSpec& spec, const fs::path& dir, const render::RenderOptions& o) {
   LiveRun run;
-  sim::CsvLogWriter log(dir / "log.csv");
-  sim::PathLogWriter paths(dir);
+  io::CsvLogWriter log(dir / "log.csv");
+  io::PathLogWriter paths(dir);
   render::VideoRecorder video(spec.scenario, spec.params, o, dir / "episode.mp4", dir / "summary.png");
   video.renderer().setFrameHook(
       [&](std::int64_t, const render::OffscreenRenderer& r) { run.frames.push_back(r.image()); });
-  sim::writeFileAtomic(dir / "scenario.yaml", sim::dumpScenario(spec.scenario));
+  io::writeFileAtomic(dir / "scenario.yaml", io::dumpScenario(spec.scenario));
   run.summary = sim::runEpisode(spec, {&log, &paths, &video});
-  sim::writeFileAtomic(dir / "summary.json", sim::summaryJson(run.summary));
+  io::writeFileAtomic(dir / "summary.json", io::summaryJson(run.summary));
   run.stats = video.renderer().stats();
   return run;
 }
@@ -70,13 +70,13 @@ LiveRun runLive(const sim::EpisodeSpec& spec, const fs::path& dir, const render:
 
 TEST(EpisodeRender, ReplayGivesTheLiveFramesAndBytes) {
   const fs::path dir = tempDir("replay");
-  const sim::EpisodeSpec spec = showcase("showcase_gap");
+  const io::EpisodeSpec spec = showcase("showcase_gap");
   const LiveRun live = runLive(spec, dir, tiny(10));
   ASSERT_GT(live.summary.steps, 1000);
   ASSERT_TRUE(fs::exists(dir / "episode.mp4"));
   ASSERT_TRUE(fs::exists(dir / "summary.png"));
 
-  const std::vector<sim::LogRow> rows = sim::readLog(dir / "log.csv");
+  const std::vector<io::LogRow> rows = io::readLog(dir / "log.csv");
   ASSERT_FALSE(rows.empty());
   const std::int64_t expected = render::FrameClock::frameCount(rows.back().t, 10);
   EXPECT_EQ(live.stats.frames, expected);
@@ -85,14 +85,14 @@ TEST(EpisodeRender, ReplayGivesTheLiveFramesAndBytes) {
 
   const render::EpisodeFiles files = render::readEpisodeFiles(dir, std::nullopt);
   EXPECT_TRUE(files.has_paths);
-  EXPECT_NE(files.caption.find(sim::toString(live.summary.outcome)), std::string::npos) << files.caption;
+  EXPECT_NE(files.caption.find(io::toString(live.summary.outcome)), std::string::npos) << files.caption;
   std::vector<render::Image> replayed;
   {
     render::EpisodeRenderer r(files.scenario, files.params, tiny(10), dir / "replay.mp4", dir / "replay.png");
     r.setFrameHook([&](std::int64_t, const render::OffscreenRenderer& rr) { replayed.push_back(rr.image()); });
-    sim::LogReader log(files.log);
+    io::LogReader log(files.log);
     std::size_t plan = 0, path = 0;
-    sim::LogRow row;
+    io::LogRow row;
     while (log.next(row)) {
       while (plan < files.paths.plans.size() && files.paths.plans[plan].step <= row.step)
         r.plan(files.paths.plans[plan++]);
@@ -114,12 +114,12 @@ TEST(EpisodeRender, ReplayGivesTheLiveFramesAndBytes) {
 
 TEST(EpisodeRender, DecodedFramesShowRobotAndObstaclesWhereTheLogSays) {
   const fs::path dir = tempDir("where");
-  const sim::EpisodeSpec spec = showcase("showcase_slalom");
+  const io::EpisodeSpec spec = showcase("showcase_slalom");
   render::RenderOptions o;  // 640x480: the robot is ~10 px across
   o.video.fps = 5;
   o.overlays = render::parseOverlayToggles("none");  // nothing drawn over the robot
   runLive(spec, dir, o);
-  const std::vector<sim::LogRow> rows = sim::readLog(dir / "log.csv");
+  const std::vector<io::LogRow> rows = io::readLog(dir / "log.csv");
   render::OffscreenRenderer projector(spec.scenario, spec.params, 640, 480);  // same scene, same top camera
   const std::int64_t frames = render::probeVideo(dir / "episode.mp4").frames;
   ASSERT_GT(frames, 10);
@@ -151,15 +151,15 @@ TEST(EpisodeRender, DecodedFramesShowRobotAndObstaclesWhereTheLogSays) {
 
 TEST(EpisodeRender, FrameCountFollowsTheFrameRate) {
   const fs::path dir = tempDir("fps");
-  const sim::EpisodeSpec spec = showcase("showcase_slalom");
+  const io::EpisodeSpec spec = showcase("showcase_slalom");
   {
-    sim::CsvLogWriter log(dir / "log.csv");
-    sim::PathLogWriter paths(dir);
-    sim::writeFileAtomic(dir / "scenario.yaml", sim::dumpScenario(spec.scenario));
+    io::CsvLogWriter log(dir / "log.csv");
+    io::PathLogWriter paths(dir);
+    io::writeFileAtomic(dir / "scenario.yaml", io::dumpScenario(spec.scenario));
     sim::runEpisode(spec, {&log, &paths});
   }
   const render::EpisodeFiles files = render::readEpisodeFiles(dir, std::nullopt);
-  const double t_last = sim::readLog(dir / "log.csv").back().t;
+  const double t_last = io::readLog(dir / "log.csv").back().t;
   for (double fps : {4.0, 25.0}) {
     const render::RenderStats s = render::renderEpisodeFiles(files, tiny(fps), dir / "v.mp4", {});
     EXPECT_EQ(s.frames, static_cast<std::int64_t>(std::floor(t_last * fps + 1e-6)) + 1) << fps;
@@ -172,7 +172,7 @@ TEST(EpisodeRender, FrameCountFollowsTheFrameRate) {
 
 TEST(EpisodeRender, SummaryStillShowsTheWholeEpisode) {
   const fs::path dir = tempDir("summary");
-  const sim::EpisodeSpec spec = showcase("showcase_gap");
+  const io::EpisodeSpec spec = showcase("showcase_gap");
   runLive(spec, dir, tiny(5));
   const render::Image still = render::readPng(dir / "summary.png");
   ASSERT_EQ(still.width, 160);
@@ -196,7 +196,7 @@ TEST(EpisodeRender, MissingFilesAreNamed) {
   };
   EXPECT_NE(message(dir / "nope", std::nullopt).find("no such episode folder"), std::string::npos);
   EXPECT_NE(message(dir, std::nullopt).find("no log.csv"), std::string::npos);
-  std::ofstream(dir / "log.csv") << sim::logCsvHeader() << "\n";
+  std::ofstream(dir / "log.csv") << io::logCsvHeader() << "\n";
   EXPECT_NE(message(dir, std::nullopt).find("--config"), std::string::npos);  // no config.yaml: parameters unknown
   EXPECT_NE(message(dir, core::Params{}).find("no scenario.yaml"), std::string::npos);
 }

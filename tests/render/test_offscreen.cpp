@@ -8,7 +8,7 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/render/offscreen.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 using namespace conav;
 using render::Camera;
@@ -17,8 +17,8 @@ namespace {
 
 struct Fixture {
   core::Params params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
-  sim::Scenario scenario =
-      sim::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml", params);
+  io::Scenario scenario =
+      io::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml", params);
 };
 
 Fixture& fixture() {

@@ -226,20 +226,20 @@ TEST(Overlays, HudTextAndPlotScale) {
 }
 
 TEST(EpisodeTrace, SamplesHistoryOnStepsAndDistances) {
-  sim::Scenario sc;
+  io::Scenario sc;
   sc.start = {0, 0, 0};
   sc.goal = {3, 0, 0};
   core::Params p;  // dt = 1 ms
   render::TraceOptions o;
   render::EpisodeTrace trace(sc, p, o);
-  sim::PlanEvent plan;
+  io::PlanEvent plan;
   plan.status = core::PlanStatus::NoPath;
   trace.plan(plan);
-  sim::PathEvent path;
+  io::PathEvent path;
   path.poses = {{0, 0, 0}, {1, 0, 0}};
   trace.path(path);
   for (int i = 0; i <= 1000; ++i) {  // 1 s at 0.5 m/s, a force of 1 in f_v
-    sim::LogRow r;
+    io::LogRow r;
     r.step = i;
     r.t = 0.001 * i;
     r.pose = {0.0005 * i, 0.0, 0.0};

@@ -12,7 +12,7 @@
 #include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/pilot.hpp"
 #include "conav/sim/episode.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
@@ -26,9 +26,9 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-sim::EpisodeSummary runTo(const fs::path& dir, std::uint64_t seed, core::GuidanceMode mode = core::GuidanceMode::Proposed) {
+io::EpisodeSummary runTo(const fs::path& dir, std::uint64_t seed, core::GuidanceMode mode = core::GuidanceMode::Proposed) {
   const core::Params params;
-  const sim::Scenario scenario = sim::randomScenario(seed, params);
+  const io::Scenario scenario = io::randomScenario(seed, params);
   core::KinematicPlant plant(params.robot.radius, scenario.obstacles);
   core::ReasonableHumanOperator op(params.pilot);
   core::DirectRolloutPlanner planner(params);
@@ -36,8 +36,8 @@ sim::EpisodeSummary runTo(const fs::path& dir, std::uint64_t seed, core::Guidanc
   opt.seed = seed;
   opt.mode = mode;
   sim::EpisodeRunner runner(params, plant, op, planner, scenario, opt);
-  sim::prepareOutputDir(dir);
-  sim::CsvLogWriter log(dir / "log.csv");
+  io::prepareOutputDir(dir);
+  io::CsvLogWriter log(dir / "log.csv");
   runner.addObserver(&log);
   return runner.run();
 }
@@ -71,7 +71,7 @@ TEST(Episode, LogHasOneRowPerForceUpdate) {
 
 TEST(Episode, TerminatesAtTheGoalWithinStopDistance) {
   const auto s = runTo(fs::path(testing::TempDir()) / "conav_ep_goal", 3);
-  ASSERT_TRUE(s.reached_goal) << sim::toString(s.outcome);
+  ASSERT_TRUE(s.reached_goal) << io::toString(s.outcome);
   EXPECT_LE(s.final_goal_distance, 0.25);
   EXPECT_GT(s.plans, 0);
   EXPECT_NEAR(s.duration_s, s.steps * 0.001, 1e-6);
@@ -107,9 +107,9 @@ class BrakingKinematicPlant final : public core::Plant {
   core::KinematicPlant inner_;
 };
 
-struct BrakingSeen final : sim::EpisodeObserver {
+struct BrakingSeen final : io::EpisodeObserver {
   std::vector<double> seen;
-  void onStep(const sim::StepRecord& /*record*/, const core::GuidanceController& guidance) override {
+  void onStep(const io::StepRecord& /*record*/, const core::GuidanceController& guidance) override {
     if (seen.empty() || seen.back() != guidance.brakingDeceleration()) seen.push_back(guidance.brakingDeceleration());
   }
 };
@@ -118,7 +118,7 @@ struct BrakingSeen final : sim::EpisodeObserver {
 
 TEST(Episode, GuidanceTakesItsPlantsBrakingLimit) {
   const core::Params params;
-  const sim::Scenario scenario = sim::randomScenario(4, params);
+  const io::Scenario scenario = io::randomScenario(4, params);
   core::ReasonableHumanOperator op(params.pilot);
   core::DirectRolloutPlanner planner(params);
   core::KinematicPlant kinematic(params.robot.radius, scenario.obstacles);
@@ -135,10 +135,10 @@ TEST(Episode, GuidanceTakesItsPlantsBrakingLimit) {
 }
 
 TEST(Logs, SummaryJsonHasTheFields) {
-  sim::EpisodeSummary s;
+  io::EpisodeSummary s;
   s.reached_goal = true;
   s.min_obstacle_distance = 0.3;
-  const std::string j = sim::summaryJson(s);
+  const std::string j = io::summaryJson(s);
   for (const char* key : {"reached_goal", "collided", "min_obstacle_distance", "min_clearance",
                           "final_goal_distance", "duration_s", "steps", "plans", "plan_failures", "max_force",
                           "seed", "plant", "operator"})
@@ -147,9 +147,9 @@ TEST(Logs, SummaryJsonHasTheFields) {
 
 TEST(Logs, UnwritableOutputIsAClearError) {
   try {
-    sim::prepareOutputDir("/proc/conav-cannot-write-here");
+    io::prepareOutputDir("/proc/conav-cannot-write-here");
     FAIL() << "no error";
-  } catch (const sim::OutputError& e) {
+  } catch (const io::OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/conav-cannot-write-here"), std::string::npos);
   }
 }

@@ -15,8 +15,8 @@
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
 #include "conav/sim/latency.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
@@ -30,23 +30,23 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-struct PlansSeen final : sim::EpisodeObserver {
+struct PlansSeen final : io::EpisodeObserver {
   std::vector<double> plan_t;      // when a plan reached Algorithm 2
   double first_path_t = -1.0;      // first row with a path
   void onPlan(const core::PlanResult& /*result*/, double t) override { plan_t.push_back(t); }
-  void onStep(const sim::StepRecord& r, const core::GuidanceController& /*guidance*/) override {
+  void onStep(const io::StepRecord& r, const core::GuidanceController& /*guidance*/) override {
     if (r.has_path && first_path_t < 0.0) first_path_t = r.t;
   }
 };
 
 struct EpisodeRun {
-  sim::EpisodeSummary summary;
+  io::EpisodeSummary summary;
   std::string log;
   PlansSeen seen;
 };
 
 EpisodeRun runEpisode(const core::Params& params, std::uint64_t seed, const std::string& name) {
-  const sim::Scenario scenario = sim::randomScenario(seed, params);
+  const io::Scenario scenario = io::randomScenario(seed, params);
   core::KinematicPlant plant(params.robot.radius, scenario.obstacles);
   core::ReasonableHumanOperator op(params.pilot);
   core::DirectRolloutPlanner planner(params);
@@ -54,10 +54,10 @@ EpisodeRun runEpisode(const core::Params& params, std::uint64_t seed, const std:
   opt.seed = seed;
   sim::EpisodeRunner runner(params, plant, op, planner, scenario, opt);
   const fs::path dir = fs::path(testing::TempDir()) / ("conav_latency_" + name);
-  sim::prepareOutputDir(dir);
+  io::prepareOutputDir(dir);
   EpisodeRun out;
   {
-    sim::CsvLogWriter log(dir / "log.csv", sim::logExtras(params));
+    io::CsvLogWriter log(dir / "log.csv", io::logExtras(params));
     runner.addObserver(&log);
     runner.addObserver(&out.seen);
     out.summary = runner.run();
@@ -68,7 +68,7 @@ EpisodeRun runEpisode(const core::Params& params, std::uint64_t seed, const std:
 
 // The log without the columns after the standard ones.
 std::string standardColumns(const std::string& log) {
-  const std::string header = sim::logCsvHeader();
+  const std::string header = io::logCsvHeader();
   const auto n = static_cast<std::size_t>(std::count(header.begin(), header.end(), ','));
   std::istringstream in(log);
   std::string line, out;
@@ -101,7 +101,7 @@ TEST(Latency, AllZeroWritesTheStandardLog) {
   const core::Params params;
   EXPECT_FALSE(params.latency.any());
   const EpisodeRun a = runEpisode(params, 11, "zero");
-  EXPECT_EQ(a.log.substr(0, a.log.find('\n')), sim::logCsvHeader());
+  EXPECT_EQ(a.log.substr(0, a.log.find('\n')), io::logCsvHeader());
 }
 
 // Each model at a setting that changes nothing gives the zero run's log byte for byte: a planning latency
@@ -164,13 +164,13 @@ TEST(Latency, APoseLatencyShiftsTheGuidancesLambdaOByTau) {
   core::Params p;
   p.guidance.detection_radius = 100.0;  // every obstacle active: the guidance's λ_o is over all of them
   p.latency.pose_delay = 0.1;
-  const sim::Scenario scenario = sim::randomScenario(7, p);
+  const io::Scenario scenario = io::randomScenario(7, p);
   core::KinematicPlant plant(p.robot.radius, scenario.obstacles);
   core::ReasonableHumanOperator op(p.pilot);
   core::DirectRolloutPlanner planner(p);
   sim::EpisodeStep step(p, plant, op, scenario);
   sim::DeterministicPlans plans(p, planner, 7);
-  sim::EpisodeSummary identity;
+  io::EpisodeSummary identity;
   identity.seed = 7;
   step.reset(identity);
   sim::StepInput in;
@@ -204,10 +204,10 @@ TEST(Latency, SameSeedAndNoiseSameLogByteForByte) {
   EXPECT_EQ(a.log, b.log);
   EXPECT_NE(a.log, c.log);
   EXPECT_EQ(a.log.substr(0, a.log.find('\n')),
-            std::string(sim::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta");
+            std::string(io::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta");
   // The reader takes the lab columns; the force loop updated on 350 of every 1000 steps.
   const fs::path log = fs::path(testing::TempDir()) / "conav_latency_lab_a" / "log.csv";
-  EXPECT_EQ(static_cast<std::int64_t>(sim::readLog(log).size()), a.summary.steps);
+  EXPECT_EQ(static_cast<std::int64_t>(io::readLog(log).size()), a.summary.steps);
   std::istringstream in(a.log);
   std::string line;
   std::getline(in, line);
@@ -224,7 +224,7 @@ TEST(Latency, SameSeedAndNoiseSameLogByteForByte) {
 TEST(Latency, TheForceIsHeldBetweenForceLoopUpdates) {
   core::Params p;
   p.latency.force_rate = 350.0;
-  const sim::Scenario scenario = sim::randomScenario(4, p);
+  const io::Scenario scenario = io::randomScenario(4, p);
   core::KinematicPlant plant(p.robot.radius, scenario.obstacles);
   core::ReasonableHumanOperator op(p.pilot);
   core::DirectRolloutPlanner planner(p);
@@ -239,7 +239,7 @@ TEST(Latency, TheForceIsHeldBetweenForceLoopUpdates) {
   for (int k = 0; k < 2000; ++k) {
     in.t = plant.state().t;
     if (!step.tick(in, &plans)) break;
-    const sim::StepRecord& r = step.record();
+    const io::StepRecord& r = step.record();
     // Due where floor(k · dt · 350) moves on: steps 0, 3, 6, 9, 12, 15, 18, 20, ...
     EXPECT_EQ(r.force_updated, k == 0 || std::floor(k * 0.35 + 1e-9) != std::floor((k - 1) * 0.35 + 1e-9)) << k;
     if (r.force_updated) {

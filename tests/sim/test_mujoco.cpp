@@ -12,7 +12,7 @@
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/kinematic_plant.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 #include "conav/sim/mujoco_plant.hpp"
 #include "conav/sim/mujoco_scene.hpp"
 
@@ -64,7 +64,7 @@ TEST(MujocoModels, BadMjcfGivesMujocosErrorText) {
 
 TEST(MujocoScene, ComposesTheScenariosObstaclesWithoutFiles) {
   const core::Params params = paperParams();
-  sim::Scenario s = test::emptyScenario();
+  io::Scenario s = test::emptyScenario();
   s.obstacles = {{core::Vec2(1.0, 0.5), 0.3}, {core::Vec2(-1.0, -0.4), 0.45}};
   const fs::path dir = fs::temp_directory_path() / "conav_scene_test_cwd";
   fs::remove_all(dir);
@@ -249,7 +249,7 @@ TEST(MujocoPlant, AgreesWithTheKinematicModelWithoutObstacles) {
 
 TEST(MujocoPlant, ContactWithAnObstacleIsACollisionAndClearanceIsGeometric) {
   const core::Params params = paperParams();
-  sim::Scenario s = test::emptyScenario();
+  io::Scenario s = test::emptyScenario();
   s.obstacles = {{core::Vec2(1.0, 0.0), 0.3}};
   sim::MujocoPlant plant(s, params);
   plant.reset({0.0, 0.0, 0.0});
@@ -272,10 +272,10 @@ TEST(MujocoPlant, ContactWithAnObstacleIsACollisionAndClearanceIsGeometric) {
 }
 
 TEST(MujocoEpisode, SameSeedAndConfigGiveTheSameLogByteForByte) {
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   spec.params = paperParams();
   spec.params.sim.timeout = 1.5;
-  spec.scenario = sim::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/showcase_gap.yaml", spec.params);
+  spec.scenario = io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/showcase_gap.yaml", spec.params);
   spec.plant = "mujoco";
   spec.op = "stylus";
   spec.seed = 5;
@@ -283,8 +283,8 @@ TEST(MujocoEpisode, SameSeedAndConfigGiveTheSameLogByteForByte) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const char* name : {"a.csv", "b.csv"}) {
-    sim::CsvLogWriter log(dir / name);
-    const sim::EpisodeSummary s = sim::runEpisode(spec, {&log});
+    io::CsvLogWriter log(dir / name);
+    const io::EpisodeSummary s = sim::runEpisode(spec, {&log});
     EXPECT_EQ(s.plant, "mujoco");
     EXPECT_GT(s.steps, 1000);
   }

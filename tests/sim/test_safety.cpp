@@ -9,7 +9,7 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 using namespace conav;
 
@@ -28,18 +28,18 @@ core::Params papersMethod() {
   return p;
 }
 
-sim::EpisodeSummary run(const core::Params& params, const std::string& scene, const std::string& plant,
+io::EpisodeSummary run(const core::Params& params, const std::string& scene, const std::string& plant,
                         const std::string& op = "pilot") {
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   spec.params = params;
-  spec.scenario = sim::loadScenario(kSource + "/tests/sim/scenarios/" + scene + ".yaml", params);
+  spec.scenario = io::loadScenario(kSource + "/tests/sim/scenarios/" + scene + ".yaml", params);
   spec.plant = plant;
   spec.op = op;
   return sim::runEpisode(spec);
 }
 
-void expectSafeArrival(const sim::EpisodeSummary& s, double within_s) {
-  EXPECT_TRUE(s.reached_goal) << sim::toString(s.outcome) << " after " << s.duration_s << " s";
+void expectSafeArrival(const io::EpisodeSummary& s, double within_s) {
+  EXPECT_TRUE(s.reached_goal) << io::toString(s.outcome) << " after " << s.duration_s << " s";
   EXPECT_FALSE(s.collided);
   EXPECT_LT(s.duration_s, within_s);
   EXPECT_GT(s.min_obstacle_distance, core::Params{}.robot.radius);
@@ -63,7 +63,7 @@ TEST(Safety, NarrowGapIsClosed) {
 TEST(Safety, PocketCornerNeedsTheSum) {
   core::Params single = paperYaml();
   config::applyOverrides(single, {"guidance.fc_combine=single"});
-  EXPECT_EQ(run(single, "pocket", "kinematic").outcome, sim::Outcome::Timeout);
+  EXPECT_EQ(run(single, "pocket", "kinematic").outcome, io::Outcome::Timeout);
   for (const char* plant : {"kinematic", "mujoco"}) {
     SCOPED_TRACE(plant);
     expectSafeArrival(run(paperYaml(), "pocket", plant), 20.0);
@@ -73,12 +73,12 @@ TEST(Safety, PocketCornerNeedsTheSum) {
 // A 1 m disc head-on and symmetric: with the paper's method the kinematic robot stops at the Proposition 3
 // equilibrium for the whole minute (the plans fail); configs/paper.yaml resolves to one side.
 TEST(Safety, LargeObstacleHeadOnResolvesToOneSide) {
-  const sim::EpisodeSummary paper = run(papersMethod(), "large_obstacle", "kinematic");
-  EXPECT_EQ(paper.outcome, sim::Outcome::Timeout);
+  const io::EpisodeSummary paper = run(papersMethod(), "large_obstacle", "kinematic");
+  EXPECT_EQ(paper.outcome, io::Outcome::Timeout);
   EXPECT_GT(paper.longest_standstill_s, 50.0);
   for (const char* plant : {"kinematic", "mujoco"}) {
     SCOPED_TRACE(plant);
-    const sim::EpisodeSummary s = run(paperYaml(), "large_obstacle", plant);
+    const io::EpisodeSummary s = run(paperYaml(), "large_obstacle", plant);
     expectSafeArrival(s, 15.0);
     EXPECT_LT(s.longest_standstill_s, 2.0);
   }
@@ -89,7 +89,7 @@ TEST(Safety, LargeObstacleHeadOnResolvesToOneSide) {
 TEST(Safety, StalledInFrontOfAnObstacleTurnsAside) {
   core::Params radial = paperYaml();
   config::applyOverrides(radial, {"guidance.fc_tangential=0"});
-  EXPECT_EQ(run(radial, "stalled_start", "kinematic").outcome, sim::Outcome::Timeout);
+  EXPECT_EQ(run(radial, "stalled_start", "kinematic").outcome, io::Outcome::Timeout);
   for (const char* plant : {"kinematic", "mujoco"}) {
     SCOPED_TRACE(plant);
     expectSafeArrival(run(paperYaml(), "stalled_start", plant), 15.0);

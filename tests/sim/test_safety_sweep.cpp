@@ -5,7 +5,7 @@
 #include <string>
 
 #include "conav/config/params_yaml.hpp"
-#include "conav/sim/batch.hpp"
+#include "conav/experiment/batch.hpp"
 
 using namespace conav;
 
@@ -17,11 +17,11 @@ core::Params paperYaml() { return config::loadParams(std::string(CONAV_SOURCE_DI
 
 // The acceptance sweep CI can afford: 1000 paper-protocol trials on eq. 8's plant, no collision, no deadlock.
 TEST(SafetySweep, ThousandKinematicTrialsWithoutCollision) {
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   spec.params = paperYaml();
   spec.meta.trials = 1000;
   spec.meta.trajectory_period = 0.0;
-  const sim::BatchAggregate a = sim::aggregate(sim::runBatch(spec));
+  const experiment::BatchAggregate a = experiment::aggregate(experiment::runBatch(spec));
   EXPECT_EQ(a.collisions, 0);
   EXPECT_GE(a.reached_goal, 998);
   EXPECT_GT(a.min_obstacle_distance, spec.params.robot.radius);
@@ -31,15 +31,15 @@ TEST(SafetySweep, ThousandKinematicTrialsWithoutCollision) {
 // The deadlock detector on the wide protocol (radii up to 1 m): no episode of its first 200 seeds keeps the
 // robot within 5 cm of one spot for more than 10 s.
 TEST(SafetySweep, WideProtocolHasNoDeadlock) {
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   spec.params = paperYaml();
   spec.params.protocol = core::protocolPreset("wide");
   spec.meta.trials = 200;
   spec.meta.trajectory_period = 0.0;
-  const sim::BatchResult b = sim::runBatch(spec);
-  for (const sim::TrialResult& t : b.trials)
+  const experiment::BatchResult b = experiment::runBatch(spec);
+  for (const experiment::TrialResult& t : b.trials)
     EXPECT_LE(t.summary.longest_standstill_s, 10.0) << "seed " << t.summary.seed;
-  const sim::BatchAggregate a = sim::aggregate(b);
+  const experiment::BatchAggregate a = experiment::aggregate(b);
   EXPECT_EQ(a.standstills_over_10s, 0);
   EXPECT_EQ(a.collisions, 0);
   EXPECT_EQ(b.meta.protocol, "wide");

@@ -19,7 +19,7 @@
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 
 using namespace conav;
 
@@ -41,9 +41,9 @@ bool segmentHitsCircle(const core::Vec2& a, const core::Vec2& b, const core::Cir
 }  // namespace
 
 TEST_P(Showcase, ReachesTheGoalWithoutCollisionForPlannerSeeds1To5) {
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   spec.params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
-  spec.scenario = sim::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + GetParam().scenario + ".yaml",
+  spec.scenario = io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + GetParam().scenario + ".yaml",
                                     spec.params);
   spec.plant = GetParam().plant;
   bool blocked = false;
@@ -55,9 +55,9 @@ TEST_P(Showcase, ReachesTheGoalWithoutCollisionForPlannerSeeds1To5) {
   const double bound = core::proposition3Bound(p.guidance.lambda_a, p.guidance.k, p.pilot.speed);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     spec.seed = seed;
-    const sim::EpisodeSummary s = sim::runEpisode(spec);
+    const io::EpisodeSummary s = sim::runEpisode(spec);
     SCOPED_TRACE("planner seed " + std::to_string(seed));
-    EXPECT_TRUE(s.reached_goal) << sim::toString(s.outcome) << " at " << s.duration_s << " s";
+    EXPECT_TRUE(s.reached_goal) << io::toString(s.outcome) << " at " << s.duration_s << " s";
     EXPECT_FALSE(s.collided);
     EXPECT_GT(s.min_clearance, 0.0);
     EXPECT_LE(s.final_goal_distance, p.pilot.stop_distance + 1e-9);
@@ -78,10 +78,10 @@ namespace {
 
 struct Logged {
   std::string log;
-  sim::EpisodeSummary summary;
+  io::EpisodeSummary summary;
 };
 
-Logged runLogged(const sim::EpisodeSpec& spec, bool skip, const std::filesystem::path& dir) {
+Logged runLogged(const io::EpisodeSpec& spec, bool skip, const std::filesystem::path& dir) {
   auto plant = sim::makePlant(spec);
   auto op = sim::makeOperator(spec);
   auto planner = sim::makePlanner(spec);
@@ -89,10 +89,10 @@ Logged runLogged(const sim::EpisodeSpec& spec, bool skip, const std::filesystem:
   opt.seed = spec.seed;
   opt.skip_discarded_plans = skip;
   sim::EpisodeRunner runner(spec.params, *plant, *op, *planner, spec.scenario, opt);
-  sim::prepareOutputDir(dir);
+  io::prepareOutputDir(dir);
   Logged out;
   {
-    sim::CsvLogWriter log(dir / "log.csv");
+    io::CsvLogWriter log(dir / "log.csv");
     runner.addObserver(&log);
     out.summary = runner.run();
   }
@@ -122,20 +122,20 @@ TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
   params.planner.optimality_gap = GetParam().gap;  // 0: every plan runs the tree (re-parented goal nodes and all)
   params.planner.warm_start = GetParam().warm ? core::Switch::On : core::Switch::Off;
   params.sim.replan = GetParam().event ? core::ReplanMode::Event : core::ReplanMode::Periodic;
-  std::vector<sim::EpisodeSpec> specs;
+  std::vector<io::EpisodeSpec> specs;
   for (const char* name : {"showcase_gap", "showcase_slalom"})
     for (const char* plant : {"kinematic", "mujoco"}) {
-      sim::EpisodeSpec spec;
+      io::EpisodeSpec spec;
       spec.params = params;
       spec.scenario =
-          sim::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml", params);
+          io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml", params);
       spec.plant = plant;
       specs.push_back(spec);
     }
   for (std::uint64_t seed : {3, 17, 91}) {  // random paper-protocol scenes
-    sim::EpisodeSpec spec;
+    io::EpisodeSpec spec;
     spec.params = params;
-    spec.scenario = sim::randomScenario(seed, params);
+    spec.scenario = io::randomScenario(seed, params);
     spec.seed = seed;
     specs.push_back(spec);
   }
@@ -144,7 +144,7 @@ TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
       ("conav_schedule_" + std::to_string(GetParam().gap > 0.0) + std::to_string(GetParam().warm) +
        std::to_string(GetParam().event));
   int planned_all = 0, planned_needed = 0;
-  for (const sim::EpisodeSpec& spec : specs) {
+  for (const io::EpisodeSpec& spec : specs) {
     SCOPED_TRACE(spec.scenario.source + " on " + spec.plant);
     const Logged all = runLogged(spec, false, dir / "all"), needed = runLogged(spec, true, dir / "needed");
     ASSERT_GT(all.log.size(), 1000u);

@@ -3,13 +3,13 @@
 
 #include <string>
 
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::test {
 
 /// No obstacles, no arena: start at the origin heading +x, goal 2 m ahead.
-inline sim::Scenario emptyScenario(const std::string& source = "test") {
-  sim::Scenario s;
+inline io::Scenario emptyScenario(const std::string& source = "test") {
+  io::Scenario s;
   s.start = {0.0, 0.0, 0.0};
   s.goal = {2.0, 0.0, 0.0};
   s.source = source;

@@ -13,8 +13,8 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
 #include "conav/viewer/session.hpp"
 
 using namespace conav;
@@ -25,7 +25,7 @@ namespace {
 
 core::Params paper() { return config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml"); }
 sim::Scenario gap(const core::Params& p) {
-  return sim::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/showcase_gap.yaml", p);
+  return io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/showcase_gap.yaml", p);
 }
 
 std::string slurp(const fs::path& p) {
@@ -74,8 +74,8 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
   const fs::path a = tempDir("run"), b = tempDir("session");
   sim::EpisodeSummary expected;
   {
-    sim::CsvLogWriter log(a / "log.csv");
-    sim::PathLogWriter paths(a);
+    io::CsvLogWriter log(a / "log.csv");
+    io::PathLogWriter paths(a);
     sim::EpisodeSpec spec;
     spec.params = p;
     spec.scenario = sc;
@@ -104,14 +104,14 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
   EXPECT_TRUE(slurp(a / "log.csv") == slurp(b / "log.csv")) << "log.csv differs from conav run's";
   for (const char* f : {"plans.csv", "paths.csv", "config.yaml"})
     EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f << " differs from conav run's";
-  EXPECT_EQ(slurp(b / "scenario.yaml"), sim::dumpScenario(sc));
+  EXPECT_EQ(slurp(b / "scenario.yaml"), io::dumpScenario(sc));
   const auto j = nlohmann::json::parse(slurp(b / "summary.json"));
   EXPECT_EQ(j["outcome"], sim::toString(expected.outcome));
   EXPECT_EQ(j["steps"], expected.steps);
   EXPECT_EQ(j["plant"], "kinematic");
   EXPECT_EQ(j["condition"], "proposed");
   // Replays: the log reads back with the renderer's reader.
-  EXPECT_EQ(static_cast<std::int64_t>(sim::readLog(b / "log.csv").size()), expected.steps);
+  EXPECT_EQ(static_cast<std::int64_t>(io::readLog(b / "log.csv").size()), expected.steps);
 }
 
 TEST(Session, RealtimeScheduleKeepsSimTimeWithTheWallClock) {
@@ -206,7 +206,7 @@ TEST(Session, StoppedRecordingIsCompleteAndMarksOperatorStopped) {
   EXPECT_EQ(j["outcome"], "operator_stopped");
   EXPECT_EQ(j["operator"], "mouse");
   EXPECT_EQ(j["condition"], "mixed");
-  const auto rows = sim::readLog(dir / "rec" / "log.csv");
+  const auto rows = io::readLog(dir / "rec" / "log.csv");
   EXPECT_EQ(static_cast<std::int64_t>(rows.size()), j["steps"].get<std::int64_t>());
   ASSERT_FALSE(rows.empty());
   EXPECT_DOUBLE_EQ(rows.front().t, 0.0);  // a recording starts its own episode

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "conav/config/params_yaml.hpp"
-#include "conav/sim/log_reader.hpp"
+#include "conav/io/log_reader.hpp"
 #include "conav/sim/mujoco_scene.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 #include "process.hpp"
 
 using namespace conav;
@@ -87,7 +87,7 @@ Png readPng(const fs::path& p) {
 struct TopCamera {
   double cx = 0, cy = 0, cz = 0, f = 0;
   int w = 0, h = 0;
-  TopCamera(const sim::Scenario& sc, const core::Params& p, int width, int height) : w(width), h(height) {
+  TopCamera(const io::Scenario& sc, const core::Params& p, int width, int height) : w(width), h(height) {
     sim::MujocoScene scene(sc, p);
     const mjModel* m = scene.model();
     const int id = mj_name2id(m, mjOBJ_CAMERA, "top");
@@ -118,8 +118,8 @@ int countNear(const Png& img, int u, int v, int r, Pred pred) {
   return n;
 }
 
-std::vector<sim::LogRow> rowsBetween(const std::vector<sim::LogRow>& rows, double t0, double t1) {
-  std::vector<sim::LogRow> out;
+std::vector<io::LogRow> rowsBetween(const std::vector<io::LogRow>& rows, double t0, double t1) {
+  std::vector<io::LogRow> out;
   for (const auto& r : rows)
     if (r.t >= t0 && r.t <= t1) out.push_back(r);
   return out;
@@ -145,7 +145,7 @@ TEST(Window, RendersTheRobotAndEveryObstacleWhereTheTopCameraSeesThem) {
   ASSERT_EQ(img.height, 480u);
 
   const core::Params p = config::loadParams(kConfig);
-  const sim::Scenario sc = sim::loadScenario(kGap, p);
+  const io::Scenario sc = io::loadScenario(kGap, p);
   const TopCamera cam(sc, p, 640, 480);
   for (const auto& o : sc.obstacles) {
     int u = 0, v = 0;
@@ -174,7 +174,7 @@ TEST(Window, DrawsTheOverlaysOnTopWhenTheyAreOn) {
   const Png img = readPng(dir / "all.png");
   ASSERT_EQ(img.width, 640u);
   const core::Params p = config::loadParams(kConfig);
-  const sim::Scenario sc = sim::loadScenario(kGap, p);
+  const io::Scenario sc = io::loadScenario(kGap, p);
   const TopCamera cam(sc, p, 640, 480);
   // The goal marker: a red cross at the goal.
   int u = 0, v = 0;
@@ -198,7 +198,7 @@ TEST(Input, ScriptedKeysDriveForwardThenTurnLeft) {
   const auto r = runProcess(view({"--scenario", field.string(), "--input", "keyboard", "--condition", "none", "--input-script",
                                   script.string(), "--record", (dir / "rec").string(), "--exit-after", "2.8"}));
   ASSERT_EQ(r.exit_code, 0) << describe(r);
-  const auto rows = sim::readLog(dir / "rec" / "log.csv");
+  const auto rows = io::readLog(dir / "rec" / "log.csv");
   ASSERT_GT(rows.size(), 2500u);
   const core::Params p = config::loadParams(kConfig);
   for (const auto& row : rowsBetween(rows, 0.75, 1.15)) {  // forward only
@@ -231,7 +231,7 @@ TEST(Input, ScriptedMouseDragIsTheStylus) {
   const auto r = runProcess(view({"--scenario", field.string(), "--input", "mouse", "--condition", "none", "--input-script",
                                   script.string(), "--record", (dir / "rec").string(), "--exit-after", "2.6"}));
   ASSERT_EQ(r.exit_code, 0) << describe(r);
-  const auto rows = sim::readLog(dir / "rec" / "log.csv");
+  const auto rows = io::readLog(dir / "rec" / "log.csv");
   const core::Params p = config::loadParams(kConfig);
   for (const auto& row : rowsBetween(rows, 0.8, 1.15)) {
     ASSERT_NEAR(row.user.v, 0.5 * p.stylus.v_at_limit, 1e-9) << row.t;
@@ -356,7 +356,7 @@ TEST(Pilot, DrivesTheMujocoPlantInRealTime) {
   EXPECT_EQ(j["plant"], "mujoco");
   EXPECT_GT(j["duration_s"].get<double>(), 1.0);
   EXPECT_GT(j["wall_s"].get<double>(), 0.95 * j["duration_s"].get<double>());
-  const auto rows = sim::readLog(dir / "rec" / "log.csv");
+  const auto rows = io::readLog(dir / "rec" / "log.csv");
   ASSERT_FALSE(rows.empty());
   EXPECT_GT(rows.back().pose.x - rows.front().pose.x, 0.5);  // the pilot drove the Jetbot
 }
@@ -397,7 +397,7 @@ TEST(BadInput, MissingGamepadFallsBackToTheKeyboard) {
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.output.find("no gamepad"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("falling back to the keyboard"), std::string::npos) << r.output;
-  const auto rows = sim::readLog(dir / "rec" / "log.csv");
+  const auto rows = io::readLog(dir / "rec" / "log.csv");
   double vmax = 0.0;
   for (const auto& row : rows) vmax = std::max(vmax, row.user.v);
   EXPECT_GT(vmax, 0.5);  // the keyboard drives

@@ -178,7 +178,7 @@ struct LatencyParams {
   bool any() const { return planModel() || force_rate > 0.0 || poseModel() || commandModel(); }
 };
 
-/// The random-scene generator (sim::randomScenario): the paper's Section VI-A
+/// The random-scene generator (io::randomScenario): the paper's Section VI-A
 /// protocol by default. Start and goal keep at least guidance.lambda_a from
 /// every obstacle (paper) and robot.radius from the arena's edge.
 struct ProtocolParams {

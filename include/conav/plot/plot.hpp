@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "conav/core/params.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/scenario.hpp"
 
 typedef struct _cairo cairo_t;
 
@@ -127,7 +127,7 @@ void drawDistanceHistogram(Painter& p, const Box& box, const DistanceHistogram& 
 /// axes in metres and a scale bar.
 struct TrajectoryTile {
   std::string title, subtitle;
-  sim::Scenario scenario;
+  io::Scenario scenario;
   std::vector<double> x, y;  ///< the robot's path
   bool failed = false;       ///< ring where it ended
   double lambda_a = 0.0, stop_distance = 0.25, robot_radius = 0.09;
@@ -138,9 +138,9 @@ void drawTrajectoryTile(Painter& p, const Box& box, const TrajectoryTile& t);
 /// time |f|, |k·f_c|, |k·f_o| (command space) and λ_o, λ_p (m).
 struct EpisodeFigure {
   std::string title;
-  sim::Scenario scenario;
+  io::Scenario scenario;
   core::Params params;
-  std::vector<sim::LogRow> rows;
+  std::vector<io::LogRow> rows;
 };
 /// Reads a run folder (log.csv, scenario.yaml, config.yaml, summary.json for the title). Throws PlotError.
 EpisodeFigure readEpisodeFigure(const std::filesystem::path& run_dir);

@@ -17,7 +17,7 @@
 #include "conav/render/offscreen.hpp"
 #include "conav/render/video.hpp"
 #include "conav/sim/episode.hpp"
-#include "conav/sim/log_reader.hpp"
+#include "conav/io/log_reader.hpp"
 
 namespace conav::render {
 
@@ -52,13 +52,13 @@ class EpisodeRenderer {
 
   /// Opens the renderer and (if `video` is not empty) the video writer: bad
   /// options and unwritable outputs throw RenderError here, before any frame.
-  EpisodeRenderer(const sim::Scenario& scenario, const core::Params& params, RenderOptions options,
+  EpisodeRenderer(const io::Scenario& scenario, const core::Params& params, RenderOptions options,
                   std::filesystem::path video, std::filesystem::path summary_png);
   ~EpisodeRenderer();
 
-  void plan(const sim::PlanEvent& event);
-  void path(const sim::PathEvent& event);
-  void step(const sim::LogRow& row);
+  void plan(const io::PlanEvent& event);
+  void path(const io::PathEvent& event);
+  void step(const io::LogRow& row);
   /// Completes the video (renamed into place) and writes the summary still
   /// with `caption` (top right). Throws RenderError.
   void finish(const std::string& caption);
@@ -91,19 +91,19 @@ class EpisodeRenderer {
 std::string summaryCaption(const std::string& scenario, const std::string& outcome, double duration_s);
 
 /// Renders a live episode as it runs; add it to the episode's observers.
-class VideoRecorder final : public sim::EpisodeObserver {
+class VideoRecorder final : public io::EpisodeObserver {
  public:
   /// Throws RenderError (options, outputs) before the episode starts.
-  VideoRecorder(const sim::Scenario& scenario, const core::Params& params, RenderOptions options,
+  VideoRecorder(const io::Scenario& scenario, const core::Params& params, RenderOptions options,
                 std::filesystem::path video, std::filesystem::path summary_png);
   void onPlan(const core::PlanResult& result, double t) override;
-  void onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) override;
-  void onEnd(const sim::EpisodeSummary& summary) override;
+  void onStep(const io::StepRecord& record, const core::GuidanceController& guidance) override;
+  void onEnd(const io::EpisodeSummary& summary) override;
   EpisodeRenderer& renderer() { return renderer_; }
 
  private:
   EpisodeRenderer renderer_;
-  sim::PathChangeTracker tracker_;
+  io::PathChangeTracker tracker_;
   bool planned_ = false;
   std::int64_t next_step_ = 0;
 };
@@ -111,9 +111,9 @@ class VideoRecorder final : public sim::EpisodeObserver {
 /// A finished episode's files: DIR/scenario.yaml, DIR/log.csv, DIR/plans.csv + paths.csv + config.yaml
 /// (paths and the parameters as run), DIR/summary.json (caption).
 struct EpisodeFiles {
-  sim::Scenario scenario;
+  io::Scenario scenario;
   core::Params params;
-  sim::PathLog paths;     ///< empty without plans.csv and paths.csv
+  io::PathLog paths;     ///< empty without plans.csv and paths.csv
   bool has_paths = false;
   std::string caption;
   std::filesystem::path log;
@@ -141,7 +141,7 @@ class EpisodeReplay {
  private:
   const EpisodeFiles& files_;
   EpisodeRenderer renderer_;
-  sim::LogReader log_;
+  io::LogReader log_;
   std::size_t plan_ = 0, path_ = 0;
 };
 

@@ -1,6 +1,6 @@
 // The overlay state of an episode as it unfolds, built from what log.csv,
 // plans.csv and paths.csv hold. A live episode feeds it through the same text (see
-// sim::quantizeRecord), so a live render and `conav render --log DIR` show the
+// io::quantizeRecord), so a live render and `conav render --log DIR` show the
 // same frames. Also the frame clock: which log rows become video frames.
 #pragma once
 
@@ -8,8 +8,8 @@
 
 #include "conav/core/params.hpp"
 #include "conav/render/overlays.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::render {
 
@@ -24,12 +24,12 @@ struct TraceOptions {
 
 class EpisodeTrace {
  public:
-  EpisodeTrace(const sim::Scenario& scenario, const core::Params& params, TraceOptions options = {});
+  EpisodeTrace(const io::Scenario& scenario, const core::Params& params, TraceOptions options = {});
 
   /// Apply events in episode order: for step s, its plan (if any) first, then its path change, then its row.
-  void plan(const sim::PlanEvent& event);
-  void path(const sim::PathEvent& event);
-  void step(const sim::LogRow& row);
+  void plan(const io::PlanEvent& event);
+  void path(const io::PathEvent& event);
+  void step(const io::LogRow& row);
 
   const OverlayState& state() const { return state_; }
   OverlayState& mutableState() { return state_; }

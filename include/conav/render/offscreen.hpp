@@ -13,7 +13,7 @@
 #include "conav/core/params.hpp"
 #include "conav/render/overlays.hpp"
 #include "conav/sim/mujoco_scene.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::render {
 
@@ -52,7 +52,7 @@ class OffscreenRenderer {
  public:
   /// Builds the scene (sim::MujocoScene), an OSMesa context and MuJoCo's
   /// renderer for `width` × `height` frames. Throws RenderError.
-  OffscreenRenderer(const sim::Scenario& scenario, const core::Params& params, int width, int height,
+  OffscreenRenderer(const io::Scenario& scenario, const core::Params& params, int width, int height,
                     const std::string& models_dir = sim::modelsDir());
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;

@@ -13,29 +13,21 @@
 #include "conav/core/operator.hpp"
 #include "conav/core/plant.hpp"
 #include "conav/core/supervisor.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/episode_record.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::sim {
 
-/// One force-loop tick, as logged (one row of log.csv).
-struct StepRecord {
-  std::int64_t step = 0;
-  double t = 0.0;
-  core::Pose2 pose;
-  core::Twist user;      ///< q̇_u
-  core::Twist command;   ///< what reached the plant
-  core::ForceCommand fc, fo, f;
-  double lambda_o = 0.0;    ///< nearest obstacle edge over all obstacles (+inf: none)
-  double lambda_p = 0.0;
-  double clearance = 0.0;   ///< plant-reported robot geometry clearance
-  double lambda_c = 0.0;    ///< the distance f_c acted on: λ_o of its obstacle less the stopping distance (+inf: none)
-  core::Pose2 goal;         ///< q_g
-  double path_length = 0.0; ///< length(P) ahead of the robot, 0 without a path
-  bool has_path = false;
-  bool supervised = false;  ///< the supervisory speed limit changed the command (SpeedSupervisor)
-  bool force_updated = true;  ///< latency.force_rate: Algorithm 2 ran on this step (false: f held)
-  core::Pose2 sensed;       ///< the pose the guidance saw (latency.pose_*: measured; else the true pose)
-};
+// The episode's records and its observers' interface are file-format data (conav::io); the step's code
+// names them as its own.
+using io::EpisodeObserver;
+using io::EpisodeSummary;
+using io::mixSeed;
+using io::Outcome;
+using io::percentile;
+using io::Scenario;
+using io::StepRecord;
+using io::toString;
 
 /// The row of one force-loop step from what the step computed (λ_o over all
 /// obstacles, not only the active ones). The episode runner and the live
@@ -63,40 +55,6 @@ class StandstillTracker {
   bool started_ = false;
   core::Vec2 anchor_ = core::Vec2::Zero();
   double since_ = 0.0, longest_ = 0.0;
-};
-
-/// Error: the trial threw (a batch records it as a row with its message and goes on).
-enum class Outcome { ReachedGoal, Collided, Timeout, OperatorStopped, Error };
-const char* toString(Outcome outcome);
-
-struct EpisodeSummary {
-  Outcome outcome = Outcome::Timeout;
-  bool reached_goal = false;
-  bool collided = false;
-  double min_obstacle_distance = 0.0;  ///< min λ_o, robot centre to nearest edge (m)
-  double min_clearance = 0.0;          ///< closest robot geometry to any obstacle (m)
-  double final_goal_distance = 0.0;
-  double duration_s = 0.0;             ///< simulated time
-  double wall_s = 0.0;                 ///< wall-clock time of the run
-  std::int64_t steps = 0;
-  int plans = 0;
-  int plan_failures = 0;
-  double max_force = 0.0;              ///< max |f|
-  double longest_standstill_s = 0.0;   ///< longest time the robot stayed within 5 cm of one spot (StandstillTracker)
-  std::int64_t supervised_steps = 0;   ///< steps whose command the supervisory speed limit changed
-  std::vector<double> plan_times_s;    ///< wall time of every plan call
-  std::uint64_t seed = 0;
-  std::string plant, operator_name, planner, condition, scenario;
-  std::string protocol;  ///< Scenario::protocol: the random protocol that drew the scene, empty for a file
-};
-
-class EpisodeObserver {
- public:
-  virtual ~EpisodeObserver() = default;
-  virtual void onStart(const Scenario& /*scenario*/, const core::Params& /*params*/) {}
-  virtual void onPlan(const core::PlanResult& /*result*/, double /*t*/) {}
-  virtual void onStep(const StepRecord& /*record*/, const core::GuidanceController& /*guidance*/) {}
-  virtual void onEnd(const EpisodeSummary& /*summary*/) {}
 };
 
 /// Algorithm 1 on the deterministic schedule (conav run, and the viewer's
@@ -175,8 +133,5 @@ class EpisodeRunner {
   EpisodeOptions options_;
   std::vector<EpisodeObserver*> observers_;
 };
-
-/// Median and percentile of a sample (nearest-rank); 0 for an empty sample.
-double percentile(std::vector<double> values, double p);
 
 }  // namespace conav::sim

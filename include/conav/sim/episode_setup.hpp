@@ -10,30 +10,21 @@
 #include "conav/core/local_planner.hpp"
 #include "conav/core/operator.hpp"
 #include "conav/core/plant.hpp"
+#include "conav/io/episode_spec.hpp"
+#include "conav/io/scenario.hpp"
 #include "conav/sim/episode.hpp"
-#include "conav/sim/scenario.hpp"
 
 namespace conav::sim {
 
-/// Everything that determines an episode: same spec, same log.
-struct EpisodeSpec {
-  core::Params params;
-  Scenario scenario;
-  std::string plant = "kinematic";     ///< kinematic | mujoco
-  std::string op = "pilot";            ///< pilot | stylus
-  std::string planner = "nh-rrt";      ///< nh-rrt | rs-rrt | direct
-  std::string condition = "proposed";  ///< proposed | collision-only | none
-  std::uint64_t seed = 1;
-};
+// The episode's identity and the names of its choices are plain data (conav::io: suite files and batch
+// folders read them without the simulation); the setup below names them as its own.
+using io::conditionNames;
+using io::EpisodeSpec;
+using io::operatorNames;
+using io::parseCondition;
+using io::plannerNames;
+using io::plantNames;
 
-/// The names each option accepts (for --help and validation).
-const std::vector<std::string>& plantNames();
-const std::vector<std::string>& operatorNames();
-const std::vector<std::string>& plannerNames();
-const std::vector<std::string>& conditionNames();
-
-/// Throws std::invalid_argument naming the value and the accepted ones.
-core::GuidanceMode parseCondition(const std::string& condition);
 std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec);
 std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec);
 std::unique_ptr<core::LocalPlanner> makePlanner(const EpisodeSpec& spec);

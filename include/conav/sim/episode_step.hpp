@@ -25,7 +25,7 @@
 #include "conav/core/realtime_planner.hpp"
 #include "conav/core/supervisor.hpp"
 #include "conav/sim/episode.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::sim {
 

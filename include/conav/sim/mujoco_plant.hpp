@@ -15,7 +15,7 @@ namespace conav::sim {
 
 class MujocoPlant final : public core::Plant {
  public:
-  MujocoPlant(const Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
+  MujocoPlant(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
   void reset(const core::Pose2& start) override;
   /// Advances round(dt / timestep) physics steps (one at dt = sim.dt).
   void step(const core::Twist& command, double dt) override;

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "conav/core/params.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::sim {
 
@@ -44,7 +44,7 @@ std::unique_ptr<mjModel, void (*)(mjModel*)> loadModelText(
     const std::string& source = "<memory>");
 
 /// The top-level MJCF of a scenario's scene (it includes jetbot_robot.xml and stylus.xml).
-std::string composeSceneXml(const Scenario& scenario, const core::Params& params);
+std::string composeSceneXml(const io::Scenario& scenario, const core::Params& params);
 
 /// The Jetbot's drive geometry, read from the loaded model.
 struct JetbotGeometry {
@@ -56,7 +56,7 @@ struct JetbotGeometry {
 class MujocoScene {
  public:
   /// Composes and loads the scene. The physics step is params.sim.dt.
-  MujocoScene(const Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
+  MujocoScene(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
   ~MujocoScene();
   MujocoScene(const MujocoScene&) = delete;
   MujocoScene& operator=(const MujocoScene&) = delete;

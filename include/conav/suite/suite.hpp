@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "conav/core/params.hpp"
-#include "conav/sim/batch.hpp"
-#include "conav/sim/episode_setup.hpp"
+#include "conav/experiment/progress.hpp"
+#include "conav/io/episode_spec.hpp"
 
 namespace conav::suite {
 
@@ -42,7 +42,7 @@ const char* toString(VideoPolicy policy);
 
 struct Case {
   std::string name;
-  sim::EpisodeSpec spec;         ///< the suite's parameters with the case's `set:` applied, its scene and seeds
+  io::EpisodeSpec spec;         ///< the suite's parameters with the case's `set:` applied, its scene and seeds
   std::string scene;             ///< the scenario file, or "random seed N"
   std::vector<std::string> sets; ///< the case's own KEY=VALUE overrides
 };
@@ -92,9 +92,9 @@ struct SuiteResult {
 /// folder (log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml, summary.json, and with video `all`
 /// episode.mp4 and summary.png), dir/batch/ the batch engine's checkpoint (docs/batch.md), dir/suite.json
 /// and dir/suite.csv the metrics. `resume`: keep the finished cases of the same suite. `stop` > 0: no new
-/// cases start (Ctrl-C). Throws SuiteError or sim::BatchError / sim::OutputError.
+/// cases start (Ctrl-C). Throws SuiteError or experiment::BatchError / io::OutputError.
 SuiteResult runSuite(const Suite& suite, const std::filesystem::path& dir, int jobs, bool resume,
-                     const sim::ProgressFn& progress = {}, const std::atomic<int>* stop = nullptr);
+                     const experiment::ProgressFn& progress = {}, const std::atomic<int>* stop = nullptr);
 
 std::string suiteJson(const SuiteResult& result);
 std::string suiteCsv(const SuiteResult& result);
@@ -147,7 +147,7 @@ struct CompareOptions {
 /// DIR/videos/NAME.png and DIR/figures/NAME.png/.pdf: baseline left (above) and new right (below) when both
 /// runs have their run folders, the new run alone when the baseline holds metrics only. A case whose media
 /// cannot be made (an error run, an unreadable log) says why in the tables instead. `log` gets a line per
-/// video. Throws sim::OutputError (an unwritable DIR) or render::RenderError (bad options).
+/// video. Throws io::OutputError (an unwritable DIR) or render::RenderError (bad options).
 void writeComparison(const std::filesystem::path& dir, const Comparison& comparison, const SuiteResult& baseline,
                      const SuiteResult& now, const CompareOptions& options,
                      const std::function<void(const std::string&)>& log = {});

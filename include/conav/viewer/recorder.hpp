@@ -2,35 +2,35 @@
 // force-loop tick), DIR/plans.csv and DIR/paths.csv (every plan and every change of P, for
 // `conav render --log DIR`), DIR/config.yaml, DIR/scenario.yaml and, at the end, DIR/summary.json.
 // Fed from the force-loop thread; files appear under their final names only
-// when complete (sim::CsvLogWriter, sim::PathLogWriter, sim::writeFileAtomic).
+// when complete (io::CsvLogWriter, io::PathLogWriter, io::writeFileAtomic).
 #pragma once
 
 #include <filesystem>
 #include <memory>
 
 #include "conav/sim/episode.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
 
 namespace conav::viewer {
 
 class Recorder {
  public:
-  /// Creates DIR and writes scenario.yaml; throws sim::OutputError naming the path.
-  Recorder(std::filesystem::path dir, const sim::Scenario& scenario, const core::Params& params);
+  /// Creates DIR and writes scenario.yaml; throws io::OutputError naming the path.
+  Recorder(std::filesystem::path dir, const io::Scenario& scenario, const core::Params& params);
   void onPlan(const core::PlanResult& plan, double t) { paths_->onPlan(plan, t); }
-  void onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) {
+  void onStep(const io::StepRecord& record, const core::GuidanceController& guidance) {
     log_->onStep(record, guidance);
     paths_->onStep(record, guidance);
   }
   /// Completes log.csv, plans.csv, paths.csv and config.yaml and writes summary.json.
-  void finish(const sim::EpisodeSummary& summary);
+  void finish(const io::EpisodeSummary& summary);
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
-  std::unique_ptr<sim::CsvLogWriter> log_;
-  std::unique_ptr<sim::PathLogWriter> paths_;
+  std::unique_ptr<io::CsvLogWriter> log_;
+  std::unique_ptr<io::PathLogWriter> paths_;
 };
 
 }  // namespace conav::viewer

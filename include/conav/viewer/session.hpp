@@ -29,7 +29,7 @@
 #include "conav/rt/timing.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 #include "conav/viewer/live_input.hpp"
 #include "conav/viewer/recorder.hpp"
 

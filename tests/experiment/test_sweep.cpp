@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "conav/config/params_yaml.hpp"
-#include "conav/sim/batch.hpp"
-#include "conav/sim/sweep.hpp"
+#include "conav/experiment/batch.hpp"
+#include "conav/experiment/sweep.hpp"
 #include "support/conav_cli.hpp"
 #include "support/files.hpp"
 
@@ -66,20 +66,20 @@ const std::string kConfig = CONAV_SOURCE_DIR "/configs/paper.yaml";
 }  // namespace
 
 TEST(Sweep, GridAxesAndTheirErrors) {
-  const sim::SweepAxis a = sim::parseGrid("guidance.k=3,4.5");
+  const experiment::SweepAxis a = experiment::parseGrid("guidance.k=3,4.5");
   EXPECT_EQ(a.name, "guidance.k");
   ASSERT_EQ(a.variants.size(), 2u);
   EXPECT_EQ(a.variants[1].label, "4.5");
   EXPECT_EQ(a.variants[1].sets, std::vector<std::string>{"guidance.k=4.5"});
-  EXPECT_THROW(sim::parseGrid("guidance.k"), sim::BatchError);
-  EXPECT_THROW(sim::parseGrid("guidance.k=3,,4"), sim::BatchError);
-  EXPECT_THROW(sim::parseGrid("guidance.k=3,3"), sim::BatchError);
-  EXPECT_THROW(sim::parseGrid("=3"), sim::BatchError);
+  EXPECT_THROW(experiment::parseGrid("guidance.k"), experiment::BatchError);
+  EXPECT_THROW(experiment::parseGrid("guidance.k=3,,4"), experiment::BatchError);
+  EXPECT_THROW(experiment::parseGrid("guidance.k=3,3"), experiment::BatchError);
+  EXPECT_THROW(experiment::parseGrid("=3"), experiment::BatchError);
 }
 
 TEST(Sweep, CellsAreEveryCombinationFirstAxisSlowest) {
-  const std::vector<sim::SweepAxis> axes{sim::parseGrid("a.x=1,2"), sim::parseGrid("b.y=p,q,r")};
-  const auto cells = sim::sweepCells(axes, {"kinematic", "mujoco"}, {"proposed"});
+  const std::vector<experiment::SweepAxis> axes{experiment::parseGrid("a.x=1,2"), experiment::parseGrid("b.y=p,q,r")};
+  const auto cells = experiment::sweepCells(axes, {"kinematic", "mujoco"}, {"proposed"});
   ASSERT_EQ(cells.size(), 12u);
   EXPECT_EQ(cells[0].labels, (std::vector<std::string>{"1", "p"}));
   EXPECT_EQ(cells[0].plant, "kinematic");
@@ -88,15 +88,15 @@ TEST(Sweep, CellsAreEveryCombinationFirstAxisSlowest) {
   EXPECT_EQ(cells[11].labels, (std::vector<std::string>{"2", "r"}));
   EXPECT_EQ(cells[11].sets, (std::vector<std::string>{"a.x=2", "b.y=r"}));
   EXPECT_EQ(cells[11].dir, "cells/011-2_r_mujoco_proposed");
-  EXPECT_EQ(sim::sweepCells({}, {"kinematic"}, {"proposed", "none"}).size(), 2u);  // no axes: plants x conditions
-  EXPECT_THROW(sim::sweepCells({axes[0], axes[0]}, {"kinematic"}, {"proposed"}), sim::BatchError);
+  EXPECT_EQ(experiment::sweepCells({}, {"kinematic"}, {"proposed", "none"}).size(), 2u);  // no axes: plants x conditions
+  EXPECT_THROW(experiment::sweepCells({axes[0], axes[0]}, {"kinematic"}, {"proposed"}), experiment::BatchError);
 }
 
 TEST(Sweep, VariantsFileAxes) {
   const fs::path file = tmp("variants.yaml");
   std::ofstream(file) << "departures:\n  paper: {}\n  both: {planner.edge_cost: arc_length, guidance.k: 4}\n"
                          "latency:\n  none: {}\n  lab: {latency.plan_min: 0.3}\n";
-  const auto axes = sim::readVariants(file);
+  const auto axes = experiment::readVariants(file);
   ASSERT_EQ(axes.size(), 2u);
   EXPECT_EQ(axes[0].name, "departures");
   ASSERT_EQ(axes[0].variants.size(), 2u);
@@ -104,11 +104,11 @@ TEST(Sweep, VariantsFileAxes) {
   EXPECT_EQ(axes[0].variants[1].sets, (std::vector<std::string>{"planner.edge_cost=arc_length", "guidance.k=4"}));
   EXPECT_EQ(axes[1].variants[1].label, "lab");
   std::ofstream(file) << "departures: [a, b]\n";
-  EXPECT_THROW(sim::readVariants(file), sim::BatchError);
+  EXPECT_THROW(experiment::readVariants(file), experiment::BatchError);
   std::ofstream(file) << "departures:\n  x: {guidance.k: [1, 2]}\n";
-  EXPECT_THROW(sim::readVariants(file), sim::BatchError);
+  EXPECT_THROW(experiment::readVariants(file), experiment::BatchError);
   std::ofstream(file) << "departures:\n  x: {{guidance.k: 1}: 2}\n";
-  EXPECT_THROW(sim::readVariants(file), sim::BatchError);
+  EXPECT_THROW(experiment::readVariants(file), experiment::BatchError);
 }
 
 // The acceptance check: a 2 x 2 grid of 20 trials; each cell is the batch that `conav batch --set` gives.
@@ -135,7 +135,7 @@ TEST(Sweep, TableMatchesThePerCellBatches) {
     ASSERT_EQ(b.code, 0) << b.output;
     const fs::path cell = out / row[column(h, "dir")];
     EXPECT_EQ(deterministicTrials(cell), deterministicTrials(single)) << cell;
-    const sim::BatchAggregate a = sim::aggregate(sim::readBatch(single));
+    const experiment::BatchAggregate a = experiment::aggregate(experiment::readBatch(single));
     EXPECT_EQ(row[column(h, "trials")], "20");
     EXPECT_EQ(std::stoi(row[column(h, "reached")]), a.reached_goal);
     EXPECT_EQ(std::stoi(row[column(h, "collisions")]), a.collisions);
@@ -188,13 +188,13 @@ TEST(Sweep, BadCellFailsBeforeAnythingRuns) {
 // docs/ablation.yaml's `all` on configs/paper-exact.yaml is configs/paper.yaml, and its `lab` latencies on
 // paper.yaml are configs/lab.yaml: the ablation table's first and last rows are the configs users run.
 TEST(Sweep, AblationVariantsLeadFromPaperExactToPaperYamlAndLab) {
-  const auto axes = sim::readVariants(CONAV_SOURCE_DIR "/docs/ablation.yaml");
+  const auto axes = experiment::readVariants(CONAV_SOURCE_DIR "/docs/ablation.yaml");
   ASSERT_EQ(axes.size(), 2u);
-  const sim::SweepAxis& latency = axes[0];
-  const sim::SweepAxis& departures = axes[1];
+  const experiment::SweepAxis& latency = axes[0];
+  const experiment::SweepAxis& departures = axes[1];
   EXPECT_EQ(latency.name, "latency");
   EXPECT_EQ(departures.name, "departures");
-  auto find = [](const sim::SweepAxis& a, const std::string& label) {
+  auto find = [](const experiment::SweepAxis& a, const std::string& label) {
     for (const auto& v : a.variants)
       if (v.label == label) return v.sets;
     ADD_FAILURE() << "no variant " << label;

@@ -6,15 +6,15 @@
 #include <string>
 
 #include "conav/core/obstacles.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 using namespace conav;
 
 namespace {
 std::vector<std::string> problemsOf(const std::string& yaml) {
   try {
-    sim::parseScenario(yaml, core::Params{}, "s.yaml");
-  } catch (const sim::ScenarioError& e) {
+    io::parseScenario(yaml, core::Params{}, "s.yaml");
+  } catch (const io::ScenarioError& e) {
     return e.problems();
   }
   return {};
@@ -28,7 +28,7 @@ const char* kGood = "start: [0, 0, 0]\ngoal: [3, 0, 0]\nobstacles:\n  - {x: 1.5,
 }  // namespace
 
 TEST(Scenario, ParsesTheSchema) {
-  const sim::Scenario s = sim::parseScenario(std::string(kGood) + "arena: {xmin: -1, xmax: 4, ymin: -2, ymax: 2}\n",
+  const io::Scenario s = io::parseScenario(std::string(kGood) + "arena: {xmin: -1, xmax: 4, ymin: -2, ymax: 2}\n",
                                              core::Params{});
   EXPECT_DOUBLE_EQ(s.goal.x, 3.0);
   ASSERT_EQ(s.obstacles.size(), 1u);
@@ -38,8 +38,8 @@ TEST(Scenario, ParsesTheSchema) {
 }
 
 TEST(Scenario, DumpRoundTrips) {
-  const sim::Scenario s = sim::randomScenario(17, core::Params{});
-  const sim::Scenario t = sim::parseScenario(sim::dumpScenario(s), core::Params{});
+  const io::Scenario s = io::randomScenario(17, core::Params{});
+  const io::Scenario t = io::parseScenario(io::dumpScenario(s), core::Params{});
   EXPECT_EQ(s.start.x, t.start.x);
   EXPECT_EQ(s.goal.theta, t.goal.theta);
   ASSERT_EQ(s.obstacles.size(), t.obstacles.size());
@@ -91,7 +91,7 @@ TEST(Scenario, MalformedYaml) { EXPECT_TRUE(mentions(problemsOf("start: [0, 0"),
 TEST(Scenario, RandomFollowsThePaperProtocol) {
   const core::Params params;
   for (std::uint64_t seed = 0; seed < 300; ++seed) {
-    const sim::Scenario s = sim::randomScenario(seed, params);
+    const io::Scenario s = io::randomScenario(seed, params);
     ASSERT_EQ(s.obstacles.size(), 5u);
     EXPECT_GE((s.goal.position() - s.start.position()).norm(), 3.0);
     for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
@@ -105,21 +105,21 @@ TEST(Scenario, RandomFollowsThePaperProtocol) {
       for (std::size_t j = 0; j < i; ++j)
         EXPECT_GE((c.center - s.obstacles[j].center).norm(), c.radius + s.obstacles[j].radius);
     }
-    EXPECT_TRUE(sim::checkScenario(s, params).empty());
+    EXPECT_TRUE(io::checkScenario(s, params).empty());
   }
 }
 
 TEST(Scenario, RandomIsDeterministicPerSeed) {
-  const sim::Scenario a = sim::randomScenario(99, core::Params{}), b = sim::randomScenario(99, core::Params{}),
-                      c = sim::randomScenario(100, core::Params{});
-  EXPECT_EQ(sim::dumpScenario(a), sim::dumpScenario(b));
-  EXPECT_NE(sim::dumpScenario(a), sim::dumpScenario(c));
+  const io::Scenario a = io::randomScenario(99, core::Params{}), b = io::randomScenario(99, core::Params{}),
+                      c = io::randomScenario(100, core::Params{});
+  EXPECT_EQ(io::dumpScenario(a), io::dumpScenario(b));
+  EXPECT_NE(io::dumpScenario(a), io::dumpScenario(c));
 }
 
 TEST(Scenario, PaperProtocolDrawsTheScenesItAlwaysDrew) {
   // Seed 3042 as the generator drew it before the protocol became a config section (its failure in the
   // 10,000-trial sweep is docs/safety.md's first case): the paper preset must not move it.
-  const sim::Scenario s = sim::randomScenario(3042, core::Params{});
+  const io::Scenario s = io::randomScenario(3042, core::Params{});
   EXPECT_EQ(s.protocol, "paper");
   EXPECT_DOUBLE_EQ(s.start.x, 2.192942464871293);
   EXPECT_DOUBLE_EQ(s.start.theta, 1.5282190057433271);
@@ -135,7 +135,7 @@ TEST(Scenario, WideProtocolDrawsLargerObstaclesInALargerArena) {
   params.protocol = core::protocolPreset("wide");
   double largest = 0.0;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
-    const sim::Scenario s = sim::randomScenario(seed, params);
+    const io::Scenario s = io::randomScenario(seed, params);
     EXPECT_EQ(s.protocol, "wide");
     EXPECT_DOUBLE_EQ(s.arena->xmin, -3.0);
     EXPECT_DOUBLE_EQ(s.arena->ymax, 3.0);
@@ -144,12 +144,12 @@ TEST(Scenario, WideProtocolDrawsLargerObstaclesInALargerArena) {
       EXPECT_GE(core::distanceToEdge(s.start.position(), c), params.guidance.lambda_a);
       largest = std::max(largest, c.radius);
     }
-    EXPECT_TRUE(sim::checkScenario(s, params).empty());
+    EXPECT_TRUE(io::checkScenario(s, params).empty());
   }
   EXPECT_GT(largest, 0.9);
   params.protocol.obstacles = 3;
   EXPECT_EQ(core::protocolName(params.protocol), "custom");
-  EXPECT_EQ(sim::randomScenario(1, params).obstacles.size(), 3u);
+  EXPECT_EQ(io::randomScenario(1, params).obstacles.size(), 3u);
   EXPECT_THROW(core::protocolPreset("narrow"), std::invalid_argument);
 }
 
@@ -158,9 +158,9 @@ TEST(Scenario, AnArenaTooSmallForTheObstaclesSaysWhatToChange) {
   params.protocol.arena_width = params.protocol.arena_height = 1.0;
   params.protocol.min_start_goal = 0.5;
   try {
-    sim::randomScenario(1, params);
+    io::randomScenario(1, params);
     FAIL() << "no error";
-  } catch (const sim::ScenarioError& e) {
+  } catch (const io::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("protocol.arena_width"), std::string::npos) << e.what();
   }
 }

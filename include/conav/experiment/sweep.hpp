@@ -1,5 +1,5 @@
 // `conav sweep`: the cartesian product of parameter axes × plants × conditions,
-// each cell a batch (sim::runBatch) in its own sub-folder, and one table of
+// each cell a batch (experiment::runBatch) in its own sub-folder, and one table of
 // them all (sweep.csv, sweep.md). An axis is a `--grid KEY=V1,V2,…` (one key,
 // its values) or one top-level entry of a `--variants FILE` (named sets of
 // KEY=VALUE overrides, e.g. "each departure from the paper switched on").
@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "conav/sim/batch.hpp"
+#include "conav/experiment/batch.hpp"
 
-namespace conav::sim {
+namespace conav::experiment {
 
 struct SweepVariant {
   std::string label;              ///< what sweep.csv calls it: the value of a grid, the name of a variant
@@ -77,4 +77,4 @@ std::string sweepManifestJson(const SweepManifest& manifest);
 SweepManifest readSweepManifest(const std::filesystem::path& dir);
 bool isSweepDir(const std::filesystem::path& dir);
 
-}  // namespace conav::sim
+}  // namespace conav::experiment

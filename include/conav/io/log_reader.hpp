@@ -23,10 +23,10 @@
 #include "conav/core/local_planner.hpp"
 #include "conav/core/params.hpp"
 #include "conav/core/path.hpp"
-#include "conav/sim/episode.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/episode_record.hpp"
+#include "conav/io/logs.hpp"
 
-namespace conav::sim {
+namespace conav::io {
 
 /// A log or path log that cannot be read; the text names the file, the line and the field.
 class LogError : public std::runtime_error {
@@ -158,4 +158,4 @@ class PathLogWriter final : public EpisodeObserver {
   std::string line_;
 };
 
-}  // namespace conav::sim
+}  // namespace conav::io

@@ -1,4 +1,4 @@
-#include "conav/sim/log_reader.hpp"
+#include "conav/io/log_reader.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -10,8 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "conav/config/params_yaml.hpp"
+#include "conav/io/csv.hpp"
 
-namespace conav::sim {
+namespace conav::io {
 
 namespace fs = std::filesystem;
 
@@ -33,18 +34,6 @@ void append9(std::string& s, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, ",%.9g", v);
   s += buf;
-}
-
-std::vector<std::string> splitCommas(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(line.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
-  return out;
 }
 
 std::string where(const std::string& source, std::int64_t line_no) {
@@ -126,7 +115,7 @@ LogRow parseLogLine(const std::string& line, std::int64_t step, const std::strin
                                        "goal_theta", "path_len", "clearance", "lambda_c", "has_path",
                                        "supervised"};
   constexpr std::size_t kColumns = sizeof kNames / sizeof kNames[0];
-  const std::vector<std::string> f = splitCommas(line);
+  const std::vector<std::string> f = splitFields(line);
   if (f.size() != kColumns + extra)
     throw LogError(where(source, line_no) + ": " + std::to_string(f.size()) + " columns, expected " +
                    std::to_string(kColumns + extra) + " (" + logCsvHeader() + (extra > 0 ? ", and the lab models'" : "") +
@@ -240,7 +229,7 @@ std::string formatPathRows(std::int64_t step, double t, const core::Path& path) 
 }
 
 PlanEvent parsePlanRow(const std::string& line, const std::string& source, std::int64_t line_no) {
-  const std::vector<std::string> f = splitCommas(line);
+  const std::vector<std::string> f = splitFields(line);
   if (f.size() != 12)
     throw LogError(where(source, line_no) + ": a plans.csv row has 12 columns (" + plansCsvHeader() + "), this one " +
                    std::to_string(f.size()));
@@ -266,7 +255,7 @@ class PathRows {
   explicit PathRows(std::vector<PathEvent>& events) : events_(events) {}
 
   void add(const std::string& line, const std::string& source, std::int64_t line_no) {
-    const std::vector<std::string> f = splitCommas(line);
+    const std::vector<std::string> f = splitFields(line);
     if (f.size() != 7)
       throw LogError(where(source, line_no) + ": a paths.csv row has 7 columns (" + pathsCsvHeader() +
                      "), this one " + std::to_string(f.size()));
@@ -440,4 +429,4 @@ void PathLogWriter::onEnd(const EpisodeSummary& /*summary*/) {
   config_.commit();
 }
 
-}  // namespace conav::sim
+}  // namespace conav::io

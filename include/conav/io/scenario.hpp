@@ -19,7 +19,7 @@
 #include "conav/core/geometry.hpp"
 #include "conav/core/params.hpp"
 
-namespace conav::sim {
+namespace conav::io {
 
 struct Arena {
   double xmin = -2.5, xmax = 2.5, ymin = -2.5, ymax = 2.5;
@@ -68,4 +68,4 @@ Arena protocolArena(const core::ProtocolParams& protocol);
 /// splitmix64: the seed scrambler used for scenarios and per-plan seeds.
 std::uint64_t mixSeed(std::uint64_t x);
 
-}  // namespace conav::sim
+}  // namespace conav::io

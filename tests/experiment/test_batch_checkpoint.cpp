@@ -1,6 +1,7 @@
 // `conav batch` interrupted as a long sweep on a shared machine is: SIGINT (Ctrl-C), SIGTERM (a scheduler's
 // pre-emption), SIGKILL (an OOM kill); each time `--resume` completes it to what one uninterrupted run gives,
-// recomputing nothing but the trials that were running. A few seconds of trials each: labelled `sweep`.
+// recomputing nothing but the trials that were running. The signal comes after a fixed number of finished
+// trials (CONAV_TEST_SIGNAL_AFTER), not after a delay, so every count below holds on any machine.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -41,8 +42,12 @@ int shell(const std::string& command) {
   return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
 }
 
+constexpr int kTrials = 400;
+constexpr int kJobs = 2;
+constexpr int kSignalAfter = 50;  ///< finished trials before the signal
 const std::string kBatch = std::string(CONAV_EXE) + " batch --config " CONAV_SOURCE_DIR
-                           "/configs/paper.yaml --trials 3000 --jobs 2 -q";
+                           "/configs/paper.yaml --trials " + std::to_string(kTrials) + " --jobs " +
+                           std::to_string(kJobs) + " -q";
 
 
 /// summary.json without what depends on the wall clock or on the run's history.
@@ -72,8 +77,8 @@ const fs::path& uninterrupted() {
 
 void expectInterruptedThenResumed(const std::string& signal, int expected_exit) {
   const fs::path dir = tmp("cut-" + signal);
-  const int code = shell("timeout --preserve-status -s " + signal + " 2 " + kBatch + " --out " + dir.string() +
-                         " 2>" + (dir.string() + ".err"));
+  const int code = shell("CONAV_TEST_SIGNAL_AFTER='" + signal + " " + std::to_string(kSignalAfter) + "' " + kBatch +
+                         " --out " + dir.string() + " 2>" + (dir.string() + ".err"));
   ASSERT_EQ(code, expected_exit) << slurp(dir.string() + ".err");
   const json partial = json::parse(slurp(dir / "summary.json"));
   const int kept = rows(dir / "trials.csv");
@@ -81,15 +86,19 @@ void expectInterruptedThenResumed(const std::string& signal, int expected_exit) 
     EXPECT_FALSE(partial["complete"].get<bool>());
     EXPECT_EQ(partial["trials"].get<int>(), kept);  // summary.json over exactly the finished trials
     EXPECT_NE(slurp(dir.string() + ".err").find("--resume"), std::string::npos);
+    // A stop lets the trials in flight finish: at most one more per other thread.
+    EXPECT_GE(kept, kSignalAfter);
+    EXPECT_LE(kept, kSignalAfter + kJobs - 1);
+  } else {
+    EXPECT_EQ(kept, kSignalAfter);  // killed right after the row of the trial that raised it
   }
-  ASSERT_GT(kept, 0) << "nothing finished in 2 s";
-  ASSERT_LT(kept, 3000) << "the batch finished before the signal";
   ASSERT_EQ(shell(kBatch + " --resume --out " + dir.string()), 0);
   const json done = json::parse(slurp(dir / "summary.json"));
   EXPECT_TRUE(done["complete"].get<bool>());
   // Nothing but the trials in flight was recomputed: every whole row was kept.
   EXPECT_EQ(done["resumed_trials"].get<int>(), kept);
-  std::printf("%s after 2 s: %d of 3000 trials kept, %d run on --resume\n", signal.c_str(), kept, 3000 - kept);
+  std::printf("SIG%s after %d trials: %d of %d trials kept, %d run on --resume\n", signal.c_str(), kSignalAfter, kept,
+              kTrials, kTrials - kept);
   EXPECT_EQ(deterministicTrials(dir), deterministicTrials(uninterrupted()));
   EXPECT_EQ(slurp(dir / "trajectories.csv"), slurp(uninterrupted() / "trajectories.csv"));
   EXPECT_EQ(deterministicSummary(dir), deterministicSummary(uninterrupted()));

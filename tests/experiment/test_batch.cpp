@@ -18,9 +18,9 @@
 #include <unistd.h>
 
 #include "conav/config/params_yaml.hpp"
-#include "conav/sim/batch.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/experiment/batch.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/scenario.hpp"
 #include "support/conav_cli.hpp"
 #include "support/files.hpp"
 
@@ -108,21 +108,21 @@ void runSweeps() {
 // ---- library ------------------------------------------------------------------
 
 TEST(BatchShard, ParsesIOverK) {
-  const sim::Shard s = sim::parseShard("2/5");
+  const experiment::Shard s = experiment::parseShard("2/5");
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 5);
   EXPECT_EQ(s.str(), "2/5");
   for (const char* bad : {"3/2", "2/2", "-1/2", "1/0", "a/b", "2", "1/2/3", ""}) {
     try {
-      sim::parseShard(bad);
+      experiment::parseShard(bad);
       ADD_FAILURE() << bad << " accepted";
-    } catch (const sim::BatchError& e) {
+    } catch (const experiment::BatchError& e) {
       EXPECT_NE(std::string(e.what()).find(std::string("--shard ") + bad), std::string::npos) << e.what();
     }
   }
   try {
-    sim::parseShard("3/2");
-  } catch (const sim::BatchError& e) {
+    experiment::parseShard("3/2");
+  } catch (const experiment::BatchError& e) {
     EXPECT_NE(std::string(e.what()).find("0..1"), std::string::npos) << e.what();
   }
 }
@@ -132,7 +132,7 @@ TEST(BatchShard, ShardsPartitionTheTrials) {
     for (int k = 1; k <= n; ++k) {
       int next = 0;
       for (int i = 0; i < k; ++i) {
-        const sim::TrialRange r = sim::shardTrials(n, {i, k});
+        const experiment::TrialRange r = experiment::shardTrials(n, {i, k});
         ASSERT_EQ(r.begin, next) << n << " " << i << "/" << k;
         ASSERT_GE(r.size(), n / k);
         ASSERT_LE(r.size(), n / k + 1);
@@ -140,15 +140,15 @@ TEST(BatchShard, ShardsPartitionTheTrials) {
       }
       ASSERT_EQ(next, n);
     }
-  EXPECT_EQ(sim::trialSeed(100, 7), 107u);
+  EXPECT_EQ(experiment::trialSeed(100, 7), 107u);
 }
 
 TEST(BatchHistogram, PercentilesWithinABinAndMergeable) {
   std::mt19937_64 rng(11);
   std::lognormal_distribution<double> dist(0.0, 1.0);
   std::vector<double> values;
-  sim::LogHistogram a = sim::LogHistogram::forces(), b = sim::LogHistogram::forces(),
-                    all = sim::LogHistogram::forces();
+  experiment::LogHistogram a = experiment::LogHistogram::forces(), b = experiment::LogHistogram::forces(),
+                    all = experiment::LogHistogram::forces();
   for (int i = 0; i < 20000; ++i) {
     const double v = i % 5 == 0 ? 0.0 : dist(rng);
     values.push_back(v);
@@ -160,16 +160,16 @@ TEST(BatchHistogram, PercentilesWithinABinAndMergeable) {
   EXPECT_EQ(a.count(), 20000);
   EXPECT_EQ(a.countBelowLo(), 4000);
   for (const double p : {10.0, 50.0, 90.0, 99.0}) {
-    const double exact = sim::percentile(values, p);
+    const double exact = io::percentile(values, p);
     if (exact == 0.0) EXPECT_EQ(a.percentile(p), 0.0);
     else EXPECT_NEAR(a.percentile(p) / exact, 1.0, 0.06) << p;
   }
-  sim::LogHistogram back = sim::LogHistogram::forces();
+  experiment::LogHistogram back = experiment::LogHistogram::forces();
   for (std::size_t bin = 0; bin < a.bins().size(); ++bin) back.addToBin(static_cast<long long>(bin), a.bins()[bin]);
   EXPECT_EQ(back.bins(), a.bins());
-  EXPECT_THROW(back.addToBin(-1, 1), sim::BatchError);
-  EXPECT_THROW(back.addToBin(100000, 1), sim::BatchError);
-  EXPECT_THROW(back.addToBin(3, -1), sim::BatchError);
+  EXPECT_THROW(back.addToBin(-1, 1), experiment::BatchError);
+  EXPECT_THROW(back.addToBin(100000, 1), experiment::BatchError);
+  EXPECT_THROW(back.addToBin(3, -1), experiment::BatchError);
   // Bin edges: bin 0 is [0, lo), bin b is [lo·10^{(b−1)/m}, lo·10^{b/m}), the last is [lo·10^decades, inf).
   EXPECT_EQ(back.binLo(0), 0.0);
   EXPECT_DOUBLE_EQ(back.binHi(0), 1e-4);
@@ -177,13 +177,13 @@ TEST(BatchHistogram, PercentilesWithinABinAndMergeable) {
   EXPECT_DOUBLE_EQ(back.binHi(40), 1e-3);
   EXPECT_DOUBLE_EQ(back.binLo(back.bins().size() - 1), 1e2);
   EXPECT_TRUE(std::isinf(back.binHi(back.bins().size() - 1)));
-  EXPECT_THROW(back.merge(sim::LogHistogram::planTimes()), sim::BatchError);
+  EXPECT_THROW(back.merge(experiment::LogHistogram::planTimes()), experiment::BatchError);
   back.add(1e9);  // overflow bin
   EXPECT_EQ(back.percentile(100), 100.0);
 }
 
 TEST(BatchLibrary, WriteReadRoundTripsExactly) {
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   spec.params = config::loadParams(testConfig().string());
   spec.config_text = slurp(testConfig());
   spec.meta.config_path = testConfig().string();
@@ -192,7 +192,7 @@ TEST(BatchLibrary, WriteReadRoundTripsExactly) {
   spec.meta.planner = "direct";  // fast: one rollout per plan
   spec.jobs = 2;
   int calls = 0;
-  const sim::BatchResult b = sim::runBatch(spec, [&calls](const sim::BatchProgress& p) {
+  const experiment::BatchResult b = experiment::runBatch(spec, [&calls](const experiment::BatchProgress& p) {
     ++calls;
     EXPECT_EQ(p.total, 2);
     EXPECT_EQ(p.done, calls);
@@ -208,23 +208,23 @@ TEST(BatchLibrary, WriteReadRoundTripsExactly) {
 
   const fs::path dir = tmp("roundtrip");
   fs::remove_all(dir);
-  sim::writeBatch(dir, b);
-  const sim::BatchResult r = sim::readBatch(dir);
-  EXPECT_EQ(sim::trialsCsv(r.trials), slurp(dir / "trials.csv"));
-  EXPECT_EQ(sim::histogramsCsv(r.trials), slurp(dir / "histograms.csv"));
-  EXPECT_EQ(sim::trajectoriesCsv(r.trials), slurp(dir / "trajectories.csv"));
-  EXPECT_EQ(sim::batchSummaryJson(r), slurp(dir / "summary.json"));
-  EXPECT_EQ(r.meta.config_hash, sim::configHash(spec.params));
+  experiment::writeBatch(dir, b);
+  const experiment::BatchResult r = experiment::readBatch(dir);
+  EXPECT_EQ(experiment::trialsCsv(r.trials), slurp(dir / "trials.csv"));
+  EXPECT_EQ(experiment::histogramsCsv(r.trials), slurp(dir / "histograms.csv"));
+  EXPECT_EQ(experiment::trajectoriesCsv(r.trials), slurp(dir / "trajectories.csv"));
+  EXPECT_EQ(experiment::batchSummaryJson(r), slurp(dir / "summary.json"));
+  EXPECT_EQ(r.meta.config_hash, experiment::configHash(spec.params));
 
   // An edited config copy no longer matches the hash the results were made with.
   std::ofstream(dir / "config.yaml", std::ios::app) << "\nguidance:\n  k: 4.0\n";
-  EXPECT_THROW(sim::readBatch(dir), sim::BatchError);
+  EXPECT_THROW(experiment::readBatch(dir), experiment::BatchError);
 }
 
 namespace {
 
-sim::BatchSpec smallSpec(int trials, std::uint64_t seed) {
-  sim::BatchSpec spec;
+experiment::BatchSpec smallSpec(int trials, std::uint64_t seed) {
+  experiment::BatchSpec spec;
   spec.params = config::loadParams(testConfig().string());
   spec.config_text = slurp(testConfig());
   spec.meta.config_path = testConfig().string();
@@ -239,24 +239,24 @@ sim::BatchSpec smallSpec(int trials, std::uint64_t seed) {
 
 // A trial that throws is a row with outcome `error` and its message; every other trial completes.
 TEST(BatchLibrary, ATrialThatThrowsIsAnErrorRowAndTheRestComplete) {
-  sim::BatchSpec spec = smallSpec(6, 30);
-  spec.run_trial = [](const sim::BatchSpec& s, int trial) {
+  experiment::BatchSpec spec = smallSpec(6, 30);
+  spec.run_trial = [](const experiment::BatchSpec& s, int trial) {
     if (trial == 2) throw std::runtime_error("the plant blew up,\nbadly");
-    return sim::runTrial(s, trial);
+    return experiment::runTrial(s, trial);
   };
   const fs::path dir = tmp("errors");
-  const sim::BatchResult b = sim::runBatchToDir(dir, spec, sim::Resume::Fresh);
+  const experiment::BatchResult b = experiment::runBatchToDir(dir, spec, experiment::Resume::Fresh);
   ASSERT_TRUE(b.complete);
   ASSERT_EQ(b.trials.size(), 6u);
-  EXPECT_EQ(b.trials[2].summary.outcome, sim::Outcome::Error);
+  EXPECT_EQ(b.trials[2].summary.outcome, io::Outcome::Error);
   EXPECT_EQ(b.trials[2].error, "the plant blew up, badly");
   EXPECT_EQ(b.trials[2].summary.seed, 32u);
-  for (const int i : {0, 1, 3, 4, 5}) EXPECT_NE(b.trials[static_cast<std::size_t>(i)].summary.outcome, sim::Outcome::Error);
-  const sim::BatchAggregate a = sim::aggregate(b);
+  for (const int i : {0, 1, 3, 4, 5}) EXPECT_NE(b.trials[static_cast<std::size_t>(i)].summary.outcome, io::Outcome::Error);
+  const experiment::BatchAggregate a = experiment::aggregate(b);
   EXPECT_EQ(a.errors, 1);
   EXPECT_FALSE(a.passed);
-  const sim::BatchResult r = sim::readBatch(dir);
-  EXPECT_EQ(r.trials[2].summary.outcome, sim::Outcome::Error);
+  const experiment::BatchResult r = experiment::readBatch(dir);
+  EXPECT_EQ(r.trials[2].summary.outcome, io::Outcome::Error);
   EXPECT_EQ(r.trials[2].error, "the plant blew up, badly");
   const json j = json::parse(slurp(dir / "summary.json"));
   EXPECT_TRUE(j["complete"].get<bool>());
@@ -268,42 +268,42 @@ TEST(BatchLibrary, ATrialThatThrowsIsAnErrorRowAndTheRestComplete) {
 // Stopped after a few trials and cut mid-row (a kill during a write), a resumed batch keeps every whole row,
 // runs only the missing trials, and ends as the uninterrupted run does.
 TEST(BatchLibrary, StoppedThenResumedEqualsOneRun) {
-  const sim::BatchSpec spec = smallSpec(12, 40);
+  const experiment::BatchSpec spec = smallSpec(12, 40);
   const fs::path whole = tmp("whole"), cut = tmp("cut");
-  const sim::BatchResult one = sim::runBatchToDir(whole, spec, sim::Resume::Fresh);
+  const experiment::BatchResult one = experiment::runBatchToDir(whole, spec, experiment::Resume::Fresh);
   ASSERT_TRUE(one.complete);
 
   std::atomic<int> stop{0};
-  sim::BatchSpec slow = spec;
+  experiment::BatchSpec slow = spec;
   slow.jobs = 1;
-  const sim::BatchResult part = sim::runBatchToDir(
-      cut, slow, sim::Resume::Fresh, [&stop](const sim::BatchProgress& p) { if (p.done >= 5) stop = 1; }, &stop);
+  const experiment::BatchResult part = experiment::runBatchToDir(
+      cut, slow, experiment::Resume::Fresh, [&stop](const experiment::BatchProgress& p) { if (p.done >= 5) stop = 1; }, &stop);
   EXPECT_FALSE(part.complete);
   ASSERT_EQ(part.trials.size(), 5u);
-  EXPECT_THROW(sim::readBatch(cut), sim::BatchError);  // unfinished: not for merge or report
+  EXPECT_THROW(experiment::readBatch(cut), experiment::BatchError);  // unfinished: not for merge or report
   EXPECT_FALSE(json::parse(slurp(cut / "summary.json"))["complete"].get<bool>());
   std::ofstream(cut / "trials.csv", std::ios::app) << "5,45,random seed 45,reached_go";  // a row cut short
   std::ofstream(cut / "trajectories.csv", std::ios::app) << "5,0,1.5,0.2,0.1\n5,0.05,1.5";
 
-  sim::BatchSpec other = spec;
+  experiment::BatchSpec other = spec;
   other.meta.seed = 41;
-  EXPECT_THROW(sim::runBatchToDir(cut, other, sim::Resume::Same), sim::BatchError);  // another sweep's folder
+  EXPECT_THROW(experiment::runBatchToDir(cut, other, experiment::Resume::Same), experiment::BatchError);  // another sweep's folder
 
   int ran = 0;
-  const sim::BatchResult resumed =
-      sim::runBatchToDir(cut, spec, sim::Resume::Same, [&ran](const sim::BatchProgress&) { ++ran; });
+  const experiment::BatchResult resumed =
+      experiment::runBatchToDir(cut, spec, experiment::Resume::Same, [&ran](const experiment::BatchProgress&) { ++ran; });
   ASSERT_TRUE(resumed.complete);
   EXPECT_EQ(resumed.resumed, 5);
   EXPECT_EQ(ran, 7);
   EXPECT_EQ(deterministicTrials(cut), deterministicTrials(whole));
   EXPECT_EQ(slurp(cut / "trajectories.csv"), slurp(whole / "trajectories.csv"));
-  const sim::BatchResult back = sim::readBatch(cut);
+  const experiment::BatchResult back = experiment::readBatch(cut);
   EXPECT_EQ(back.resumed, 5);
   for (std::size_t i = 0; i < back.trials.size(); ++i) EXPECT_EQ(back.trials[i].force.bins(), one.trials[i].force.bins());
 
   // A complete folder is left as it is.
   const std::string before = slurp(cut / "summary.json");
-  const sim::BatchResult again = sim::runBatchToDir(cut, spec, sim::Resume::Same, [&ran](const sim::BatchProgress&) { ++ran; });
+  const experiment::BatchResult again = experiment::runBatchToDir(cut, spec, experiment::Resume::Same, [&ran](const experiment::BatchProgress&) { ++ran; });
   EXPECT_TRUE(again.complete);
   EXPECT_EQ(ran, 7);
   EXPECT_EQ(slurp(cut / "summary.json"), before);
@@ -311,7 +311,7 @@ TEST(BatchLibrary, StoppedThenResumedEqualsOneRun) {
 
 TEST(BatchLibrary, ProtocolIsRecordedAndMergeRefusesToMixIt) {
   auto shard = [](const std::string& protocol, int index) {
-    sim::BatchSpec spec;
+    experiment::BatchSpec spec;
     spec.params = config::loadParams(testConfig().string());
     spec.params.protocol = core::protocolPreset(protocol);
     spec.config_text = config::dumpParams(spec.params);
@@ -320,20 +320,20 @@ TEST(BatchLibrary, ProtocolIsRecordedAndMergeRefusesToMixIt) {
     spec.meta.trials = 2;
     spec.meta.shard = {index, 2};
     spec.meta.planner = "direct";
-    return sim::runBatch(spec);
+    return experiment::runBatch(spec);
   };
-  const sim::BatchResult paper = shard("paper", 0), wide = shard("wide", 1);
+  const experiment::BatchResult paper = shard("paper", 0), wide = shard("wide", 1);
   EXPECT_EQ(paper.meta.protocol, "paper");
   EXPECT_EQ(wide.meta.protocol, "wide");
-  EXPECT_NE(sim::replayCommand(wide.meta, wide.trials[0]).find("--protocol wide --seed 1"), std::string::npos);
+  EXPECT_NE(experiment::replayCommand(wide.meta, wide.trials[0]).find("--protocol wide --seed 1"), std::string::npos);
   const fs::path dir = tmp("wide");
   fs::remove_all(dir);
-  sim::writeBatch(dir, wide);
-  EXPECT_EQ(sim::readBatch(dir).meta.protocol, "wide");
+  experiment::writeBatch(dir, wide);
+  EXPECT_EQ(experiment::readBatch(dir).meta.protocol, "wide");
   try {
-    sim::mergeBatches({paper, wide}, {"paper-0", "wide-1"});
+    experiment::mergeBatches({paper, wide}, {"paper-0", "wide-1"});
     FAIL() << "merged two protocols";
-  } catch (const sim::BatchError& e) {
+  } catch (const experiment::BatchError& e) {
     EXPECT_NE(std::string(e.what()).find("protocol wide"), std::string::npos) << e.what();
   }
 }
@@ -341,22 +341,22 @@ TEST(BatchLibrary, ProtocolIsRecordedAndMergeRefusesToMixIt) {
 #ifdef CONAV_WITH_MUJOCO
 TEST(BatchLibrary, MujocoTrialsDoNotDependOnJobs) {
   // One MuJoCo model and data per plant: trials on two threads give the single-thread results.
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   spec.params = config::loadParams(testConfig().string());
   spec.meta.plant = "mujoco";
   spec.meta.planner = "direct";
   spec.meta.trials = 3;
   spec.meta.seed = 7;
   spec.jobs = 1;
-  const sim::BatchResult one = sim::runBatch(spec);
+  const experiment::BatchResult one = experiment::runBatch(spec);
   spec.jobs = 3;
-  const sim::BatchResult three = sim::runBatch(spec);
-  auto strip = [](std::vector<sim::TrialResult> trials) {
+  const experiment::BatchResult three = experiment::runBatch(spec);
+  auto strip = [](std::vector<experiment::TrialResult> trials) {
     for (auto& t : trials) {
       t.summary.wall_s = t.plan_time_median_s = t.plan_time_p99_s = t.plan_time_max_s = 0.0;
-      t.plan_time = sim::LogHistogram::planTimes();
+      t.plan_time = experiment::LogHistogram::planTimes();
     }
-    return sim::trialsCsv(trials) + sim::histogramsCsv(trials) + sim::trajectoriesCsv(trials);
+    return experiment::trialsCsv(trials) + experiment::histogramsCsv(trials) + experiment::trajectoriesCsv(trials);
   };
   EXPECT_EQ(strip(one.trials), strip(three.trials));
   EXPECT_EQ(one.trials[0].summary.plant, "mujoco");
@@ -364,20 +364,20 @@ TEST(BatchLibrary, MujocoTrialsDoNotDependOnJobs) {
 #endif
 
 TEST(BatchLibrary, SpecChecksNameTheOption) {
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   spec.meta.trials = 0;
   try {
-    sim::checkBatchSpec(spec);
+    experiment::checkBatchSpec(spec);
     ADD_FAILURE();
-  } catch (const sim::BatchError& e) {
+  } catch (const experiment::BatchError& e) {
     EXPECT_NE(std::string(e.what()).find("--trials 0"), std::string::npos) << e.what();
   }
   spec.meta.trials = 2;
   spec.meta.shard = {1, 3};
-  EXPECT_THROW(sim::checkBatchSpec(spec), sim::BatchError);  // more shards than trials
+  EXPECT_THROW(experiment::checkBatchSpec(spec), experiment::BatchError);  // more shards than trials
   spec.meta.shard = {0, 1};
   spec.meta.condition = "half";
-  EXPECT_THROW(sim::checkBatchSpec(spec), sim::BatchError);
+  EXPECT_THROW(experiment::checkBatchSpec(spec), experiment::BatchError);
 }
 
 // ---- the command line -------------------------------------------------------------
@@ -583,10 +583,10 @@ TEST(BatchCli, ProtocolAndSetGoIntoTheRecordAndTheReplays) {
   const core::Params p = config::parseParams(slurp(out / "config.yaml"));
   EXPECT_DOUBLE_EQ(p.guidance.k, 4.0);
   EXPECT_DOUBLE_EQ(p.protocol.max_radius, 1.0);
-  EXPECT_EQ(j["run"]["config_hash"], sim::configHash(p));
+  EXPECT_EQ(j["run"]["config_hash"], experiment::configHash(p));
   // A trial replays with conav run from the line the batch gives.
-  const sim::BatchResult b = sim::readBatch(out);
-  std::string replay = sim::replayCommand(b.meta, b.trials[1]);
+  const experiment::BatchResult b = experiment::readBatch(out);
+  std::string replay = experiment::replayCommand(b.meta, b.trials[1]);
   replay = replay.substr(replay.find(' ') + 1);  // without the program name
   replay = replay.substr(0, replay.find(" --out ")) + " --out " + tmp("overrides-replay").string();
   const Result again = run(replay);
@@ -608,7 +608,7 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
   auto r = run("batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " + scenes.string() +
                " --repeats 3 --seed 5 -q --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const sim::BatchResult b = sim::readBatch(out);
+  const experiment::BatchResult b = experiment::readBatch(out);
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(scenes)) files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
@@ -619,13 +619,13 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
   for (const auto& t : b.trials) {
     EXPECT_EQ(t.summary.scenario, files[static_cast<std::size_t>(t.trial / 3)]) << t.trial;
     EXPECT_EQ(t.summary.seed, 5u + static_cast<std::uint64_t>(t.trial));
-    const sim::Scenario own = sim::loadScenario(t.summary.scenario, b.params);
-    const sim::Scenario kept = sim::trialScenario(b, t);
+    const io::Scenario own = io::loadScenario(t.summary.scenario, b.params);
+    const io::Scenario kept = experiment::trialScenario(b, t);
     ASSERT_EQ(kept.obstacles.size(), own.obstacles.size());
     EXPECT_EQ(kept.start.x, own.start.x);
     EXPECT_EQ(kept.obstacles[0].radius, own.obstacles[0].radius);
   }
-  EXPECT_NE(sim::replayCommand(b.meta, b.trials[4]).find("--scenario " + files[1] + " --seed 9"), std::string::npos);
+  EXPECT_NE(experiment::replayCommand(b.meta, b.trials[4]).find("--scenario " + files[1] + " --seed 9"), std::string::npos);
   // Three planner seeds of one scene: the same scene, not (in general) the same run.
   EXPECT_EQ(b.trials[0].summary.scenario, b.trials[2].summary.scenario);
 
@@ -640,9 +640,9 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
   }
   r = run(resume);
   EXPECT_EQ(r.code, 0) << r.output;
-  sim::Scenario edited = sim::loadScenario(files[0], b.params);
+  io::Scenario edited = io::loadScenario(files[0], b.params);
   edited.start.x += 0.01;
-  std::ofstream(files[0]) << sim::dumpScenario(edited);
+  std::ofstream(files[0]) << io::dumpScenario(edited);
   r = run(resume);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("scenario contents"), std::string::npos) << r.output;
@@ -669,12 +669,12 @@ TEST(Outputs, EveryColumnIsInTheOutputsDoc) {
   const std::string doc = slurp(CONAV_SOURCE_DIR "/docs/outputs.md");
   auto header = [](const std::string& csv) { return csv.substr(0, csv.find('\n')); };
   const std::vector<std::pair<std::string, std::string>> files = {
-      {"log.csv", std::string(sim::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta"},
-      {"plans.csv", sim::plansCsvHeader()},
-      {"paths.csv", sim::pathsCsvHeader()},
-      {"trials.csv", header(sim::trialsCsv({}))},
-      {"histograms.csv", header(sim::histogramsCsv({}))},
-      {"trajectories.csv", header(sim::trajectoriesCsv({}))}};
+      {"log.csv", std::string(io::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta"},
+      {"plans.csv", io::plansCsvHeader()},
+      {"paths.csv", io::pathsCsvHeader()},
+      {"trials.csv", header(experiment::trialsCsv({}))},
+      {"histograms.csv", header(experiment::histogramsCsv({}))},
+      {"trajectories.csv", header(experiment::trajectoriesCsv({}))}};
   for (const auto& [file, columns] : files) {
     EXPECT_NE(doc.find("`" + file + "`"), std::string::npos) << file;
     std::istringstream in(columns);
@@ -682,31 +682,31 @@ TEST(Outputs, EveryColumnIsInTheOutputsDoc) {
       EXPECT_NE(doc.find("`" + c + "`"), std::string::npos) << file << " column " << c << " is not in docs/outputs.md";
   }
   EXPECT_NE(doc.find("| 2 |"), std::string::npos);
-  EXPECT_EQ(sim::kRunFormatVersion, 2);  // the table in docs/outputs.md says which version each folder has
-  EXPECT_EQ(sim::kBatchFormatVersion, 2);
+  EXPECT_EQ(io::kRunFormatVersion, 2);  // the table in docs/outputs.md says which version each folder has
+  EXPECT_EQ(experiment::kBatchFormatVersion, 2);
 }
 
 TEST(Outputs, ReadersRefuseAFolderOfAnotherFormat) {
-  sim::BatchSpec spec;
+  experiment::BatchSpec spec;
   spec.params = config::loadParams(testConfig().string());
   spec.config_text = config::dumpParams(spec.params);
   spec.meta.trials = 1;
   spec.jobs = 1;
   const fs::path dir = tmp("format");
   fs::remove_all(dir);
-  sim::writeBatch(dir, sim::runBatch(spec));
-  EXPECT_NO_THROW(sim::readBatch(dir));
+  experiment::writeBatch(dir, experiment::runBatch(spec));
+  EXPECT_NO_THROW(experiment::readBatch(dir));
   json j = json::parse(slurp(dir / "summary.json"));
-  EXPECT_EQ(j["format_version"], sim::kBatchFormatVersion);
+  EXPECT_EQ(j["format_version"], experiment::kBatchFormatVersion);
   j["format_version"] = 1;
   std::ofstream(dir / "summary.json") << j.dump(2);
   try {
-    sim::readBatch(dir);
+    experiment::readBatch(dir);
     FAIL() << "a folder of format 1 was read";
-  } catch (const sim::BatchError& e) {
+  } catch (const experiment::BatchError& e) {
     EXPECT_NE(std::string(e.what()).find("format_version 1"), std::string::npos) << e.what();
   }
   j.erase("format_version");
   std::ofstream(dir / "summary.json") << j.dump(2);
-  EXPECT_THROW(sim::readBatch(dir), sim::BatchError);
+  EXPECT_THROW(experiment::readBatch(dir), experiment::BatchError);
 }

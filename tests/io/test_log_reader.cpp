@@ -1,7 +1,6 @@
-// sim::log_reader: log.csv, plans.csv and paths.csv read back exactly as written, and the
+// io::log_reader: log.csv, plans.csv and paths.csv read back exactly as written, and the
 // live side's quantization equals reading the file (the renderer's "same
-// frames live and from the log" rests on it). Lives with the render tests
-// because the renderer is its user.
+// frames live and from the log" rests on it). The episodes that write the logs come from the simulation.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,8 +13,8 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
@@ -31,7 +30,7 @@ fs::path tempDir(const std::string& name) {
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
 
-void expectSameRow(const sim::LogRow& a, const sim::LogRow& b) {
+void expectSameRow(const io::LogRow& a, const io::LogRow& b) {
   const double va[] = {a.t, a.pose.x, a.pose.y, a.pose.theta, a.user.v, a.user.w, a.command.v, a.command.w,
                        a.fc.v, a.fc.w, a.fo.v, a.fo.w, a.f.v, a.f.w, a.lambda_o, a.lambda_p, a.goal.x, a.goal.y,
                        a.goal.theta, a.path_length, a.clearance};
@@ -44,9 +43,9 @@ void expectSameRow(const sim::LogRow& a, const sim::LogRow& b) {
   EXPECT_EQ(a.step, b.step);
 }
 
-sim::StepRecord randomRecord(std::mt19937_64& rng, std::int64_t step) {
+io::StepRecord randomRecord(std::mt19937_64& rng, std::int64_t step) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);
-  sim::StepRecord r;
+  io::StepRecord r;
   r.step = step;
   r.t = 0.001 * static_cast<double>(step);
   r.pose = {u(rng), u(rng), u(rng)};
@@ -70,9 +69,9 @@ sim::StepRecord randomRecord(std::mt19937_64& rng, std::int64_t step) {
 TEST(LogReader, QuantizedRecordsEqualTheWrittenLogBitForBit) {
   const fs::path dir = tempDir("quantize");
   std::mt19937_64 rng(42);
-  std::vector<sim::StepRecord> records;
+  std::vector<io::StepRecord> records;
   {
-    sim::CsvLogWriter log(dir / "log.csv");
+    io::CsvLogWriter log(dir / "log.csv");
     core::GuidanceController g(core::Params{});
     for (std::int64_t i = 0; i < 2000; ++i) {
       records.push_back(randomRecord(rng, i));
@@ -80,11 +79,11 @@ TEST(LogReader, QuantizedRecordsEqualTheWrittenLogBitForBit) {
     }
     log.onEnd({});
   }
-  const std::vector<sim::LogRow> rows = sim::readLog(dir / "log.csv");
+  const std::vector<io::LogRow> rows = io::readLog(dir / "log.csv");
   ASSERT_EQ(rows.size(), records.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     SCOPED_TRACE(i);
-    expectSameRow(rows[i], sim::quantizeRecord(records[i]));
+    expectSameRow(rows[i], io::quantizeRecord(records[i]));
   }
   EXPECT_TRUE(std::isinf(rows[0].lambda_o));
 }
@@ -97,7 +96,7 @@ TEST(LogReader, PlanAndPathRowsRoundTrip) {
   plan.goal.t_ahead = 1.3;
   plan.goal.extensions = 3;
   plan.path = core::Path({{0, 0, 0}, {0.1, 0.01, 0.1}, {0.2, 0.03, 0.2}});
-  const sim::PlanEvent e = sim::parsePlanRow(sim::formatPlanRow(12, 0.012, plan));
+  const io::PlanEvent e = io::parsePlanRow(io::formatPlanRow(12, 0.012, plan));
   EXPECT_EQ(e.step, 12);
   EXPECT_DOUBLE_EQ(e.t, 0.012);
   EXPECT_EQ(e.status, core::PlanStatus::Found);
@@ -107,84 +106,84 @@ TEST(LogReader, PlanAndPathRowsRoundTrip) {
   EXPECT_EQ(e.points, 3);
 
   plan.status = core::PlanStatus::GoalBlocked;
-  EXPECT_EQ(sim::parsePlanRow(sim::formatPlanRow(1, 0.0, plan)).status, core::PlanStatus::GoalBlocked);
-  EXPECT_EQ(sim::parsePlanRow(sim::formatPlanRow(1, 0.0, plan)).points, 0);  // not found: no path
+  EXPECT_EQ(io::parsePlanRow(io::formatPlanRow(1, 0.0, plan)).status, core::PlanStatus::GoalBlocked);
+  EXPECT_EQ(io::parsePlanRow(io::formatPlanRow(1, 0.0, plan)).points, 0);  // not found: no path
 
-  const std::string rows = sim::formatPathRows(99, 0.099, plan.path);
+  const std::string rows = io::formatPathRows(99, 0.099, plan.path);
   // Long form: one row per pose, each with its step, t, n and index.
   EXPECT_EQ(rows.substr(0, rows.find('\n')), "99,0.099000,3,0,0,0,0");
   EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 3);
-  const sim::PathEvent p = sim::parsePathRows(rows);
+  const io::PathEvent p = io::parsePathRows(rows);
   EXPECT_EQ(p.step, 99);
   ASSERT_EQ(p.poses.size(), 3u);
   EXPECT_DOUBLE_EQ(p.poses[2].y, 0.03);
-  EXPECT_EQ(sim::formatPathRows(5, 0.005, core::Path()), "5,0.005000,0,,,,\n");  // P cleared
-  EXPECT_TRUE(sim::parsePathRows(sim::formatPathRows(5, 0.005, core::Path())).poses.empty());
+  EXPECT_EQ(io::formatPathRows(5, 0.005, core::Path()), "5,0.005000,0,,,,\n");  // P cleared
+  EXPECT_TRUE(io::parsePathRows(io::formatPathRows(5, 0.005, core::Path())).poses.empty());
 }
 
 TEST(LogReader, MalformedInputNamesFileLineAndColumn) {
   const fs::path dir = tempDir("malformed");
-  EXPECT_THROW(sim::readLog(dir / "missing.csv"), sim::LogError);
+  EXPECT_THROW(io::readLog(dir / "missing.csv"), io::LogError);
   try {
-    sim::readLog(dir / "missing.csv");
-  } catch (const sim::LogError& e) {
+    io::readLog(dir / "missing.csv");
+  } catch (const io::LogError& e) {
     EXPECT_NE(std::string(e.what()).find("no such log"), std::string::npos) << e.what();
   }
   std::ofstream(dir / "wrong_header.csv") << "a,b,c\n1,2,3\n";
   try {
-    sim::readLog(dir / "wrong_header.csv");
+    io::readLog(dir / "wrong_header.csv");
     FAIL() << "no error for a foreign header";
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     EXPECT_NE(std::string(e.what()).find("not a conav log.csv"), std::string::npos) << e.what();
   }
-  std::ofstream(dir / "bad_number.csv") << sim::logCsvHeader() << "\n"
+  std::ofstream(dir / "bad_number.csv") << io::logCsvHeader() << "\n"
                                          << "0.000000,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1,0\n"
                                          << "0.001000,1,2,x3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,1,0\n";
   try {
-    sim::readLog(dir / "bad_number.csv");
+    io::readLog(dir / "bad_number.csv");
     FAIL() << "no error for a bad number";
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("bad_number.csv:3"), std::string::npos) << m;
     EXPECT_NE(m.find("'theta'"), std::string::npos) << m;
     EXPECT_NE(m.find("x3"), std::string::npos) << m;
   }
-  EXPECT_THROW(sim::parsePathRows("1,0.001,2,0,0,0,0\n"), sim::LogError);                   // says 2 poses, has 1
-  EXPECT_THROW(sim::parsePathRows("1,0.001,2,0,0,0,0\n1,0.001,2,2,0,0,0\n"), sim::LogError);  // i skips 1
-  EXPECT_THROW(sim::parsePathRows("1,0.001,0,0,0,0,0\n"), sim::LogError);  // cleared P with a pose
-  EXPECT_THROW(sim::parsePlanRow("1,0.0,flying,0,0,0,0,0,0,1,0,0"), sim::LogError);
-  EXPECT_THROW(sim::readPathLog(dir / "no_such_run"), sim::LogError);
-  std::ofstream(dir / "plans.csv") << sim::plansCsvHeader() << "\n";
+  EXPECT_THROW(io::parsePathRows("1,0.001,2,0,0,0,0\n"), io::LogError);                   // says 2 poses, has 1
+  EXPECT_THROW(io::parsePathRows("1,0.001,2,0,0,0,0\n1,0.001,2,2,0,0,0\n"), io::LogError);  // i skips 1
+  EXPECT_THROW(io::parsePathRows("1,0.001,0,0,0,0,0\n"), io::LogError);  // cleared P with a pose
+  EXPECT_THROW(io::parsePlanRow("1,0.0,flying,0,0,0,0,0,0,1,0,0"), io::LogError);
+  EXPECT_THROW(io::readPathLog(dir / "no_such_run"), io::LogError);
+  std::ofstream(dir / "plans.csv") << io::plansCsvHeader() << "\n";
   std::ofstream(dir / "paths.csv") << "# conav paths v1\nbogus,1\n";
-  EXPECT_THROW(sim::readPathLog(dir), sim::LogError);  // not the header
-  std::ofstream(dir / "paths.csv") << sim::pathsCsvHeader() << "\n1,0.001,2,0,0,0,0\n";
+  EXPECT_THROW(io::readPathLog(dir), io::LogError);  // not the header
+  std::ofstream(dir / "paths.csv") << io::pathsCsvHeader() << "\n1,0.001,2,0,0,0,0\n";
   try {
-    sim::readPathLog(dir);
+    io::readPathLog(dir);
     FAIL() << "no error for a path cut short";
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     EXPECT_NE(std::string(e.what()).find("1 of its 2 poses"), std::string::npos) << e.what();
   }
   // A folder of another format is refused by its summary.json's format_version.
-  std::ofstream(dir / "paths.csv") << sim::pathsCsvHeader() << "\n";
-  EXPECT_NO_THROW(sim::readPathLog(dir));
+  std::ofstream(dir / "paths.csv") << io::pathsCsvHeader() << "\n";
+  EXPECT_NO_THROW(io::readPathLog(dir));
   std::ofstream(dir / "summary.json") << R"({"outcome": "reached_goal"})";
   try {
-    sim::readPathLog(dir);
+    io::readPathLog(dir);
     FAIL() << "no error for a folder without format_version";
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     EXPECT_NE(std::string(e.what()).find("format_version missing"), std::string::npos) << e.what();
   }
   std::ofstream(dir / "summary.json") << R"({"format_version": 1})";
-  EXPECT_THROW(sim::readPathLog(dir), sim::LogError);
+  EXPECT_THROW(io::readPathLog(dir), io::LogError);
   std::ofstream(dir / "summary.json") << R"({"format_version": 2})";
-  EXPECT_NO_THROW(sim::readPathLog(dir));
+  EXPECT_NO_THROW(io::readPathLog(dir));
 }
 
 // An observer that keeps the guidance's path at every step, to check the
 // path log against.
-class PathSpy final : public sim::EpisodeObserver {
+class PathSpy final : public io::EpisodeObserver {
  public:
-  void onStep(const sim::StepRecord& r, const core::GuidanceController& g) override {
+  void onStep(const io::StepRecord& r, const core::GuidanceController& g) override {
     if (r.step % 97 == 0) seen.emplace_back(r.step, g.path().poses());
   }
   std::vector<std::pair<std::int64_t, std::vector<core::Pose2>>> seen;
@@ -192,15 +191,15 @@ class PathSpy final : public sim::EpisodeObserver {
 
 TEST(LogReader, PathLogReplaysTheGuidancePathAtEveryStep) {
   const fs::path dir = tempDir("episode");
-  sim::EpisodeSpec spec;
+  io::EpisodeSpec spec;
   spec.params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
-  spec.scenario = sim::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml", spec.params);
-  sim::PathLogWriter paths(dir);
+  spec.scenario = io::loadScenario(CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml", spec.params);
+  io::PathLogWriter paths(dir);
   PathSpy spy;
-  const sim::EpisodeSummary s = sim::runEpisode(spec, {&paths, &spy});
+  const io::EpisodeSummary s = sim::runEpisode(spec, {&paths, &spy});
   ASSERT_TRUE(fs::exists(dir / "paths.csv"));
   EXPECT_FALSE(fs::exists(dir / "paths.csv.partial"));
-  const sim::PathLog log = sim::readPathLog(dir);
+  const io::PathLog log = io::readPathLog(dir);
   ASSERT_TRUE(log.has_params);
   EXPECT_EQ(config::dumpParams(log.params), config::dumpParams(spec.params));
   EXPECT_EQ(static_cast<int>(log.plans.size()), s.plans);
@@ -225,7 +224,7 @@ TEST(LogReader, PathLogReplaysTheGuidancePathAtEveryStep) {
 TEST(LogReader, UnfinishedPathLogLeavesOnlyThePartialFile) {
   const fs::path dir = tempDir("unfinished");
   {
-    sim::PathLogWriter paths(dir);
+    io::PathLogWriter paths(dir);
     paths.onStart({}, core::Params{});
   }
   for (const char* f : {"plans.csv", "paths.csv", "config.yaml"}) {

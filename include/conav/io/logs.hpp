@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
-#include "conav/sim/episode.hpp"
+#include "conav/io/episode_record.hpp"
 
-namespace conav::sim {
+namespace conav::io {
 
 class OutputError : public std::runtime_error {
  public:
@@ -75,4 +75,4 @@ class CsvLogWriter final : public EpisodeObserver {
 /// summary.json text (nlohmann::json, 2-space indent).
 std::string summaryJson(const EpisodeSummary& summary);
 
-}  // namespace conav::sim
+}  // namespace conav::io

@@ -1,4 +1,4 @@
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <fstream>
 
-namespace conav::sim {
+namespace conav::io {
 
 namespace fs = std::filesystem;
 
@@ -115,4 +115,4 @@ std::string summaryJson(const EpisodeSummary& s) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace conav::sim
+}  // namespace conav::io

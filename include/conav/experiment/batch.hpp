@@ -36,18 +36,13 @@
 #include <vector>
 
 #include "conav/core/params.hpp"
-#include "conav/sim/episode.hpp"
-#include "conav/sim/episode_setup.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/experiment/histogram.hpp"
+#include "conav/experiment/progress.hpp"
+#include "conav/io/episode_record.hpp"
+#include "conav/io/episode_spec.hpp"
+#include "conav/io/scenario.hpp"
 
-namespace conav::sim {
-
-/// Unusable batch input: an option, a shard, an output directory, or batch
-/// outputs that cannot be read or merged. The CLI exits 2 on it.
-class BatchError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace conav::experiment {
 
 /// Shard I/K: the I-th (from 0) of K disjoint slices of a sweep.
 struct Shard {
@@ -73,42 +68,6 @@ TrialRange shardTrials(int trials, Shard shard);
 /// draws the scenario and seeds the planner, as `conav run --seed` does.
 std::uint64_t trialSeed(std::uint64_t base, int trial);
 
-/// A mergeable histogram with log-spaced bins: bin 0 holds values below `lo`
-/// (reported as 0), bin b in 1..n holds [lo·10^{(b−1)/m}, lo·10^{b/m}) with m
-/// bins per decade, bin n+1 holds values ≥ lo·10^{decades}. Percentiles are
-/// nearest-rank over the bins and return the bin's geometric centre, within
-/// ±(10^{1/(2m)} − 1) of the value (±2.9 % for m = 40).
-class LogHistogram {
- public:
-  LogHistogram(double lo, int decades, int per_decade);
-  static LogHistogram forces();     ///< |f| (command-space units): 1e-4 … 1e2, 40 bins per decade
-  static LogHistogram planTimes();  ///< seconds: 1e-6 … 1e1, 40 bins per decade
-
-  void add(double x);
-  /// Adds another histogram's counts; throws BatchError if the layouts differ.
-  void merge(const LogHistogram& other);
-  std::int64_t count() const;
-  std::int64_t countBelowLo() const { return bins_.front(); }
-  double percentile(double p) const;  ///< p in [0, 100]; 0 when empty
-
-  /// The counts, bin 0 (below lo) to n+1 (overflow).
-  const std::vector<std::int64_t>& bins() const { return bins_; }
-  /// Bin b's range [binLo(b), binHi(b)): 0 for bin 0's lower edge, +inf for the overflow bin's upper one.
-  double binLo(std::size_t b) const;
-  double binHi(std::size_t b) const;
-  /// Adds `count` values to bin `b`; BatchError unless 0 <= b < bins().size() and count >= 0.
-  void addToBin(long long b, long long count);
-
-  double lo() const { return lo_; }
-  int decades() const { return decades_; }
-  int perDecade() const { return per_decade_; }
-
- private:
-  double lo_;
-  int decades_, per_decade_;
-  std::vector<std::int64_t> bins_;
-};
-
 /// One sample of a trial's trajectory.
 struct TrajectorySample {
   double t = 0.0, x = 0.0, y = 0.0, theta = 0.0;
@@ -118,7 +77,7 @@ struct TrajectorySample {
 struct TrialResult {
   int trial = 0;
   /// The episode summary; `plan_times_s` is emptied (kept as the percentiles below and the histogram).
-  EpisodeSummary summary;
+  io::EpisodeSummary summary;
   double plan_time_median_s = 0.0, plan_time_p99_s = 0.0, plan_time_max_s = 0.0;
   LogHistogram force = LogHistogram::forces();         ///< |f| of every force-loop step
   LogHistogram plan_time = LogHistogram::planTimes();  ///< wall time of every plan
@@ -165,7 +124,7 @@ struct BatchSpec {
   /// What runs trial i; empty: runTrial. A trial that throws becomes an `error` row.
   std::function<TrialResult(const BatchSpec&, int)> run_trial;
   /// meta.scenarios loaded (loadBatchScenarios), in the same order.
-  std::vector<Scenario> scenario_list;
+  std::vector<io::Scenario> scenario_list;
 };
 
 /// Expands files and folders (their *.yaml) into sorted paths and loads them against `params` into
@@ -183,20 +142,13 @@ struct BatchResult {
   bool complete = true;             ///< false: an interrupted batch, `trials` holds the finished ones
   int resumed = 0;                  ///< trials an earlier, interrupted run had finished (--resume)
   /// The scenes the trials ran, by trials.csv's `scenario` (scenarios.json); see trialScenario.
-  std::map<std::string, Scenario> scenes;
+  std::map<std::string, io::Scenario> scenes;
 };
 
 /// The scene a trial ran: the batch's own record (scenarios.json), or for a folder without one, the random
 /// scene of its seed.
-Scenario trialScenario(const BatchResult& batch, const TrialResult& trial);
+io::Scenario trialScenario(const BatchResult& batch, const TrialResult& trial);
 
-struct BatchProgress {
-  int done = 0, total = 0, reached_goal = 0, collisions = 0;
-  int resumed = 0;  ///< of `done`, the trials an earlier run had finished (not timed by elapsed_s)
-  double elapsed_s = 0.0;
-};
-/// Called after every finished trial, serialised (never two at once), from a worker thread.
-using ProgressFn = std::function<void(const BatchProgress&)>;
 
 /// Checks names, trials ≥ 1, the shard (K ≤ N) and the trajectory period; throws BatchError.
 void checkBatchSpec(const BatchSpec& spec);
@@ -206,12 +158,12 @@ TrialResult runTrial(const BatchSpec& spec, int trial);
 
 /// Runs `episode` as trial `trial` and keeps what a batch keeps of it (|f| and plan-time histograms, the
 /// trajectory every `trajectory_period` s); `observers` watch it too (a suite's case writes its run folder).
-TrialResult recordTrial(int trial, const EpisodeSpec& episode, double trajectory_period,
-                        const std::vector<EpisodeObserver*>& observers = {});
+TrialResult recordTrial(int trial, const io::EpisodeSpec& episode, double trajectory_period,
+                        const std::vector<io::EpisodeObserver*>& observers = {});
 
 /// The row of trial `trial` that threw `what`: outcome Error, the message on one line, no distances (+inf),
 /// and the seed, scene and names (`names`' plant, operator, planner, condition) it was to run with.
-TrialResult errorTrial(int trial, std::uint64_t seed, const std::string& scenario, const EpisodeSpec& names,
+TrialResult errorTrial(int trial, std::uint64_t seed, const std::string& scenario, const io::EpisodeSpec& names,
                        const std::string& what);
 
 /// FNV-1a 64 of `text` as 16 hex digits: an identity check (config, scenes, suite cases), not a cryptographic one.
@@ -293,4 +245,4 @@ BatchResult readBatch(const std::filesystem::path& dir);
 /// with a BatchError naming the directories and trials. `names[i]` names parts[i].
 BatchResult mergeBatches(const std::vector<BatchResult>& parts, const std::vector<std::string>& names);
 
-}  // namespace conav::sim
+}  // namespace conav::experiment

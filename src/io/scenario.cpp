@@ -1,4 +1,4 @@
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,29 +8,18 @@
 #include <sstream>
 
 #include "conav/config/yaml_key.hpp"
+#include "conav/core/number_format.hpp"
 #include "conav/core/random.hpp"
 
-namespace conav::sim {
+namespace conav::io {
 
 namespace {
 
-std::string join(const std::string& source, const std::vector<std::string>& problems) {
-  std::ostringstream os;
-  os << source << ": " << problems.size() << (problems.size() == 1 ? " problem" : " problems");
-  for (const auto& p : problems) os << "\n  " << p;
-  return os.str();
-}
+std::string num(double v) { return core::formatNumber(v, core::NumberFormat::General6); }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+using config::checkKeys;
 
-std::string at(const YAML::Node& n) {
-  return n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : "";
-}
+std::string at(const YAML::Node& n) { return config::yamlLine(n); }
 
 bool readNumber(const YAML::Node& n, double& out) {
   if (!n.IsScalar()) return false;
@@ -43,22 +32,6 @@ bool readNumber(const YAML::Node& n, double& out) {
   is.imbue(std::locale::classic());
   is >> out;
   return !is.fail() && is.eof();
-}
-
-void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where,
-               std::vector<std::string>& problems) {
-  for (const auto& kv : map) {
-    std::string k, why;
-    if (!config::scalarKey(kv.first, k, why)) {
-      problems.push_back(where + why);
-      continue;
-    }
-    if (!allowed.count(k)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      problems.push_back(where + "unknown key '" + k + "'" + at(kv.first) + " (allowed: " + list + ")");
-    }
-  }
 }
 
 bool readPose(const YAML::Node& root, const char* key, core::Pose2& pose, std::vector<std::string>& problems) {
@@ -87,7 +60,7 @@ bool readPose(const YAML::Node& root, const char* key, core::Pose2& pose, std::v
 std::uint64_t mixSeed(std::uint64_t z) { return core::mixSeed(z); }
 
 ScenarioError::ScenarioError(const std::string& source, std::vector<std::string> problems)
-    : std::runtime_error(join(source, problems)), problems_(std::move(problems)) {}
+    : std::runtime_error(config::problemsText(source, problems)), problems_(std::move(problems)) {}
 
 std::vector<std::string> checkScenario(const Scenario& s, const core::Params& params) {
   std::vector<std::string> problems;
@@ -274,4 +247,4 @@ Scenario randomScenario(std::uint64_t seed, const core::Params& params) {
                        " m arena; enlarge protocol.arena_width/arena_height or lower protocol.obstacles"});
 }
 
-}  // namespace conav::sim
+}  // namespace conav::io

@@ -1,4 +1,4 @@
-#include "conav/sim/sweep.hpp"
+#include "conav/experiment/sweep.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,25 +11,15 @@
 #include <sstream>
 
 #include "conav/config/yaml_key.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/csv.hpp"
+#include "conav/io/logs.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace conav::sim {
+namespace conav::experiment {
 
 namespace {
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = s.find(',', start);
-    out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) return out;
-    start = c + 1;
-  }
-}
 
 // File-name safe: letters, digits, '.', '-'; anything else becomes '-'.
 std::string slug(const std::string& s) {
@@ -39,13 +29,6 @@ std::string slug(const std::string& s) {
     out += keep ? c : '-';
   }
   return out.empty() ? "-" : out;
-}
-
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 
 std::string number(double v, const char* format = "%.4f") {
@@ -64,7 +47,7 @@ SweepAxis parseGrid(const std::string& text) {
   SweepAxis axis;
   axis.name = text.substr(0, eq);
   std::set<std::string> seen;
-  for (const std::string& v : splitList(text.substr(eq + 1))) {
+  for (const std::string& v : io::splitFields(text.substr(eq + 1))) {
     if (v.empty()) throw BatchError("--grid '" + text + "': an empty value (two commas, or one at an end)");
     if (!seen.insert(v).second) throw BatchError("--grid '" + text + "': value '" + v + "' is given twice");
     axis.variants.push_back({v, {axis.name + "=" + v}});
@@ -171,14 +154,14 @@ bool cellComplete(const fs::path& dir, const BatchSpec& spec) {
 
 std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
   std::string s = "cell,dir";
-  for (const auto& a : axes) s += "," + csvField(a.name);
+  for (const auto& a : axes) s += "," + io::csvField(a.name);
   s += ",plant,condition,trials,reached,collisions,timeouts,operator_stopped,errors,closest_approach_m,closest_seed,"
        "min_clearance_m,mean_time_to_goal_s,max_final_goal_distance_m,standstills_over_10s,plans,plan_failures,"
        "passed,elapsed_s\n";
   for (const SweepRow& r : rows) {
-    s += std::to_string(r.cell.index) + "," + csvField(r.cell.dir);
-    for (const auto& l : r.cell.labels) s += "," + csvField(l);
-    s += "," + csvField(r.cell.plant) + "," + csvField(r.cell.condition);
+    s += std::to_string(r.cell.index) + "," + io::csvField(r.cell.dir);
+    for (const auto& l : r.cell.labels) s += "," + io::csvField(l);
+    s += "," + io::csvField(r.cell.plant) + "," + io::csvField(r.cell.condition);
     if (!r.done) {
       s += ",,,,,,,,,,,,,,,,\n";
       continue;
@@ -279,4 +262,4 @@ SweepManifest readSweepManifest(const fs::path& dir) {
   return m;
 }
 
-}  // namespace conav::sim
+}  // namespace conav::experiment

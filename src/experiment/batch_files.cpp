@@ -1,0 +1,491 @@
+#include "conav/experiment/batch.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "conav/config/params_yaml.hpp"
+#include "conav/io/csv.hpp"
+#include "conav/io/logs.hpp"
+#include "batch_internal.hpp"
+
+namespace conav::experiment {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using detail::num;
+
+namespace {
+
+const char* const kTrialsHeader =
+    "trial,seed,scenario,outcome,reached_goal,collided,min_obstacle_distance,min_clearance,final_goal_distance,"
+    "duration_s,steps,plans,plan_failures,max_force,longest_standstill_s,supervised_steps,plant,operator,planner,"
+    "condition,"
+    "wall_s,plan_time_median_s,plan_time_p99_s,plan_time_max_s";
+// What trialsCsv writes: the columns above with `error` (the message of a trial that threw) before the four
+// wall-clock ones, which stay last. Readers take folders without it.
+const char* const kTrialsHeaderWritten =
+    "trial,seed,scenario,outcome,reached_goal,collided,min_obstacle_distance,min_clearance,final_goal_distance,"
+    "duration_s,steps,plans,plan_failures,max_force,longest_standstill_s,supervised_steps,plant,operator,planner,"
+    "condition,error,"
+    "wall_s,plan_time_median_s,plan_time_p99_s,plan_time_max_s";
+const char* const kHistogramsHeader = "trial,quantity,bin,lo,hi,count";
+const char* const kTrajectoriesHeader = "trial,t,x,y,theta";
+const char* const kForceQuantity = "force";
+const char* const kPlanTimeQuantity = "plan_time_s";
+
+Outcome parseOutcome(const std::string& s) {
+  for (const Outcome o :
+       {Outcome::ReachedGoal, Outcome::Collided, Outcome::Timeout, Outcome::OperatorStopped, Outcome::Error})
+    if (s == toString(o)) return o;
+  throw BatchError("unknown outcome '" + s + "'");
+}
+
+[[noreturn]] void batchFail(const std::string& message) { throw BatchError(message); }
+
+/// A batch file read by column name; errors are BatchErrors naming the file and the line.
+io::CsvTable batchCsv(const fs::path& path, const std::string& header, bool drop_partial_tail = false) {
+  return io::CsvTable(path, header, batchFail, drop_partial_tail, "error");
+}
+
+std::string readText(const fs::path& path) {
+  std::string text;
+  if (!io::readTextFile(path, text)) throw BatchError("cannot read '" + path.string() + "' (not a batch output directory?)");
+  return text;
+}
+
+/// One row of trials.csv, its seed checked against the sweep's.
+/// `meta`: the seed rule (a suite's cases have seeds of their own).
+TrialResult parseTrialRow(const io::CsvTable& t, std::size_t i, const BatchMeta& meta) {
+  const std::uint64_t sweep_seed = meta.seed;
+  TrialResult r;
+  EpisodeSummary& s = r.summary;
+  r.trial = static_cast<int>(t.integer(i, "trial"));
+  s.seed = static_cast<std::uint64_t>(t.integer(i, "seed"));
+  if (meta.suite.empty() && s.seed != trialSeed(sweep_seed, r.trial))
+    t.fail(i, "seed " + std::to_string(s.seed) + " is not run.seed + trial = " +
+                  std::to_string(trialSeed(sweep_seed, r.trial)));
+  s.scenario = t.str(i, "scenario");
+  try {
+    s.outcome = parseOutcome(t.str(i, "outcome"));
+  } catch (const BatchError& e) {
+    t.fail(i, e.what());
+  }
+  s.reached_goal = t.flag(i, "reached_goal");
+  s.collided = t.flag(i, "collided");
+  s.min_obstacle_distance = t.real(i, "min_obstacle_distance");
+  s.min_clearance = t.real(i, "min_clearance");
+  s.final_goal_distance = t.real(i, "final_goal_distance");
+  s.duration_s = t.real(i, "duration_s");
+  s.steps = t.integer(i, "steps");
+  s.plans = static_cast<int>(t.integer(i, "plans"));
+  s.plan_failures = static_cast<int>(t.integer(i, "plan_failures"));
+  s.max_force = t.real(i, "max_force");
+  s.longest_standstill_s = t.real(i, "longest_standstill_s");
+  s.supervised_steps = t.integer(i, "supervised_steps");
+  s.plant = t.str(i, "plant");
+  s.operator_name = t.str(i, "operator");
+  s.planner = t.str(i, "planner");
+  s.condition = t.str(i, "condition");
+  s.wall_s = t.real(i, "wall_s");
+  r.plan_time_median_s = t.real(i, "plan_time_median_s");
+  r.plan_time_p99_s = t.real(i, "plan_time_p99_s");
+  r.plan_time_max_s = t.real(i, "plan_time_max_s");
+  if (t.has("error")) r.error = t.str(i, "error");
+  return r;
+}
+
+json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(); }
+
+}  // namespace
+
+namespace detail {
+
+std::string trialRow(const TrialResult& t) {
+  const EpisodeSummary& e = t.summary;
+  return std::to_string(t.trial) + ',' + std::to_string(e.seed) + ',' + io::csvField(e.scenario) + ',' + toString(e.outcome) +
+         ',' + (e.reached_goal ? '1' : '0') + ',' + (e.collided ? '1' : '0') + ',' + num(e.min_obstacle_distance) +
+         ',' + num(e.min_clearance) + ',' + num(e.final_goal_distance) + ',' + num(e.duration_s) + ',' +
+         std::to_string(e.steps) + ',' + std::to_string(e.plans) + ',' + std::to_string(e.plan_failures) + ',' +
+         num(e.max_force) + ',' + num(e.longest_standstill_s) + ',' + std::to_string(e.supervised_steps) + ',' + io::csvField(e.plant) + ',' + io::csvField(e.operator_name) + ',' + io::csvField(e.planner) + ',' +
+         io::csvField(e.condition) + ',' + io::csvField(t.error) + ',' + num(e.wall_s) + ',' + num(t.plan_time_median_s) + ',' +
+         num(t.plan_time_p99_s) + ',' + num(t.plan_time_max_s) + '\n';
+}
+
+/// Long form: one row per non-empty bin of |f| (`force`) and of the plans' wall time (`plan_time_s`).
+std::string histogramRows(const TrialResult& t) {
+  std::string s;
+  for (const auto& [name, h] : {std::pair<const char*, const LogHistogram*>{kForceQuantity, &t.force},
+                                {kPlanTimeQuantity, &t.plan_time}}) {
+    const std::vector<std::int64_t>& bins = h->bins();
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+      if (bins[b] == 0) continue;
+      char edges[64];
+      std::snprintf(edges, sizeof edges, "%.6g,%.6g", h->binLo(b), h->binHi(b));
+      s += std::to_string(t.trial) + ',' + name + ',' + std::to_string(b) + ',' + edges + ',' +
+           std::to_string(bins[b]) + '\n';
+    }
+  }
+  return s;
+}
+
+/// Adds histograms.csv's row i to its trial (found by `trial_of`, nullptr: not a trial of interest).
+template <class Find>
+void addHistogramRow(const io::CsvTable& h, std::size_t i, Find&& trial_of) {
+  TrialResult* t = trial_of(h.integer(i, "trial"));
+  if (t == nullptr) return;
+  const std::string& q = h.str(i, "quantity");
+  LogHistogram* hist = q == kForceQuantity ? &t->force : q == kPlanTimeQuantity ? &t->plan_time : nullptr;
+  if (hist == nullptr)
+    h.fail(i, "quantity '" + q + "' (expected " + kForceQuantity + " or " + kPlanTimeQuantity + ")");
+  try {
+    hist->addToBin(h.integer(i, "bin"), h.integer(i, "count"));
+  } catch (const BatchError& e) {
+    h.fail(i, e.what());
+  }
+}
+
+std::string trajectoryRows(const TrialResult& t) {
+  std::string s;
+  for (const TrajectorySample& p : t.trajectory)
+    s += std::to_string(t.trial) + ',' + num(p.t) + ',' + num(p.x) + ',' + num(p.y) + ',' + num(p.theta) + '\n';
+  return s;
+}
+
+}  // namespace detail
+
+std::string trialsCsv(const std::vector<TrialResult>& trials) {
+  std::string s = std::string(kTrialsHeaderWritten) + "\n";
+  for (const TrialResult& t : trials) s += detail::trialRow(t);
+  return s;
+}
+
+std::string histogramsCsv(const std::vector<TrialResult>& trials) {
+  std::string s = std::string(kHistogramsHeader) + "\n";
+  for (const TrialResult& t : trials) s += detail::histogramRows(t);
+  return s;
+}
+
+std::string trajectoriesCsv(const std::vector<TrialResult>& trials) {
+  std::string s = std::string(kTrajectoriesHeader) + "\n";
+  for (const TrialResult& t : trials) s += detail::trajectoryRows(t);
+  return s;
+}
+
+std::string batchSummaryJson(const BatchResult& b) {
+  const BatchAggregate a = aggregate(b);
+  const BatchMeta& m = b.meta;
+  const TrialRange range = shardTrials(m.trials, m.shard);
+  json j;
+  j["format_version"] = kBatchFormatVersion;
+  j["trials"] = a.trials;
+  j["reached_goal"] = a.reached_goal;
+  j["collisions"] = a.collisions;
+  j["timeouts"] = a.timeouts;
+  j["operator_stopped"] = a.operator_stopped;
+  j["trial_errors"] = a.errors;
+  j["min_obstacle_distance"] = finiteOrNull(a.min_obstacle_distance);
+  j["min_obstacle_distance_seed"] =
+      a.min_obstacle_distance_trial >= 0 ? json(b.trials[static_cast<std::size_t>(a.min_obstacle_distance_trial)].summary.seed)
+                                         : json();
+  j["min_obstacle_distance_reached_goal"] = finiteOrNull(a.min_obstacle_distance_reached);
+  j["min_clearance"] = finiteOrNull(a.min_clearance);
+  j["max_final_goal_distance"] = a.max_final_goal_distance;
+  j["longest_standstill_s"] = a.longest_standstill_s;
+  j["standstills_over_10s"] = a.standstills_over_10s;
+  j["supervised_fraction"] = a.supervised_fraction;
+  j["supervised_trials"] = a.supervised_trials;
+  j["mean_time_to_goal"] = a.mean_time_to_goal >= 0 ? json(a.mean_time_to_goal) : json();
+  j["max_time_to_goal"] = a.max_time_to_goal >= 0 ? json(a.max_time_to_goal) : json();
+  j["steps"] = a.steps;
+  j["plans"] = a.plans;
+  j["plan_failures"] = a.plan_failures;
+  j["replan_time_s"] = {{"p50", a.plan_time_p50}, {"p90", a.plan_time_p90}, {"p99", a.plan_time_p99},
+                        {"max", a.plan_time_max}};
+  j["force"] = {{"p50", a.force_p50},
+                {"p90", a.force_p90},
+                {"p99", a.force_p99},
+                {"max", a.force_max},
+                {"active_fraction", a.force_active_fraction},
+                {"lemma1_bound", a.lemma1_bound},
+                {"within_lemma1_bound", a.force_max <= a.lemma1_bound}};
+  j["proposition3_bound"] = a.proposition3_bound;
+  json acc, detail;
+  for (const auto& c : a.checks) {
+    acc[c.name] = c.passed;
+    detail[c.name] = c.detail;
+  }
+  acc["passed"] = a.passed;
+  j["acceptance"] = acc;
+  j["acceptance_detail"] = detail;
+  json failures = json::array();
+  for (const int i : a.failures) {
+    const TrialResult& t = b.trials[static_cast<std::size_t>(i)];
+    failures.push_back({{"trial", t.trial},
+                        {"seed", t.summary.seed},
+                        {"outcome", toString(t.summary.outcome)},
+                        {"min_obstacle_distance", finiteOrNull(t.summary.min_obstacle_distance)},
+                        {"final_goal_distance", t.summary.final_goal_distance},
+                        {"replay", replayCommand(m, t)}});
+  }
+  j["failures"] = failures;
+  json errors = json::array();
+  for (const TrialResult& t : b.trials)
+    if (t.summary.outcome == Outcome::Error)
+      errors.push_back({{"trial", t.trial}, {"seed", t.summary.seed}, {"error", t.error}});
+  j["errors"] = errors;
+  j["complete"] = b.complete;
+  j["resumed_trials"] = b.resumed;
+  j["run"] = {{"config", m.config_path},
+              {"config_copy", "config.yaml"},
+              {"config_hash", m.config_hash},
+              {"protocol", m.protocol},
+              {"overrides", m.overrides},
+              {"plant", m.plant},
+              {"operator", m.op},
+              {"planner", m.planner},
+              {"condition", m.condition},
+              {"seed", m.seed},
+              {"trials", m.trials},
+              {"shard", m.shard.str()},
+              {"first_trial", range.begin},
+              {"end_trial", range.end},
+              {"trial_seed", "seed + trial"},
+              {"trajectory_period_s", m.trajectory_period},
+              {"jobs", m.jobs},
+              {"merged_from", m.merged_from},
+              {"scenarios", m.scenarios},
+              {"scenarios_hash", m.scenarios_hash},
+              {"suite", m.suite},
+              {"repeats", m.repeats}};
+  j["timing"] = {{"elapsed_s", b.elapsed_s >= 0 ? json(b.elapsed_s) : json()},
+                 {"trial_wall_s_total", a.trial_wall_s},
+                 {"trials_per_s", b.elapsed_s > 0 ? json(a.trials / b.elapsed_s) : json()}};
+  auto layout = [](const LogHistogram& h) {
+    return json{{"lo", h.lo()}, {"decades", h.decades()}, {"per_decade", h.perDecade()}};
+  };
+  j["histogram_bins"] = {{"force", layout(LogHistogram::forces())}, {"plan_time", layout(LogHistogram::planTimes())}};
+  j["paper"] = {{"section", "VI-A"},
+                {"trials", 100},
+                {"reached_goal", 100},
+                {"min_obstacle_distance", 0.19},
+                {"max_final_goal_distance", 0.25}};
+  // Bad UTF-8 in a path or an error text is replaced, never a throw that would stop the batch.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+Scenario trialScenario(const BatchResult& b, const TrialResult& t) {
+  const auto it = b.scenes.find(t.summary.scenario);
+  if (it != b.scenes.end()) return it->second;
+  return io::randomScenario(t.summary.seed, b.params);  // a folder without scenarios.json: random scenes only
+}
+
+namespace {
+
+json sceneJson(const Scenario& s) {
+  auto pose = [](const core::Pose2& p) { return json::array({p.x, p.y, p.theta}); };
+  json obstacles = json::array();
+  for (const auto& c : s.obstacles) obstacles.push_back({{"x", c.center.x()}, {"y", c.center.y()}, {"radius", c.radius}});
+  json j = {{"source", s.source}, {"start", pose(s.start)}, {"goal", pose(s.goal)}, {"obstacles", obstacles}};
+  j["arena"] = s.arena ? json{{"xmin", s.arena->xmin}, {"xmax", s.arena->xmax}, {"ymin", s.arena->ymin},
+                              {"ymax", s.arena->ymax}}
+                       : json();
+  j["protocol"] = s.protocol;
+  return j;
+}
+
+Scenario parseSceneJson(const json& j) {
+  Scenario s;
+  auto pose = [](const json& a) { return core::Pose2{a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; };
+  s.source = j.at("source").get<std::string>();
+  s.start = pose(j.at("start"));
+  s.goal = pose(j.at("goal"));
+  for (const auto& o : j.at("obstacles"))
+    s.obstacles.push_back({core::Vec2(o.at("x").get<double>(), o.at("y").get<double>()), o.at("radius").get<double>()});
+  const json& a = j.at("arena");
+  if (!a.is_null()) s.arena = io::Arena{a.at("xmin").get<double>(), a.at("xmax").get<double>(), a.at("ymin").get<double>(),
+                                   a.at("ymax").get<double>()};
+  s.protocol = j.value("protocol", std::string());
+  return s;
+}
+
+/// scenarios.json: every distinct scene of the trials, in trial order, with the trials that ran it.
+std::string scenariosJson(const BatchResult& b) {
+  json scenes = json::array();
+  std::map<std::string, std::size_t> at;
+  for (const TrialResult& t : b.trials) {
+    const auto it = at.find(t.summary.scenario);
+    if (it != at.end()) {
+      scenes[it->second]["trials"].push_back(t.trial);
+      continue;
+    }
+    json j = sceneJson(trialScenario(b, t));
+    j["source"] = t.summary.scenario;
+    j["trials"] = json::array({t.trial});
+    at[t.summary.scenario] = scenes.size();
+    scenes.push_back(std::move(j));
+  }
+  return json{{"scenarios", scenes}}.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace
+
+void writeBatch(const fs::path& dir, const BatchResult& b) {
+  io::prepareOutputDir(dir);
+  io::writeFileAtomic(dir / "config.yaml", b.config_text);
+  io::writeFileAtomic(dir / "scenarios.json", scenariosJson(b));
+  io::writeFileAtomic(dir / "trials.csv", trialsCsv(b.trials));
+  io::writeFileAtomic(dir / "histograms.csv", histogramsCsv(b.trials));
+  io::writeFileAtomic(dir / "trajectories.csv", trajectoriesCsv(b.trials));
+  io::writeFileAtomic(dir / "summary.json", batchSummaryJson(b));  // last: marks the directory complete
+}
+
+// ---- reading and merging ----------------------------------------------------
+
+namespace detail {
+
+void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
+  json j;
+  try {
+    j = json::parse(readText(summary_path));
+    const auto version = j.find("format_version");
+    if (version == j.end() || !version->is_number_integer() || version->get<long long>() != kBatchFormatVersion)
+      throw BatchError("format_version " + (version == j.end() ? std::string("missing") : version->dump()) +
+                       "; this conav reads batch folders of format " + std::to_string(kBatchFormatVersion) +
+                       " (docs/outputs.md): run the batch again with this conav, into a new folder");
+    const json& r = j.at("run");
+    BatchMeta& m = b.meta;
+    m.config_path = r.at("config").get<std::string>();
+    m.config_hash = r.at("config_hash").get<std::string>();
+    m.protocol = r.at("protocol").get<std::string>();
+    m.overrides = r.at("overrides").get<std::string>();
+    m.plant = r.at("plant").get<std::string>();
+    m.op = r.at("operator").get<std::string>();
+    m.planner = r.at("planner").get<std::string>();
+    m.condition = r.at("condition").get<std::string>();
+    m.seed = r.at("seed").get<std::uint64_t>();
+    m.trials = r.at("trials").get<int>();
+    m.shard = parseShard(r.at("shard").get<std::string>());
+    m.trajectory_period = r.at("trajectory_period_s").get<double>();
+    m.jobs = r.at("jobs").get<int>();
+    m.merged_from = r.at("merged_from").get<std::vector<std::string>>();
+    m.scenarios = r.value("scenarios", std::vector<std::string>{});
+    m.scenarios_hash = r.value("scenarios_hash", std::string());
+    m.suite = r.value("suite", std::string());
+    m.repeats = r.value("repeats", 1);
+    const json& e = j.at("timing").at("elapsed_s");
+    b.elapsed_s = e.is_number() ? e.get<double>() : -1.0;
+    b.complete = j.value("complete", true);  // folders from before checkpointing were written whole
+    b.resumed = j.value("resumed_trials", 0);
+  } catch (const json::exception& e) {
+    throw BatchError("'" + summary_path.string() + "': " + e.what());
+  } catch (const BatchError& e) {
+    throw BatchError("'" + summary_path.string() + "': " + e.what());
+  }
+}
+
+}  // namespace detail
+
+BatchResult readBatch(const fs::path& dir) {
+  BatchResult b;
+  const fs::path summary_path = dir / "summary.json";
+  detail::readSummaryMeta(summary_path, b);
+  if (!b.complete)
+    throw BatchError("'" + dir.string() + "' is an unfinished batch (interrupted, or still running): finish it with "
+                     "the same `conav batch` command and --resume");
+  if (b.meta.trials < 1 || b.meta.shard.count > b.meta.trials)
+    throw BatchError("'" + summary_path.string() + "': run.trials and run.shard are inconsistent");
+
+  b.config_text = readText(dir / "config.yaml");
+  try {
+    b.params = config::parseParams(b.config_text, (dir / "config.yaml").string());
+  } catch (const std::exception& e) {
+    throw BatchError(e.what());
+  }
+  if (configHash(b.params) != b.meta.config_hash)
+    throw BatchError("'" + (dir / "config.yaml").string() + "' does not match config_hash " + b.meta.config_hash +
+                     " in summary.json (edited after the run, or written by another version of conav?)");
+
+  const TrialRange range = shardTrials(b.meta.trials, b.meta.shard);
+  const io::CsvTable t = batchCsv(dir / "trials.csv", kTrialsHeader);
+  if (static_cast<int>(t.rows()) != range.size())
+    throw BatchError("'" + (dir / "trials.csv").string() + "' has " + std::to_string(t.rows()) + " rows; shard " +
+                     b.meta.shard.str() + " of " + std::to_string(b.meta.trials) + " trials has " +
+                     std::to_string(range.size()) + " (trials " + std::to_string(range.begin) + ".." +
+                     std::to_string(range.end - 1) + ")");
+  b.trials.resize(t.rows());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    TrialResult& r = b.trials[i];
+    r = parseTrialRow(t, i, b.meta);
+    if (r.trial != range.begin + static_cast<int>(i))
+      t.fail(i, "trial " + std::to_string(r.trial) + ", expected " + std::to_string(range.begin + static_cast<int>(i)) +
+                    " (rows of shard " + b.meta.shard.str() + " in order)");
+  }
+
+  const io::CsvTable h = batchCsv(dir / "histograms.csv", kHistogramsHeader);
+  for (std::size_t i = 0; i < h.rows(); ++i)
+    detail::addHistogramRow(h, i, [&](long long trial) {
+      if (trial < range.begin || trial >= range.end) h.fail(i, "trial " + std::to_string(trial) + " is not in this shard");
+      return &b.trials[static_cast<std::size_t>(trial - range.begin)];
+    });
+
+  const io::CsvTable p = batchCsv(dir / "trajectories.csv", kTrajectoriesHeader);
+  for (std::size_t i = 0; i < p.rows(); ++i) {
+    const long long trial = p.integer(i, "trial");
+    if (trial < range.begin || trial >= range.end) p.fail(i, "trial " + std::to_string(trial) + " is not in this shard");
+    b.trials[static_cast<std::size_t>(trial - range.begin)].trajectory.push_back(
+        {p.real(i, "t"), p.real(i, "x"), p.real(i, "y"), p.real(i, "theta")});
+  }
+  if (fs::exists(dir / "scenarios.json")) {
+    try {
+      const json all = json::parse(readText(dir / "scenarios.json"));
+      for (const auto& j : all.at("scenarios")) {
+        Scenario sc = parseSceneJson(j);
+        b.scenes[sc.source] = std::move(sc);
+      }
+    } catch (const json::exception& e) {
+      throw BatchError("'" + (dir / "scenarios.json").string() + "': " + e.what());
+    }
+  }
+  return b;
+}
+
+namespace detail {
+
+std::map<int, TrialResult> finishedTrials(const fs::path& dir, const BatchMeta& meta) {
+  std::map<int, TrialResult> done;
+  const TrialRange range = shardTrials(meta.trials, meta.shard);
+  if (!fs::exists(dir / "trials.csv") || !fs::exists(dir / "histograms.csv") || !fs::exists(dir / "trajectories.csv"))
+    return done;  // stopped before the first rows were written
+  const io::CsvTable t = batchCsv(dir / "trials.csv", kTrialsHeader, true);
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    TrialResult r = parseTrialRow(t, i, meta);
+    if (r.trial < range.begin || r.trial >= range.end) t.fail(i, "trial " + std::to_string(r.trial) + " is not in this shard");
+    // The rows name the condition as the sweep does (plants and planners name themselves in their own words).
+    if (meta.suite.empty() && r.summary.condition != meta.condition)
+      t.fail(i, "a row of another sweep (condition " + r.summary.condition + ", the sweep's is " + meta.condition + ")");
+    done[r.trial] = std::move(r);
+  }
+  // A trial's histogram and trajectory rows are appended before its trials.csv row, so a trial with a row
+  // there has all of them; rows of a trial without one (cut short) are left out.
+  const io::CsvTable h = batchCsv(dir / "histograms.csv", kHistogramsHeader, true);
+  for (std::size_t i = 0; i < h.rows(); ++i)
+    detail::addHistogramRow(h, i, [&](long long trial) -> TrialResult* {
+      const auto it = done.find(static_cast<int>(trial));
+      return it == done.end() ? nullptr : &it->second;
+    });
+  const io::CsvTable p = batchCsv(dir / "trajectories.csv", kTrajectoriesHeader, true);
+  for (std::size_t i = 0; i < p.rows(); ++i) {
+    const auto it = done.find(static_cast<int>(p.integer(i, "trial")));
+    if (it != done.end()) it->second.trajectory.push_back({p.real(i, "t"), p.real(i, "x"), p.real(i, "y"), p.real(i, "theta")});
+  }
+  return done;
+}
+
+}  // namespace detail
+
+}  // namespace conav::experiment
