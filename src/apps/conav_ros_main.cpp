@@ -38,8 +38,8 @@
 #include "conav/ros/ros_plant.hpp"
 #include "conav/ros/ros_visualizer.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/logs.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/logs.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace fs = std::filesystem;
 using conav::rt::Clock;
@@ -217,7 +217,7 @@ void addLabOptions(CLI::App& app, Cli& c) {
 /// What the options and files make of the run.
 struct Setup {
   conav::core::Params params;
-  conav::sim::Scenario scenario;
+  conav::io::Scenario scenario;
   conav::rt::RealtimeRunnerOptions run_opts;
   conav::sim::EpisodeSpec spec;  ///< the simulated plant and operator, as conav run builds them
   bool real_plant = false, real_operator = false;
@@ -229,7 +229,7 @@ void loadInputs(Cli& c, Setup& s) {
   if (!std::isfinite(c.plant_opts.calibration.yaw_offset) || !std::isfinite(c.plant_opts.calibration.axle_offset))
     throw std::invalid_argument("--yaw-offset and --axle-offset must be finite numbers");
   s.params = conav::config::loadParams(c.config);
-  s.scenario = conav::sim::loadScenario(c.scenario_file, s.params);
+  s.scenario = conav::io::loadScenario(c.scenario_file, s.params);
   s.run_opts.mode = conav::sim::parseCondition(c.condition);
   map.center = parseCenter(c.center, c.haptic_opts.capture_center);
   map.forward = conav::rt::parseAxis(c.forward_axis);
@@ -439,8 +439,8 @@ void printResult(const Cli& c, const Setup& s, const conav::sim::EpisodeSummary&
 /// One episode on the wall clock and its files; the exit code. Throws on a failure of the loop or an output.
 int runEpisode(const Cli& c, const Setup& s, Ends& ends, ::ros::NodeHandle& nh, conav::rt::ObstacleBoard& board,
                conav::core::LocalPlanner& planner, const conav::ros::RosObstacleSubscriber* obstacles_sub) {
-  conav::sim::CsvLogWriter log(fs::path(c.out) / "log.csv", conav::sim::logExtras(s.params));
-  conav::sim::writeFileAtomic(fs::path(c.out) / "scenario.yaml", conav::sim::dumpScenario(s.scenario));
+  conav::io::CsvLogWriter log(fs::path(c.out) / "log.csv", conav::io::logExtras(s.params));
+  conav::io::writeFileAtomic(fs::path(c.out) / "scenario.yaml", conav::io::dumpScenario(s.scenario));
   conav::rt::RealtimeRunner runner(s.params, ends.plant(), ends.op(), planner, s.scenario, board, ends.inputs,
                                    s.run_opts);
   conav::ros::RosVisualizer visualizer(nh, c.vis, s.params, runner);
@@ -450,9 +450,9 @@ int runEpisode(const Cli& c, const Setup& s, Ends& ends, ::ros::NodeHandle& nh, 
   const conav::sim::EpisodeSummary sum = runner.run(g_stop);
   ends.halt();
   const conav::rt::LoopStats& st = runner.stats();
-  conav::sim::writeFileAtomic(fs::path(c.out) / "summary.json", conav::sim::summaryJson(sum));
+  conav::io::writeFileAtomic(fs::path(c.out) / "summary.json", conav::io::summaryJson(sum));
   const nlohmann::json stats = rosStats(c, s, sum, st, ends, visualizer, obstacles_sub);
-  conav::sim::writeFileAtomic(fs::path(c.out) / "ros_stats.json", stats.dump(2) + "\n");
+  conav::io::writeFileAtomic(fs::path(c.out) / "ros_stats.json", stats.dump(2) + "\n");
   printResult(c, s, sum, st, ends, visualizer);
   return st.started ? 0 : kExitNoData;
 }
@@ -489,7 +489,7 @@ int runOnRos(const Cli& c, const Setup& s) {
   int rc = 0;
   try {
     rc = runEpisode(c, s, *ends, nh, board, planner, obstacles_sub.get());
-  } catch (const conav::sim::OutputError& e) {
+  } catch (const conav::io::OutputError& e) {
     ends->halt();
     std::fprintf(stderr, "conav-ros: %s\n", e.what());
     rc = kExitBadInput;
@@ -535,7 +535,7 @@ int main(int argc, char** argv) {
   }
   deriveOptions(c, s);
   try {
-    conav::sim::prepareOutputDir(c.out);
+    conav::io::prepareOutputDir(c.out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-ros: %s\n", e.what());
     return kExitBadInput;

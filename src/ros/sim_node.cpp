@@ -93,10 +93,10 @@ int runSimNode(int argc, char** argv, const SimNodeInfo& info, SimNodeBody& body
     if (!why.empty()) log::warning(argv[0], "no SCHED_FIFO (" + why + ")");
   }
   core::Params params;
-  sim::Scenario scenario;
+  io::Scenario scenario;
   try {
     params = config::loadParams(config);
-    scenario = sim::loadScenario(scenario_file, params);
+    scenario = io::loadScenario(scenario_file, params);
     body.check();
     fs::create_directories(out);
   } catch (const std::exception& e) {

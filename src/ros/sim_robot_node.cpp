@@ -89,7 +89,7 @@ class SimRobot final : public conav::ros::SimNodeBody {
  public:
   void addOptions(CLI::App& app) override { addRobotOptions(app, o_); }
 
-  void start(::ros::NodeHandle& nh, const conav::core::Params& params, const conav::sim::Scenario& scenario) override {
+  void start(::ros::NodeHandle& nh, const conav::core::Params& params, const conav::io::Scenario& scenario) override {
     params_ = &params;
     scenario_ = &scenario;
     rng_.seed(o_.seed);
@@ -199,7 +199,7 @@ class SimRobot final : public conav::ros::SimNodeBody {
 
   RobotOptions o_;
   const conav::core::Params* params_ = nullptr;
-  const conav::sim::Scenario* scenario_ = nullptr;
+  const conav::io::Scenario* scenario_ = nullptr;
   CommandInbox inbox_;
   ::ros::Publisher pub_;
   ::ros::Subscriber cmd_sub_;

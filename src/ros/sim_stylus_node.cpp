@@ -149,7 +149,7 @@ class Hand final : public conav::ros::SimNodeBody {
   void addOptions(CLI::App& app) override { addStylusOptions(app, o_); }
   void check() override { parseMapping(o_); }
 
-  void start(::ros::NodeHandle& nh, const conav::core::Params& params, const conav::sim::Scenario& scenario) override {
+  void start(::ros::NodeHandle& nh, const conav::core::Params& params, const conav::io::Scenario& scenario) override {
     pub_ = nh.advertise<geometry_msgs::PoseStamped>(o_.stylus_topic, 10);
     force_sub_ = subscribeForce(nh, o_, inbox_);
     pose_sub_ = subscribeRobot(nh, o_, inbox_);

@@ -6,7 +6,7 @@
 
 #include "conav/plot/plot.hpp"
 #include "conav/render/episode_render.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 #include "conav/suite/suite.hpp"
 
 namespace conav::suite {
@@ -82,8 +82,8 @@ std::string cell(const MetricChange& m) {
 /// The video, still and figure of one changed case (`after`: the new run's folder); throws when one cannot be made.
 void makeCaseMedia(const fs::path& dir, const CaseComparison& c, const SuiteResult& baseline, const fs::path& after,
                    const render::RenderOptions& half, const std::function<void(const std::string&)>& log, Media& m) {
-  sim::prepareOutputDir(dir / "videos");
-  sim::prepareOutputDir(dir / "figures");
+  io::prepareOutputDir(dir / "videos");
+  io::prepareOutputDir(dir / "figures");
   const fs::path video = dir / "videos" / (c.name + ".mp4"), still = dir / "videos" / (c.name + ".png");
   const render::EpisodeFiles b_files = render::readEpisodeFiles(after, std::nullopt);
   const auto before = c.baseline != nullptr && c.baseline->outcome != "error" ? runFolder(baseline, c.baseline)
@@ -303,13 +303,13 @@ json jsonReport(const Comparison& comparison, const std::vector<Media>& media) {
 void writeComparison(const fs::path& dir, const Comparison& comparison, const SuiteResult& baseline,
                      const SuiteResult& now, const CompareOptions& options,
                      const std::function<void(const std::string&)>& log) {
-  sim::prepareOutputDir(dir);
+  io::prepareOutputDir(dir);
   const std::vector<Media> media = makeMedia(dir, comparison, baseline, now, options, log);
   const Headline head = headline(comparison, now);
-  sim::writeFileAtomic(dir / "compare.md", markdownReport(comparison, baseline, now, media, head));
-  sim::writeFileAtomic(dir / "compare.html", htmlReport(comparison, baseline, now, media, head));
+  io::writeFileAtomic(dir / "compare.md", markdownReport(comparison, baseline, now, media, head));
+  io::writeFileAtomic(dir / "compare.html", htmlReport(comparison, baseline, now, media, head));
   const json j = jsonReport(comparison, media);
-  sim::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  io::writeFileAtomic(dir / "compare.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace conav::suite

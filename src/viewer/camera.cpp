@@ -22,7 +22,7 @@ Cam parseCam(const std::string& s) {
 
 ViewCamera::ViewCamera(Cam kind) : kind_(kind) { mjv_defaultCamera(&cam_); }
 
-void ViewCamera::reset(const mjModel* m, const sim::Scenario& sc) {
+void ViewCamera::reset(const mjModel* m, const io::Scenario& sc) {
   mjv_defaultFreeCamera(m, &free_cam_);
   free_cam_.elevation = -50.0;
   free_cam_.azimuth = 90.0;

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::viewer {
 
@@ -23,7 +23,7 @@ class ViewCamera {
   mjvCamera* camera() { return &cam_; }
 
   /// A new model: the free camera looks down at the arena's centre; then the current kind is applied.
-  void reset(const mjModel* m, const sim::Scenario& scenario);
+  void reset(const mjModel* m, const io::Scenario& scenario);
   /// The next kind (C), applied.
   void cycle(const mjModel* m);
   /// A drag in the free camera: rotate (right button) or pan (middle), `dx`, `dy` as fractions of the height.

@@ -52,9 +52,9 @@ bool ScenarioList::step(int dir, std::string& error) {
   }
 }
 
-sim::Scenario ScenarioList::loadCurrent() const {
-  return seeds_ ? sim::randomScenario(static_cast<std::uint64_t>(seed_), params_)
-                : sim::loadScenario(files_[index_].string(), params_);
+io::Scenario ScenarioList::loadCurrent() const {
+  return seeds_ ? io::randomScenario(static_cast<std::uint64_t>(seed_), params_)
+                : io::loadScenario(files_[index_].string(), params_);
 }
 
 }  // namespace conav::viewer

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "conav/core/params.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 #include "conav/viewer/viewer_app.hpp"
 
 namespace conav::viewer {
@@ -18,7 +18,7 @@ class ScenarioList {
   /// Loads the first scenario; throws on bad input.
   ScenarioList(const ViewerOptions& o, const core::Params& params);
 
-  const sim::Scenario& current() const { return current_; }
+  const io::Scenario& current() const { return current_; }
   std::uint64_t plannerSeed() const { return seeds_ ? static_cast<std::uint64_t>(seed_) : planner_seed_; }
   std::string stem() const { return seeds_ ? "seed" + std::to_string(seed_) : files_[index_].stem().string(); }
   std::string name() const { return seeds_ ? "random seed " + std::to_string(seed_) : files_[index_].string(); }
@@ -27,7 +27,7 @@ class ScenarioList {
   bool step(int dir, std::string& error);
 
  private:
-  sim::Scenario loadCurrent() const;
+  io::Scenario loadCurrent() const;
 
   core::Params params_;
   bool seeds_ = false;
@@ -35,7 +35,7 @@ class ScenarioList {
   std::uint64_t planner_seed_ = 1;
   std::vector<std::filesystem::path> files_;
   std::size_t index_ = 0;
-  sim::Scenario current_;
+  io::Scenario current_;
 };
 
 }  // namespace conav::viewer

@@ -44,7 +44,7 @@ void SceneView::freeScene() {
   gl_ready_ = false;
 }
 
-void SceneView::build(const sim::Scenario& sc, ViewCamera& camera) {
+void SceneView::build(const io::Scenario& sc, ViewCamera& camera) {
   freeScene();
   display_ = std::make_unique<sim::MujocoScene>(sc, params_);
   const mjModel* m = display_->model();

@@ -37,7 +37,7 @@ class SceneView {
   SceneView& operator=(const SceneView&) = delete;
 
   /// The model of `scenario` and its GL resources (freeing the last ones); the camera is reset to it.
-  void build(const sim::Scenario& scenario, ViewCamera& camera);
+  void build(const io::Scenario& scenario, ViewCamera& camera);
   bool built() const { return display_ != nullptr; }
   const mjModel* model() const { return display_->model(); }
   const mjvScene* scene() const { return &scn_; }

@@ -51,7 +51,7 @@ Session::Session(SessionConfig config)
 
 Session::~Session() { stop(); }
 
-void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
+void Session::load(const io::Scenario& scenario, std::uint64_t seed) {
   stop();
   scenario_ = scenario;
   seed_ = seed;

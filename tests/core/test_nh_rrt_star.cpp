@@ -474,7 +474,7 @@ conav::test::LoopResult closedLoop(const Params& params, const Scene& sc) {
   return conav::test::closedLoop(params, plant, op, planner, sc.start, sc.goal, sc.obstacles, sc.seed);
 }
 
-// Paper-protocol scenes (sim::randomScenario seeds 21, 38, 69, 76, 91) where
+// Paper-protocol scenes (io::randomScenario seeds 21, 38, 69, 76, 91) where
 // the pilot collides with f_ω = 5 F·n and a 0.2 m turning radius for the
 // rollouts, on the paper's f_c.
 const std::vector<Scene>& failingScenes() {

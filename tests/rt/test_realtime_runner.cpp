@@ -95,8 +95,8 @@ class StartFlag final : public sim::EpisodeObserver {
   std::atomic<bool> started{false};
 };
 
-sim::Scenario shortScenario() {
-  sim::Scenario s;
+io::Scenario shortScenario() {
+  io::Scenario s;
   s.start = {0.0, 0.0, 0.0};
   s.goal = {1.6, 0.0, 0.0};
   core::Circle c;
@@ -111,7 +111,7 @@ bool isZero(const core::Twist& c) { return c.v == 0.0 && c.w == 0.0; }
 
 struct Rig {
   core::Params params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
-  sim::Scenario scenario = shortScenario();
+  io::Scenario scenario = shortScenario();
   RecordingPlant plant{params.robot.radius, scenario.obstacles};
   core::ReasonableHumanOperator pilot{params.pilot};
   core::NhRrtStarPlanner planner{params};

@@ -12,7 +12,7 @@
 #include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/pilot.hpp"
 #include "conav/sim/episode.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/logs.hpp"
 
 #include "support/errors.hpp"
 #include "support/files.hpp"
@@ -31,8 +31,8 @@ sim::EpisodeSummary runTo(const fs::path& dir, std::uint64_t seed, core::Guidanc
   opt.seed = seed;
   opt.mode = mode;
   sim::EpisodeRunner runner = parts.runner(params, opt);
-  sim::prepareOutputDir(dir);
-  sim::CsvLogWriter log(dir / "log.csv");
+  io::prepareOutputDir(dir);
+  io::CsvLogWriter log(dir / "log.csv");
   runner.addObserver(&log);
   return runner.run();
 }
@@ -113,7 +113,7 @@ struct BrakingSeen final : sim::EpisodeObserver {
 
 TEST(Episode, GuidanceTakesItsPlantsBrakingLimit) {
   const core::Params params;
-  const sim::Scenario scenario = sim::randomScenario(4, params);
+  const io::Scenario scenario = io::randomScenario(4, params);
   core::ReasonableHumanOperator op(params.pilot);
   core::DirectRolloutPlanner planner(params);
   core::KinematicPlant kinematic(params.robot.radius, scenario.obstacles);
@@ -133,7 +133,7 @@ TEST(Logs, SummaryJsonHasTheFields) {
   sim::EpisodeSummary s;
   s.reached_goal = true;
   s.min_obstacle_distance = 0.3;
-  const std::string j = sim::summaryJson(s);
+  const std::string j = io::summaryJson(s);
   for (const char* key : {"reached_goal", "collided", "min_obstacle_distance", "min_clearance",
                           "final_goal_distance", "duration_s", "steps", "plans", "plan_failures", "max_force",
                           "seed", "plant", "operator"})
@@ -142,7 +142,7 @@ TEST(Logs, SummaryJsonHasTheFields) {
 
 TEST(Logs, UnwritableOutputIsAClearError) {
   const std::string what =
-      test::errorOf<sim::OutputError>([] { sim::prepareOutputDir("/proc/conav-cannot-write-here"); });
+      test::errorOf<io::OutputError>([] { io::prepareOutputDir("/proc/conav-cannot-write-here"); });
   EXPECT_NE(what.find("/proc/conav-cannot-write-here"), std::string::npos) << what;
 }
 

@@ -38,7 +38,7 @@ core::Params params() {
 
 /// A step over the scripted parts with its input; reset, so the first tick() is the episode's first.
 struct Rig {
-  explicit Rig(const core::Params& p, sim::Scenario s = test::emptyScenario(),
+  explicit Rig(const core::Params& p, io::Scenario s = test::emptyScenario(),
                core::GuidanceMode mode = core::GuidanceMode::Proposed, sim::StepLimits limits = {})
       : scenario(std::move(s)), step(p, plant, op, scenario, mode, limits) {
     step.reset({});
@@ -59,14 +59,14 @@ struct Rig {
 
   ScriptedPlant plant;
   ScriptedOperator op;
-  sim::Scenario scenario;
+  io::Scenario scenario;
   sim::EpisodeStep step;
   sim::StepInput in;
 };
 
 /// One obstacle of radius 0.3 centred 0.6 m ahead of the start: λ_o = 0.3, inside λ_a = 0.4.
-sim::Scenario obstacleAhead() {
-  sim::Scenario s = test::emptyScenario();
+io::Scenario obstacleAhead() {
+  io::Scenario s = test::emptyScenario();
   s.obstacles = {{core::Vec2(0.6, 0.0), 0.3}};
   return s;
 }
@@ -409,7 +409,7 @@ struct Calls final : sim::EpisodeObserver {
   std::vector<double> plan_t;
   std::int64_t next_step = 0;  // the step the next onStep should carry
   bool steps_in_order = true;
-  void onStart(const sim::Scenario& /*scenario*/, const core::Params& /*params*/) override { calls.push_back("start"); }
+  void onStart(const io::Scenario& /*scenario*/, const core::Params& /*params*/) override { calls.push_back("start"); }
   void onPlan(const core::PlanResult& /*result*/, double t) override {
     calls.push_back("plan@" + std::to_string(next_step));
     plan_t.push_back(t);
@@ -459,7 +459,7 @@ TEST(EpisodeRunner, TellsItsObserversOncePerTickAndEachPlanBeforeItsRow) {
 TEST(EpisodeStep, DrivesTheEpisodeOfTheMinimalCycleOfCoreParts) {
   const core::Params p;
   for (std::uint64_t seed : {3u, 5u, 8u}) {
-    const sim::Scenario scenario = sim::randomScenario(seed, p);
+    const io::Scenario scenario = io::randomScenario(seed, p);
     core::KinematicPlant cycle_plant(p.robot.radius, scenario.obstacles);
     core::ReasonableHumanOperator cycle_op(p.pilot);
     core::DirectRolloutPlanner cycle_planner(p);

@@ -15,8 +15,8 @@
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
 #include "conav/sim/latency.hpp"
-#include "conav/sim/log_reader.hpp"
-#include "conav/sim/logs.hpp"
+#include "conav/io/log_reader.hpp"
+#include "conav/io/logs.hpp"
 
 #include "support/files.hpp"
 #include "support/kinematic_episode.hpp"
@@ -48,10 +48,10 @@ EpisodeRun runEpisode(const core::Params& params, std::uint64_t seed, const std:
   opt.seed = seed;
   sim::EpisodeRunner runner = parts.runner(params, opt);
   const fs::path dir = fs::path(testing::TempDir()) / ("conav_latency_" + name);
-  sim::prepareOutputDir(dir);
+  io::prepareOutputDir(dir);
   EpisodeRun out;
   {
-    sim::CsvLogWriter log(dir / "log.csv", sim::logExtras(params));
+    io::CsvLogWriter log(dir / "log.csv", io::logExtras(params));
     runner.addObserver(&log);
     runner.addObserver(&out.seen);
     out.summary = runner.run();
@@ -62,7 +62,7 @@ EpisodeRun runEpisode(const core::Params& params, std::uint64_t seed, const std:
 
 // The log without the columns after the standard ones.
 std::string standardColumns(const std::string& log) {
-  const std::string header = sim::logCsvHeader();
+  const std::string header = io::logCsvHeader();
   const auto n = static_cast<std::size_t>(std::count(header.begin(), header.end(), ','));
   std::istringstream in(log);
   std::string line, out;
@@ -95,7 +95,7 @@ TEST(Latency, AllZeroWritesTheStandardLog) {
   const core::Params params;
   EXPECT_FALSE(params.latency.any());
   const EpisodeRun a = runEpisode(params, 11, "zero");
-  EXPECT_EQ(a.log.substr(0, a.log.find('\n')), sim::logCsvHeader());
+  EXPECT_EQ(a.log.substr(0, a.log.find('\n')), io::logCsvHeader());
 }
 
 // Each model at a setting that changes nothing gives the zero run's log byte for byte: a planning latency
@@ -189,10 +189,10 @@ TEST(Latency, SameSeedAndNoiseSameLogByteForByte) {
   EXPECT_EQ(a.log, b.log);
   EXPECT_NE(a.log, c.log);
   EXPECT_EQ(a.log.substr(0, a.log.find('\n')),
-            std::string(sim::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta");
+            std::string(io::logCsvHeader()) + ",force_updated,sensed_x,sensed_y,sensed_theta");
   // The reader takes the lab columns; the force loop updated on 350 of every 1000 steps.
   const fs::path log = fs::path(testing::TempDir()) / "conav_latency_lab_a" / "log.csv";
-  EXPECT_EQ(static_cast<std::int64_t>(sim::readLog(log).size()), a.summary.steps);
+  EXPECT_EQ(static_cast<std::int64_t>(io::readLog(log).size()), a.summary.steps);
   std::istringstream in(a.log);
   std::string line;
   std::getline(in, line);

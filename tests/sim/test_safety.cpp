@@ -9,7 +9,7 @@
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/episode_setup.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 using namespace conav;
 
@@ -32,7 +32,7 @@ sim::EpisodeSummary run(const core::Params& params, const std::string& scene, co
                         const std::string& op = "pilot") {
   sim::EpisodeSpec spec;
   spec.params = params;
-  spec.scenario = sim::loadScenario(kSource + "/tests/sim/scenarios/" + scene + ".yaml", params);
+  spec.scenario = io::loadScenario(kSource + "/tests/sim/scenarios/" + scene + ".yaml", params);
   spec.plant = plant;
   spec.op = op;
   return sim::runEpisode(spec);

@@ -9,13 +9,13 @@
 #include "conav/core/pilot.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace conav::test {
 
 struct KinematicEpisode {
   KinematicEpisode(const core::Params& params, std::uint64_t seed)
-      : scenario(sim::randomScenario(seed, params)),
+      : scenario(io::randomScenario(seed, params)),
         plant(params.robot.radius, scenario.obstacles),
         op(params.pilot),
         planner(params) {}
@@ -25,7 +25,7 @@ struct KinematicEpisode {
     return sim::EpisodeRunner(params, plant, op, planner, scenario, options);
   }
 
-  sim::Scenario scenario;
+  io::Scenario scenario;
   core::KinematicPlant plant;
   core::ReasonableHumanOperator op;
   core::DirectRolloutPlanner planner;

@@ -12,7 +12,7 @@
 #include <ros/ros.h>
 
 #include "conav/core/params.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 
 namespace CLI {
 class App;
@@ -45,7 +45,7 @@ class SimNodeBody {
   /// Checks of the node's own options once the config and the scenario loaded; throw on bad input.
   virtual void check() {}
   /// Advertises and subscribes the node's topics; the loaded config and scenario stay valid until the end.
-  virtual void start(::ros::NodeHandle& nh, const core::Params& params, const sim::Scenario& scenario) = 0;
+  virtual void start(::ros::NodeHandle& nh, const core::Params& params, const io::Scenario& scenario) = 0;
   /// The loop's period (s).
   virtual double period() const = 0;
   /// One loop tick (the spinner thread runs the callbacks meanwhile).

@@ -99,7 +99,7 @@ struct LoopStats {
 class RealtimeRunner {
  public:
   RealtimeRunner(const core::Params& params, core::Plant& plant, core::Operator& op, core::LocalPlanner& planner,
-                 sim::Scenario scenario, ObstacleBoard& obstacles, std::vector<LiveInput*> inputs,
+                 io::Scenario scenario, ObstacleBoard& obstacles, std::vector<LiveInput*> inputs,
                  RealtimeRunnerOptions options = {});
   /// Observers: onStart and onEnd on the calling thread, onStep on the log writer thread.
   void addObserver(sim::EpisodeObserver* observer) { observers_.push_back(observer); }
@@ -119,7 +119,7 @@ class RealtimeRunner {
   core::Plant& plant_;
   core::Operator& operator_;
   core::LocalPlanner& planner_;
-  sim::Scenario scenario_;
+  io::Scenario scenario_;
   ObstacleBoard& obstacles_;
   std::vector<LiveInput*> inputs_;
   std::vector<const StreamHealth*> health_;

@@ -29,7 +29,7 @@
 #include "conav/rt/timing.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
-#include "conav/sim/scenario.hpp"
+#include "conav/io/scenario.hpp"
 #include "conav/viewer/live_input.hpp"
 #include "conav/viewer/recorder.hpp"
 
@@ -84,7 +84,7 @@ struct LoopStats {
 /// What the window draws, copied out of the force loop.
 struct FrameState {
   std::uint64_t generation = 0;     ///< changes when the scenario (so the MuJoCo model) changes
-  sim::Scenario scenario;           ///< copied only when `generation` changed
+  io::Scenario scenario;           ///< copied only when `generation` changed
   double t = 0.0;                   ///< episode time
   std::int64_t step = 0;
   core::PlantState plant;
@@ -127,7 +127,7 @@ class Session {
   /// Builds plant, operators and planner for `scenario` (planner seed `seed`)
   /// and starts the force loop; stops a running one first. Throws what
   /// sim::makePlant / makePlanner throw (the old episode is gone then).
-  void load(const sim::Scenario& scenario, std::uint64_t seed);
+  void load(const io::Scenario& scenario, std::uint64_t seed);
   /// Stops the force loop and the planner thread (bounded: one tick plus one plan budget);
   /// finishes a recording as stopped by the operator.
   void stop();
@@ -191,7 +191,7 @@ class Session {
   void notice(const std::string& text);
 
   SessionConfig config_;
-  sim::Scenario scenario_;
+  io::Scenario scenario_;
   std::uint64_t seed_ = 1;
 
   // ---- force-loop thread's own ----------------------------------------------------
