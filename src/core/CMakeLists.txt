@@ -16,6 +16,7 @@ add_library(conav_core
   realtime_planner.cpp
   supervisor.cpp
   log.cpp
+  clock.cpp
 )
 add_library(conav::core ALIAS conav_core)
 set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)

@@ -9,18 +9,27 @@ namespace conav::core {
 
 RealtimePlanner::RealtimePlanner(LocalPlanner& planner, const Params& params, std::vector<Circle> obstacles,
                                  RealtimePlannerOptions options)
-    : planner_(planner), params_(params), options_(options), obstacles_(obstacles) {}
+    : planner_(planner),
+      clock_(options.clock != nullptr ? *options.clock : steadyClock()),
+      params_(params),
+      options_(options),
+      obstacles_(obstacles) {}
 
 RealtimePlanner::~RealtimePlanner() { stop(); }
 
 void RealtimePlanner::start() {
   if (running_.exchange(true)) return;
   stop_.store(false);
-  thread_ = std::thread([this] { loop(); });
+  clock_.enter();
+  thread_ = std::thread([this] {
+    loop();
+    clock_.leave();
+  });
 }
 
 void RealtimePlanner::stop() {
   stop_.store(true);
+  clock_.cancel();
   if (thread_.joinable()) thread_.join();
   running_.store(false);
 }
@@ -41,23 +50,22 @@ void RealtimePlanner::setObstacles(const std::vector<Circle>& obstacles) {
 }
 
 void RealtimePlanner::loop() {
-  using Clock = std::chrono::steady_clock;
   std::vector<Circle> active;
   std::vector<Pose2> warm;  // planner.warm_start: this thread's newest path (the force loop's P is not shared)
   const bool warm_start = params_.planner.warm_start == Switch::On;
   std::uint64_t last_sequence = 0;
-  auto last_start = Clock::now() - std::chrono::hours(1);
+  auto last_start = clock_.now() - std::chrono::hours(1);
   while (!stop_.load(std::memory_order_relaxed)) {
     state_.update();
     obstacles_.update();
     const State& s = state_.front();
-    const auto since = std::chrono::duration<double>(Clock::now() - last_start).count();
-    if (s.sequence == 0 || s.sequence == last_sequence || since < options_.min_period_s) {
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    const auto now = clock_.now();
+    if (s.sequence == 0 || s.sequence == last_sequence || seconds(now - last_start) < options_.min_period_s) {
+      clock_.sleepUntil(now + std::chrono::microseconds(100), &stop_);
       continue;
     }
     last_sequence = s.sequence;
-    last_start = Clock::now();
+    last_start = now;
     selectActive(s.pose.position(), Span<Circle>(obstacles_.front()), params_.guidance.detection_radius, active);
     PlanBudget budget;
     budget.iterations = 1 << 30;

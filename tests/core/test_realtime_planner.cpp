@@ -1,5 +1,7 @@
 // The real-time schedule: wait-free hand-over between the planner thread and
-// the force loop. CI runs this file under ThreadSanitizer (scripts/test.sh).
+// the force loop, the planner thread on a manual clock (core::ManualClock), so
+// that each published state is planned from exactly once, whatever the
+// machine's speed. CI runs this file under ThreadSanitizer (scripts/test.sh).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "conav/core/clock.hpp"
 #include "conav/core/nh_rrt_star.hpp"
 #include "conav/core/obstacles.hpp"
 #include "conav/core/realtime_planner.hpp"
@@ -65,32 +68,43 @@ TEST(TripleBuffer, ConcurrentWriterAndReaderNeverTearOrGoBack) {
 
 namespace {
 
-// Drives the planner thread from a ~1 kHz loop and checks every path it hands over.
+using std::chrono::milliseconds;
+
+// Drives the planner thread from a 1 kHz force loop on a manual clock and checks every path it hands over.
 void expectPathsFromPublishedStates(Switch warm_start) {
   Params params;
   params.planner.warm_start = warm_start;
   NhRrtStarPlanner nh(params);
   const std::vector<Circle> obstacles{{Vec2(1.0, 0.0), 0.3}, {Vec2(1.5, 1.0), 0.25}};
+  ManualClock clock;
   RealtimePlannerOptions opt;
   opt.budget_s = 0.01;
+  opt.clock = &clock;
   RealtimePlanner rt(nh, params, obstacles, opt);
   EXPECT_EQ(rt.takeNewest(), nullptr) << "nothing planned before start";
   rt.start();
   ASSERT_TRUE(rt.running());
+  ASSERT_TRUE(clock.waitIdle());
+  EXPECT_EQ(rt.takeNewest(), nullptr) << "a plan without a published state";
 
-  // A force loop at ~1 kHz driving straight along +x; every published pose is
-  // on the x axis at x = 0.001 k for an integer k.
+  // A force loop driving straight along +x; the state published at tick k is on the x axis at x = 0.007 k.
+  // The planner thread picks each one up within a tick and plans from it before the next (the clock does
+  // not move while it plans), so every tick hands over exactly the plan of its own state.
   std::vector<PlanResult> received;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  for (int k = 0; received.size() < 5 && std::chrono::steady_clock::now() < deadline; ++k) {
-    const Pose2 pose{0.001 * (k % 400), 0.0, 0.0};
+  for (int k = 0; k < 5; ++k) {
+    const Pose2 pose{0.007 * k, 0.0, 0.0};
     rt.publishState(pose, unicycleRate(pose, {1.0, 0.0}));
-    if (const PlanResult* r = rt.takeNewest()) received.push_back(*r);
-    std::this_thread::sleep_for(std::chrono::microseconds(1000));
+    ASSERT_TRUE(clock.runFor(milliseconds(1)));
+    const PlanResult* r = rt.takeNewest();
+    ASSERT_NE(r, nullptr) << "no plan within a tick of state " << k;
+    received.push_back(*r);
+    if (r->found()) EXPECT_EQ(r->path[0].x, pose.x) << "the plan of tick " << k << " starts elsewhere";
+    ASSERT_TRUE(clock.runFor(milliseconds(1)));
+    EXPECT_EQ(rt.takeNewest(), nullptr) << "a second plan of the same state";
   }
+  EXPECT_EQ(rt.plansCompleted(), 5u);
   rt.stop();
   EXPECT_FALSE(rt.running());
-  ASSERT_GE(received.size(), 5u) << "the planner thread delivered fewer than 5 plans in 20 s";
 
   int found = 0;
   for (const PlanResult& r : received) {
@@ -98,7 +112,6 @@ void expectPathsFromPublishedStates(Switch warm_start) {
     ++found;
     const Pose2& q0 = r.path[0];
     EXPECT_EQ(q0.y, 0.0);
-    EXPECT_NEAR(q0.x * 1000.0, std::round(q0.x * 1000.0), 1e-6) << "path does not start at a published state";
     // Algorithm 1 plans around the obstacles active at q_r (within the detection radius).
     std::vector<Circle> active;
     selectActive(q0.position(), obstacles, params.guidance.detection_radius, active);
@@ -106,9 +119,12 @@ void expectPathsFromPublishedStates(Switch warm_start) {
       for (const Circle& c : active) ASSERT_GE(distanceToEdge(q.position(), c), params.planner.lambda_sf_obs - 1e-9);
   }
   EXPECT_GE(found, 1);
-  const std::uint64_t after_stop = rt.plansCompleted();
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
-  EXPECT_EQ(rt.plansCompleted(), after_stop) << "the thread kept planning after stop()";
+  // Stopped: the thread has left the clock, and a new state is planned by no one.
+  const Pose2 pose{0.5, 0.0, 0.0};
+  rt.publishState(pose, unicycleRate(pose, {1.0, 0.0}));
+  EXPECT_FALSE(clock.runFor(milliseconds(30))) << "a thread still runs on the clock after stop()";
+  EXPECT_EQ(rt.plansCompleted(), 5u) << "the thread kept planning after stop()";
+  EXPECT_EQ(rt.takeNewest(), nullptr);
 }
 
 }  // namespace
@@ -121,26 +137,42 @@ TEST(RealtimePlanner, WarmStartedPlansStartAtPublishedStatesAndKeepTheSafeDistan
   expectPathsFromPublishedStates(Switch::On);
 }
 
+// planner.min_period: after a plan, the next one starts no sooner than the period on the planner's clock.
+TEST(RealtimePlanner, ReplansNoSoonerThanItsMinimumPeriod) {
+  Params params;
+  DirectRolloutPlanner direct(params);
+  ManualClock clock;
+  RealtimePlannerOptions opt;
+  opt.min_period_s = 0.010;
+  opt.clock = &clock;
+  RealtimePlanner rt(direct, params, {}, opt);
+  rt.start();
+  for (int k = 0; k < 25; ++k) {  // a new state every millisecond for 25 ms
+    const Pose2 pose{0.001 * k, 0.0, 0.0};
+    rt.publishState(pose, unicycleRate(pose, {1.0, 0.0}));
+    ASSERT_TRUE(clock.runFor(milliseconds(1)));
+  }
+  rt.stop();
+  // Plans start at 0, 10 and 20 ms (each to within the thread's 0.1 ms idle wait), none at 1 … 9 ms.
+  EXPECT_EQ(rt.plansCompleted(), 3u);
+}
+
 TEST(RealtimePlanner, ObstacleUpdatesReachThePlanner) {
   Params params;
   DirectRolloutPlanner direct(params);
-  RealtimePlanner rt(direct, params, {}, {});
+  ManualClock clock;
+  RealtimePlannerOptions opt;
+  opt.clock = &clock;
+  RealtimePlanner rt(direct, params, {}, opt);
   rt.start();
   const Pose2 pose{0.0, 0.0, 0.0};
   // A wall of circles ahead blocks the direct rollout to q_g (1 m ahead at 1 m/s).
   rt.setObstacles({{Vec2(0.6, 0.0), 0.3}, {Vec2(0.6, 0.5), 0.3}, {Vec2(0.6, -0.5), 0.3}});
-  const PlanResult* last = nullptr;
-  PlanResult copy;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < deadline) {
-    rt.publishState(pose, unicycleRate(pose, {1.0, 0.0}));
-    if ((last = rt.takeNewest()) != nullptr) {
-      copy = *last;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  rt.stop();
+  rt.publishState(pose, unicycleRate(pose, {1.0, 0.0}));
+  ASSERT_TRUE(clock.runFor(milliseconds(1)));
+  const PlanResult* last = rt.takeNewest();
   ASSERT_NE(last, nullptr);
+  const PlanResult copy = *last;
+  rt.stop();
   EXPECT_FALSE(copy.found()) << "the new obstacles were not used: " << toString(copy.status);
 }

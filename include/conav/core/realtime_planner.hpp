@@ -2,7 +2,8 @@
 // continuously from the newest robot state with a wall-clock budget and hands
 // the newest path to the force loop through wait-free triple buffers. The force
 // loop never waits on the planner: publishState() and takeNewest() do no
-// locking, no allocation and no system calls.
+// locking, no allocation and no system calls. The thread paces itself on an
+// injectable clock (core::Clock), so that a test drives it on a manual clock.
 #pragma once
 
 #include <atomic>
@@ -10,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "conav/core/clock.hpp"
 #include "conav/core/local_planner.hpp"
 #include "conav/core/triple_buffer.hpp"
 
@@ -19,6 +21,7 @@ struct RealtimePlannerOptions {
   double budget_s = 0.005;     ///< wall-clock budget of one replan
   double min_period_s = 0.0;   ///< at least this long between replan starts (0: back to back)
   std::uint64_t seed = 1;      ///< plan i uses mixSeed(seed ^ mixSeed(i))
+  Clock* clock = nullptr;      ///< what min_period_s and the idle wait count on (nullptr: the steady clock)
 };
 
 class RealtimePlanner {
@@ -58,6 +61,7 @@ class RealtimePlanner {
   void loop();
 
   LocalPlanner& planner_;
+  Clock& clock_;
   Params params_;
   RealtimePlannerOptions options_;
   TripleBuffer<State> state_;

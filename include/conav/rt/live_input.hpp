@@ -5,13 +5,12 @@
 // watchdog are testable without a master.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <cstring>
 
-namespace conav::rt {
+#include "conav/rt/clock.hpp"
 
-using Clock = std::chrono::steady_clock;
+namespace conav::rt {
 
 struct StreamHealth {
   bool received = false;          ///< at least one message arrived

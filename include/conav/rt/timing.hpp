@@ -12,11 +12,9 @@
 
 namespace conav::rt {
 
-/// Sleeps until `deadline` (absolute, so periods do not drift); returns at once if it has passed.
-void sleepUntil(Clock::time_point deadline);
-
-/// Seconds between two steady-clock points.
-inline double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+/// Sleeps until `deadline` on the steady clock (absolute, so periods do not drift); returns at once if it has
+/// passed.
+inline void sleepUntil(Clock::time_point deadline) { steadyClock().sleepUntil(deadline); }
 
 /// Tries to run the calling thread under SCHED_FIFO at `priority` (1–99).
 /// Returns an empty string on success, else why not (e.g. no CAP_SYS_NICE).
