@@ -6,6 +6,7 @@
 # the default build.
 add_library(conav_rt
   timing.cpp
+  pacer.cpp
   watchdog.cpp
   obstacle_board.cpp
   haptic_mapping.cpp
