@@ -61,6 +61,12 @@ const char* toString(Outcome o) {
   return "unknown";
 }
 
+void setOutcome(EpisodeSummary& s, Outcome outcome) {
+  s.outcome = outcome;
+  s.reached_goal = outcome == Outcome::ReachedGoal;
+  s.collided = outcome == Outcome::Collided;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -161,6 +167,7 @@ EpisodeSummary EpisodeRunner::run() {
   identity.protocol = scenario_.protocol;
   step.reset(identity);
   for (auto* o : observers_) o->onStart(scenario_, params_);
+  for (auto* o : observers_) step.addObserver(o);  // the step tells them of every tick
 
   StepInput in;
   in.dt = dt;
@@ -168,9 +175,6 @@ EpisodeSummary EpisodeRunner::run() {
   for (;;) {
     in.t = plant_.state().t;
     if (!step.tick(in, plans.get())) break;
-    if (const core::PlanResult* plan = step.plan())
-      for (auto* o : observers_) o->onPlan(*plan, in.t);
-    for (auto* o : observers_) o->onStep(step.record(), step.guidance());
   }
   const EpisodeSummary sum =
       step.finish(plant_.state().t, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());

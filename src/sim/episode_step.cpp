@@ -56,17 +56,32 @@ void EpisodeStep::reset(const EpisodeSummary& identity) {
 
 void EpisodeStep::end(Outcome outcome) {
   ended_ = true;
-  summary_.outcome = outcome;
-  summary_.reached_goal = outcome == Outcome::ReachedGoal;
-  summary_.collided = outcome == Outcome::Collided;
+  setOutcome(summary_, outcome);
 }
 
-EpisodeSummary EpisodeStep::finish(double duration_s, double wall_s) const {
+EpisodeSummary EpisodeStep::finish(double duration_s, double wall_s, Outcome if_running) const {
   EpisodeSummary s = summary_;
+  if (!ended_) setOutcome(s, if_running);
   s.duration_s = duration_s;
   s.wall_s = wall_s;
   s.steps = step_;
   return s;
+}
+
+void EpisodeStep::removeObserver(EpisodeObserver* observer) {
+  observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+}
+
+void EpisodeStep::idle(const StepInput& in) {
+  const core::PlantState& s = plant_.state();
+  op_->act({in.t, in.dt, s.pose, s.velocity, {}});
+  plant_.step({}, in.dt);
+}
+
+void EpisodeStep::notify(double t) const {
+  if (plan_ != nullptr)
+    for (auto* o : observers_) o->onPlan(*plan_, t);
+  for (auto* o : observers_) o->onStep(record_, *guidance_);
 }
 
 bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
@@ -121,6 +136,7 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
     if (link_) link_->deliver(step_, {});
     plant_.step({}, in.dt);
     ++step_;
+    notify(in.t);
     return true;
   }
 
@@ -154,6 +170,7 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
   record_.sensed = g.pose;
   plant_.step(sent.command, in.dt);
   ++step_;
+  notify(in.t);
   return true;
 }
 

@@ -90,6 +90,9 @@ struct EpisodeSummary {
   std::string protocol;  ///< Scenario::protocol: the random protocol that drew the scene, empty for a file
 };
 
+/// Sets `summary`'s outcome and the flags that follow from it (reached_goal, collided).
+void setOutcome(EpisodeSummary& summary, Outcome outcome);
+
 class EpisodeObserver {
  public:
   virtual ~EpisodeObserver() = default;

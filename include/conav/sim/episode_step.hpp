@@ -7,9 +7,12 @@
 //   timeout) → pose sensing → planner hand-over → GuidanceController::update
 //   (Algorithm 2) → Operator::act with f (eq. 9) → SpeedSupervisor::filter →
 //   the command link → the log row → Plant::step → the summary's running
-//   figures. The lab models (core::LatencyParams, sim/latency.hpp) sit at
-//   pose sensing, the force loop's rate and the command link; all off, the
-//   guidance sees the true state and the plant gets the command at once.
+//   figures → the observers' onPlan and onStep (the one way a runner's
+//   observers learn of a step). The lab models (core::LatencyParams,
+//   sim/latency.hpp) sit at pose sensing, the force loop's rate and the
+//   command link; all off, the guidance sees the true state and the plant
+//   gets the command at once. Outside the episode (a wall-clock runner
+//   waiting for its streams, and its clean stop) idle() holds the robot still.
 #pragma once
 
 #include <cstdint>
@@ -103,7 +106,15 @@ class EpisodeStep {
   void reset(const EpisodeSummary& identity);
 
   /// One tick; false, with nothing stepped, once the episode has ended (summary().outcome says why).
+  /// A tick that ran tells the observers: onPlan (when it planned), then onStep.
   bool tick(const StepInput& in, PlanSource* plans);
+  /// Outside the episode (before its start, after its end): zero force to the operator and a zero command
+  /// to the plant for in.dt; no termination, no row, no observer, no summary figure, no step counted.
+  void idle(const StepInput& in);
+
+  /// Observers of every tick, on the thread that ticks; they outlive the step or are removed first.
+  void addObserver(EpisodeObserver* observer) { observers_.push_back(observer); }
+  void removeObserver(EpisodeObserver* observer);
 
   /// Guidance for another condition (the viewer's G key): a fresh Algorithm 2, P cleared.
   void setMode(core::GuidanceMode mode);
@@ -122,8 +133,9 @@ class EpisodeStep {
   core::GuidanceMode mode() const { return mode_; }
   /// The running summary; outcome, reached_goal and collided are set once the episode ended.
   const EpisodeSummary& summary() const { return summary_; }
-  /// The summary with the episode's duration and step count filled in.
-  EpisodeSummary finish(double duration_s, double wall_s) const;
+  /// The summary with the episode's duration and step count filled in; an episode that has not ended is
+  /// summarised as ending with `if_running` (a recording stopped by the operator mid-episode).
+  EpisodeSummary finish(double duration_s, double wall_s, Outcome if_running = Outcome::Timeout) const;
   /// Ends the episode from outside (a stop request, the viewer's reset): the outcome is recorded.
   void end(Outcome outcome);
 
@@ -141,12 +153,15 @@ class EpisodeStep {
   StepRecord record_;
   core::GuidanceOutput out_;
   const core::PlanResult* plan_ = nullptr;
+  std::vector<EpisodeObserver*> observers_;
   std::unique_ptr<PoseSensor> sensor_;  // latency.pose_*; null: the true state
   std::unique_ptr<CommandLink> link_;   // latency.command_*; null: at once
   double force_rate_ = 0.0;             // latency.force_rate; 0: every step
   core::PlantState sensed_;
   std::int64_t step_ = 0;
   bool ended_ = false;
+
+  void notify(double t) const;  // the observers: onPlan (a plan this tick), onStep
 };
 
 }  // namespace conav::sim
