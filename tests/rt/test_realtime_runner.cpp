@@ -1,6 +1,9 @@
 // The real-time runner on the kinematic plant and the virtual pilot, with fake
 // streams standing in for the ROS topics: the wall-clock schedule, the
 // watchdog's zero command, its resumption and the clean stop, without a master.
+// The runner runs on a manual clock (rt::ManualClock) driven by the test, so
+// every time below is exact: the first tick is due 1 ms after run() starts,
+// and the episode starts on it.
 #include "conav/rt/realtime_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -17,18 +20,19 @@
 
 using namespace conav;
 using namespace conav::rt;
+using std::chrono::milliseconds;
 
 namespace {
 
 // A stream that is fresh on every poll until told to freeze or to go bad.
 class FakeStream final : public LiveInput {
  public:
-  explicit FakeStream(const char* name) : name_(name) {}
+  FakeStream(const char* name, const core::Clock& clock) : name_(name), clock_(clock) {}
   const char* streamName() const override { return name_; }
   const StreamHealth& poll() override {
     if (silent_.load()) return h_;
     h_.received = true;
-    h_.last_receipt = Clock::now();
+    h_.last_receipt = clock_.now();
     ++h_.messages;
     h_.valid = !invalid_.load();
     if (!h_.valid) std::snprintf(h_.detail, sizeof h_.detail, "non-finite value: position [nan, 0, 0]");
@@ -38,20 +42,22 @@ class FakeStream final : public LiveInput {
 
  private:
   const char* name_;
+  const core::Clock& clock_;
   StreamHealth h_;
 };
 
-// The kinematic plant, recording the wall time of every command it gets.
+// The kinematic plant, recording the clock's time of every command it gets.
 class RecordingPlant final : public core::Plant {
  public:
-  RecordingPlant(double radius, std::vector<core::Circle> obstacles) : inner_(radius, std::move(obstacles)) {
+  RecordingPlant(double radius, std::vector<core::Circle> obstacles, const core::Clock& clock)
+      : inner_(radius, std::move(obstacles)), clock_(clock) {
     log_.reserve(1 << 16);
   }
   void reset(const core::Pose2& start) override { inner_.reset(start); }
   void step(const core::Twist& c, double dt) override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      log_.push_back({Clock::now(), c});
+      log_.push_back({clock_.now(), c});
     }
     inner_.step(c, dt);
   }
@@ -68,6 +74,7 @@ class RecordingPlant final : public core::Plant {
 
  private:
   core::KinematicPlant inner_;
+  const core::Clock& clock_;
   std::mutex mutex_;
   std::vector<Entry> log_;
 };
@@ -82,17 +89,6 @@ class CountingObserver final : public sim::EpisodeObserver {
   long steps = 0;
   double last_t = 0;
   bool ended = false;
-};
-
-// Flags the first logged tick: fault timers count from the episode's start.
-class StartFlag final : public sim::EpisodeObserver {
- public:
-  void onStep(const sim::StepRecord&, const core::GuidanceController&) override { started.store(true); }
-  void waitAndSleep(int ms) const {
-    while (!started.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-  }
-  std::atomic<bool> started{false};
 };
 
 sim::Scenario shortScenario() {
@@ -110,32 +106,58 @@ sim::Scenario shortScenario() {
 bool isZero(const core::Twist& c) { return c.v == 0.0 && c.w == 0.0; }
 
 struct Rig {
+  ManualClock clock;
+  const Clock::time_point episode_start = clock.now() + milliseconds(1);  // the first tick
   core::Params params = config::loadParams(CONAV_SOURCE_DIR "/configs/paper.yaml");
   sim::Scenario scenario = shortScenario();
-  RecordingPlant plant{params.robot.radius, scenario.obstacles};
+  RecordingPlant plant{params.robot.radius, scenario.obstacles, clock};
   core::ReasonableHumanOperator pilot{params.pilot};
   core::NhRrtStarPlanner planner{params};
   ObstacleBoard board{scenario.obstacles};
-  FakeStream pose{"pose 'fake'"}, stylus{"stylus 'fake'"};
+  FakeStream pose{"pose 'fake'", clock}, stylus{"stylus 'fake'", clock};
   RealtimeRunnerOptions options;
+  std::atomic<bool> stop{false};
   Rig() {
     options.verbose = false;
     options.planner_budget_s = 0.005;
-    // The CI machine is shared: SCHED_FIFO (where permitted) keeps the wall-clock bounds honest.
-    options.rt_priority = 80;
+    options.clock = &clock;
   }
   RealtimeRunner runner() { return RealtimeRunner(params, plant, pilot, planner, scenario, board, {&pose, &stylus}, options); }
+};
+
+// Runs `runner` on its own thread; the test drives the clock (run, then finish).
+class Running {
+ public:
+  Running(RealtimeRunner& runner, Rig& rig)
+      : rig_(rig), thread_([this, &runner] { summary_ = runner.run(rig_.stop); }) {}
+  ~Running() {
+    if (thread_.joinable()) finish();
+  }
+  /// Runs the clock to `at` after the episode's start (the runner may end before).
+  void runTo(milliseconds at) { rig_.clock.runUntil(rig_.episode_start + at); }
+  /// Runs the clock until the runner returns.
+  const sim::EpisodeSummary& finish() {
+    while (rig_.clock.runFor(std::chrono::seconds(1))) {
+    }
+    thread_.join();
+    return summary_;
+  }
+
+ private:
+  Rig& rig_;
+  sim::EpisodeSummary summary_;
+  std::thread thread_;
 };
 
 }  // namespace
 
 TEST(RealtimeRunner, GuidesThePilotPastAnObstacleToTheGoalAtOneKilohertz) {
   Rig rig;
+  rig.options.rt_priority = 80;  // granted or refused, the loop runs and says which
   CountingObserver counter;
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
   runner.addObserver(&counter);
-  const sim::EpisodeSummary s = runner.run(stop);
+  const sim::EpisodeSummary s = Running(runner, rig).finish();
   EXPECT_EQ(s.outcome, sim::Outcome::ReachedGoal);
   EXPECT_FALSE(s.collided);
   EXPECT_GT(s.min_clearance, 0.0);
@@ -144,54 +166,54 @@ TEST(RealtimeRunner, GuidesThePilotPastAnObstacleToTheGoalAtOneKilohertz) {
   EXPECT_EQ(counter.steps, s.steps);  // every tick logged, none dropped
   const LoopStats& st = runner.stats();
   EXPECT_TRUE(st.started);
+  EXPECT_EQ(st.start_steady_s, seconds(rig.episode_start.time_since_epoch()));
   EXPECT_EQ(st.watchdog_trips, 0u);
-  const bool fifo = st.scheduler.rfind("SCHED_FIFO", 0) == 0;
-  EXPECT_NEAR(st.rate_hz, 1000.0, fifo ? 20.0 : 500.0) << st.scheduler;
-  EXPECT_NEAR(st.period.percentile(50), 1e-3, 2e-4);
+  const bool fifo = st.scheduler == "SCHED_FIFO 80";
+  EXPECT_TRUE(fifo || st.scheduler.rfind("SCHED_OTHER (SCHED_FIFO refused: ", 0) == 0) << st.scheduler;
+  EXPECT_EQ(st.ticks, static_cast<std::uint64_t>(s.steps) + 1);  // the last tick ends the episode
+  EXPECT_NEAR(s.duration_s, 1e-3 * static_cast<double>(s.steps), 1e-9);  // the ending tick's time
+  EXPECT_NEAR(st.rate_hz, 1000.0, 1e-6);
+  EXPECT_NEAR(st.period.percentile(50), 1e-3, 1e-6);
+  EXPECT_EQ(st.wake_latency.max(), 0.0);
+  EXPECT_EQ(st.overruns, 0u);
   EXPECT_EQ(st.log_dropped, 0u);
-  EXPECT_TRUE(isZero(rig.plant.log().back().c));  // clean stop
+  const auto log = rig.plant.log();
+  EXPECT_EQ(log.size(), static_cast<std::size_t>(s.steps) + 1);  // the episode's commands and the clean stop
+  EXPECT_TRUE(isZero(log.back().c));
 }
 
-TEST(RealtimeRunner, StaleStreamGivesZeroCommandWithinTwoPeriodsAfterTheLimitAndGuidanceResumes) {
+TEST(RealtimeRunner, StaleStreamGivesZeroCommandOneTickAfterTheLimitAndGuidanceResumes) {
   Rig rig;
   rig.options.timeout_s = 0.7;
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
-  StartFlag start;
-  runner.addObserver(&start);
-  Clock::time_point frozen_at, resumed_at;
-  std::thread faults([&] {
-    start.waitAndSleep(200);
-    frozen_at = Clock::now();
-    rig.pose.silent_.store(true);
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
-    resumed_at = Clock::now();
-    rig.pose.silent_.store(false);
-  });
-  const sim::EpisodeSummary s = runner.run(stop);
-  faults.join();
+  Running run(runner, rig);
+  run.runTo(milliseconds(200));
+  const Clock::time_point frozen_at = rig.clock.now();  // its last message: the tick at this time
+  rig.pose.silent_.store(true);
+  run.runTo(milliseconds(450));
+  const Clock::time_point resumed_at = rig.clock.now();
+  rig.pose.silent_.store(false);
+  const sim::EpisodeSummary s = run.finish();
   EXPECT_EQ(s.outcome, sim::Outcome::Timeout);
   const auto log = rig.plant.log();
-  // last command before the freeze moved the robot; the first zero one after it
+  // the last command before the freeze moved the robot; the first zero one after it
   Clock::time_point first_zero{};
   bool moving_before = false;
   for (const auto& e : log) {
-    if (e.t < frozen_at) moving_before = !isZero(e.c);
+    if (e.t <= frozen_at) moving_before = !isZero(e.c);
     if (e.t > frozen_at && isZero(e.c)) {
       first_zero = e.t;
       break;
     }
   }
   ASSERT_TRUE(moving_before);
-  ASSERT_NE(first_zero, Clock::time_point{});
-  const double after_limit = seconds(first_zero - frozen_at) - rig.options.max_age_s;
-  EXPECT_GE(after_limit, -1.1e-3);  // not (much) before the limit: the last fresh poll is ≤ 1 tick before the freeze
-  EXPECT_LE(after_limit, 2e-3) << "zero command " << after_limit * 1e3 << " ms after the limit";
-  // held at zero until the stream returns, moving again right after
+  // Stale once its newest message is more than max_age_s old: the first tick after the limit.
+  EXPECT_EQ(first_zero, frozen_at + toDuration(rig.options.max_age_s) + milliseconds(1));
+  // held at zero until the stream returns, moving again within three ticks
   bool moved_while_stale = false, moved_after = false;
   for (const auto& e : log) {
-    if (e.t >= first_zero && e.t < resumed_at && !isZero(e.c)) moved_while_stale = true;
-    if (e.t > resumed_at + std::chrono::milliseconds(3) && !isZero(e.c)) moved_after = true;
+    if (e.t >= first_zero && e.t <= resumed_at && !isZero(e.c)) moved_while_stale = true;
+    if (e.t > resumed_at && e.t <= resumed_at + milliseconds(3) && !isZero(e.c)) moved_after = true;
   }
   EXPECT_FALSE(moved_while_stale);
   EXPECT_TRUE(moved_after);
@@ -200,71 +222,68 @@ TEST(RealtimeRunner, StaleStreamGivesZeroCommandWithinTwoPeriodsAfterTheLimitAnd
   ASSERT_EQ(st.events.size(), 2u);
   EXPECT_TRUE(st.events[0].tripped);
   EXPECT_EQ(st.events[0].fault, StreamFault::Stale);
+  EXPECT_DOUBLE_EQ(st.events[0].t, seconds(first_zero - rig.episode_start));
+  EXPECT_NE(std::strstr(st.events[0].text, "conav-ros: "), nullptr) << st.events[0].text;
   EXPECT_NE(std::strstr(st.events[0].text, "pose 'fake' is stale"), nullptr) << st.events[0].text;
   EXPECT_FALSE(st.events[1].tripped);
+  EXPECT_DOUBLE_EQ(st.events[1].t, seconds(resumed_at + milliseconds(1) - rig.episode_start));
 }
 
 TEST(RealtimeRunner, InvalidValueStopsAtOnceWithAClearLineAndResumesOnAValidOne) {
   Rig rig;
   rig.options.timeout_s = 0.5;
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
-  StartFlag start;
-  runner.addObserver(&start);
-  Clock::time_point bad_at, good_at;
-  std::thread faults([&] {
-    start.waitAndSleep(150);
-    bad_at = Clock::now();
-    rig.stylus.invalid_.store(true);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    good_at = Clock::now();
-    rig.stylus.invalid_.store(false);
-  });
-  runner.run(stop);
-  faults.join();
+  Running run(runner, rig);
+  run.runTo(milliseconds(150));
+  const Clock::time_point bad_at = rig.clock.now();
+  rig.stylus.invalid_.store(true);
+  run.runTo(milliseconds(250));
+  const Clock::time_point good_at = rig.clock.now();
+  rig.stylus.invalid_.store(false);
+  run.finish();
   Clock::time_point first_zero{};
   bool moved_after = false;
   for (const auto& e : rig.plant.log()) {
     if (first_zero == Clock::time_point{} && e.t > bad_at && isZero(e.c)) first_zero = e.t;
-    if (e.t > good_at + std::chrono::milliseconds(3) && !isZero(e.c)) moved_after = true;
+    if (e.t > good_at && e.t <= good_at + milliseconds(3) && !isZero(e.c)) moved_after = true;
   }
-  ASSERT_NE(first_zero, Clock::time_point{});
-  EXPECT_LE(seconds(first_zero - bad_at), 2e-3);
+  EXPECT_EQ(first_zero, bad_at + milliseconds(1));  // the next tick
   EXPECT_TRUE(moved_after);
   const LoopStats& st = runner.stats();
-  ASSERT_GE(st.events.size(), 1u);
+  ASSERT_EQ(st.events.size(), 2u);
   EXPECT_EQ(st.events[0].fault, StreamFault::Invalid);
   EXPECT_NE(std::strstr(st.events[0].text, "stylus 'fake' sent an invalid message (non-finite value"), nullptr)
       << st.events[0].text;
+  EXPECT_FALSE(st.events[1].tripped);
 }
 
-TEST(RealtimeRunner, StopRequestEndsWithAZeroCommand) {
+TEST(RealtimeRunner, StopRequestEndsWithAZeroCommandAtTheNextTick) {
   Rig rig;
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
-  StartFlag start;
-  runner.addObserver(&start);
-  std::thread stopper([&] {
-    start.waitAndSleep(150);
-    stop.store(true);
-  });
-  const sim::EpisodeSummary s = runner.run(stop);
-  stopper.join();
+  Running run(runner, rig);
+  run.runTo(milliseconds(150));
+  rig.stop.store(true);
+  const sim::EpisodeSummary s = run.finish();
   EXPECT_EQ(s.outcome, sim::Outcome::OperatorStopped);
-  EXPECT_GT(s.steps, 100);
-  EXPECT_TRUE(isZero(rig.plant.log().back().c));
+  EXPECT_EQ(s.steps, 151);  // the ticks at 0 … 150 ms; the one at 151 ms sees the request
+  const auto log = rig.plant.log();
+  ASSERT_EQ(log.size(), 152u);
+  EXPECT_TRUE(isZero(log.back().c));
+  EXPECT_EQ(log.back().t, rig.episode_start + milliseconds(151));
 }
 
 TEST(RealtimeRunner, StreamsThatNeverBecomeHealthyEndTheWaitWithoutAnEpisode) {
   Rig rig;
   rig.options.wait_timeout_s = 0.1;
   rig.stylus.silent_.store(true);
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
-  const sim::EpisodeSummary s = runner.run(stop);
+  const sim::EpisodeSummary s = Running(runner, rig).finish();
   EXPECT_FALSE(runner.stats().started);
   EXPECT_EQ(s.steps, 0);
-  for (const auto& e : rig.plant.log()) ASSERT_TRUE(isZero(e.c));  // held still while waiting
+  const auto log = rig.plant.log();
+  // held still on every tick of the wait (1 … 100 ms; the one at 101 ms gives up) and at the stop
+  EXPECT_EQ(log.size(), 101u);
+  for (const auto& e : log) ASSERT_TRUE(isZero(e.c));
 }
 
 namespace {
@@ -292,13 +311,13 @@ class ViewReader final : public sim::EpisodeObserver {
   RealtimeRunner& runner_;
 };
 
-// The kinematic plant that now and then takes 20 ms for a step (a slow physics step, a page fault).
+// The kinematic plant whose every 250th step takes 20 ms of the clock (a slow physics step, a page fault).
 class StallingPlant final : public core::Plant {
  public:
-  StallingPlant(double radius, std::vector<core::Circle> obstacles) : inner_(radius, std::move(obstacles)) {}
+  StallingPlant(double radius, core::Clock& clock) : inner_(radius, {}), clock_(clock) {}
   void reset(const core::Pose2& start) override { inner_.reset(start); }
   void step(const core::Twist& c, double dt) override {
-    if (++steps_ % 250 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (++steps_ % 250 == 0) clock_.sleepUntil(clock_.now() + milliseconds(20));
     inner_.step(c, dt);
   }
   const core::PlantState& state() const override { return inner_.state(); }
@@ -306,28 +325,24 @@ class StallingPlant final : public core::Plant {
 
  private:
   core::KinematicPlant inner_;
+  core::Clock& clock_;
   long steps_ = 0;
 };
 
-// Ticks per second of wall time over an episode stopped after about 1.2 s, with or without catch-up.
+// Ticks per second of the clock over an episode stopped after 1.2 s, with or without catch-up.
 double ticksPerWallSecond(bool catch_up) {
   Rig rig;
   rig.options.catch_up = catch_up;
   rig.scenario.goal = {20.0, 0.0, 0.0};  // far, in the open: the stop ends the run
   rig.scenario.obstacles.clear();
-  StallingPlant plant(rig.params.robot.radius, {});
+  StallingPlant plant(rig.params.robot.radius, rig.clock);
   ObstacleBoard board({});
-  std::atomic<bool> stop{false};
   RealtimeRunner runner(rig.params, plant, rig.pilot, rig.planner, rig.scenario, board, {&rig.pose, &rig.stylus},
                         rig.options);
-  StartFlag start;
-  runner.addObserver(&start);
-  std::thread stopper([&] {
-    start.waitAndSleep(1200);
-    stop.store(true);
-  });
-  const sim::EpisodeSummary s = runner.run(stop);
-  stopper.join();
+  Running run(runner, rig);
+  run.runTo(milliseconds(1200));
+  rig.stop.store(true);
+  const sim::EpisodeSummary s = run.finish();
   return static_cast<double>(s.steps) / s.duration_s;
 }
 
@@ -336,15 +351,13 @@ double ticksPerWallSecond(bool catch_up) {
 TEST(RealtimeRunner, GuidanceViewReachesTheObserversThreadAtItsRateInOrder) {
   Rig rig;
   rig.options.view_rate_hz = 50.0;
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
   ViewReader reader(runner);
   runner.addObserver(&reader);
-  const sim::EpisodeSummary s = runner.run(stop);
+  const sim::EpisodeSummary s = Running(runner, rig).finish();
   ASSERT_EQ(s.outcome, sim::Outcome::ReachedGoal);
-  const double expected = s.duration_s * 50.0;  // one view every 20 ticks
-  EXPECT_GT(reader.views, 0.8 * expected) << reader.views << " views in " << s.duration_s << " s";
-  EXPECT_LE(reader.views, expected + 1.0);
+  // One view every 20 ticks; the observers' thread drains the log every 2 ms, so it sees each one.
+  EXPECT_EQ(reader.views, s.steps / 20) << reader.views << " views in " << s.steps << " ticks";
   EXPECT_EQ(reader.out_of_order, 0);  // every view newer than the one before
   EXPECT_LE(reader.last_view_t, s.duration_s);
   EXPECT_GT(reader.with_path, 0);        // the planner's path P reaches the view
@@ -354,11 +367,10 @@ TEST(RealtimeRunner, GuidanceViewReachesTheObserversThreadAtItsRateInOrder) {
 TEST(RealtimeRunner, NoGuidanceViewUnlessAsked) {
   Rig rig;
   rig.options.timeout_s = 0.2;
-  std::atomic<bool> stop{false};
   RealtimeRunner runner = rig.runner();
   ViewReader reader(runner);
   runner.addObserver(&reader);
-  runner.run(stop);
+  Running(runner, rig).finish();
   EXPECT_EQ(reader.views, 0);
 }
 

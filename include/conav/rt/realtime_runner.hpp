@@ -6,14 +6,15 @@
 // it watches are the LiveInputs it is given (for ROS: RosPlant and
 // RosHapticOperator). ROS-free: a test runs it on the kinematic plant.
 //
-// Per tick: sleep to the deadline → poll the streams → watchdog → (ok) publish
-// q_r, q̇_r to the planner, take its newest path, guidance.update, operator.act
-// with f, plant.step with the operator's command; (not ok) operator.act with
-// zero force and plant.step with a zero command → hand a log record to the
-// writer thread (observers' onStep runs there, never on the loop).
+// Per tick (rt::Pacer on the options' clock): sleep to the deadline → poll the
+// streams → watchdog → the episode step (sim::EpisodeStep: (ok) publish q_r,
+// q̇_r to the planner, take its newest path, guidance.update, operator.act
+// with f, plant.step with the operator's command; (not ok) the step's hold:
+// zero force and a zero command) → the step hands its record to the writer
+// thread (observers' onStep runs there, never on the loop).
 //
 // The episode (t = 0) starts at the first tick on which every stream is
-// healthy; until then the loop commands zero. It ends on collision, goal
+// healthy; until then the step idles (zero force, zero command, no row). It ends on collision, goal
 // (pilot.stop_distance), operator finished, timeout, a stop request (SIGINT),
 // or when the streams never become healthy within wait_timeout_s.
 #pragma once
@@ -29,6 +30,7 @@
 #include "conav/core/plant.hpp"
 #include "conav/core/triple_buffer.hpp"
 #include "conav/rt/live_input.hpp"
+#include "conav/rt/clock.hpp"
 #include "conav/rt/obstacle_board.hpp"
 #include "conav/rt/timing.hpp"
 #include "conav/rt/watchdog.hpp"
@@ -53,6 +55,7 @@ struct RealtimeRunnerOptions {
   /// keeps up with the wall clock; the hardware's ticks are skipped (the phase is kept).
   bool catch_up = false;
   double view_rate_hz = 0.0;        ///< hand a GuidanceView to the observers' thread this often (0: never)
+  core::Clock* clock = nullptr;     ///< the loop's and the planner's clock (nullptr: the steady clock)
 };
 
 /// What the guidance does, for a display off the force loop (RViz markers): handed over
@@ -113,9 +116,11 @@ class RealtimeRunner {
   const GuidanceView* newestView();
 
  private:
+  struct Run;  // the state of one run() (realtime_runner.cpp)
   void event(double t, bool tripped, const WatchdogVerdict& v);
 
   core::Params params_;
+  core::Clock& clock_;
   core::Plant& plant_;
   core::Operator& operator_;
   core::LocalPlanner& planner_;
