@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "conav/core/log.hpp"
 #include "conav/core/obstacles.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/sim/latency.hpp"
@@ -17,8 +18,19 @@ namespace conav::viewer {
 
 namespace {
 
-constexpr double kMaxBehind = 0.5;           // wall seconds behind schedule before the loop re-anchors
 constexpr double kStatsWindow = 0.5;         // wall seconds per rate window
+constexpr auto kIdleWait = std::chrono::milliseconds(2);  // paused or ended: how often the loop looks for requests
+
+rt::PacerOptions pacerOptions(const SessionConfig& c) {
+  rt::PacerOptions o;
+  o.period_s = c.speed > 0.0 ? c.params.sim.dt / c.speed : 0.0;
+  o.catch_up = true;
+  o.max_behind_s = 0.5;  // wall seconds behind schedule before the loop re-anchors
+  o.rt_priority = c.rt_priority;
+  o.histogram_resolution_s = 1e-5;
+  o.histogram_range_s = 1.0;
+  return o;
+}
 
 }  // namespace
 
@@ -41,11 +53,13 @@ const char* conditionName(core::GuidanceMode mode) {
 
 Session::Session(SessionConfig config)
     : config_(std::move(config)),
+      clock_(config_.clock != nullptr ? *config_.clock : core::steadyClock()),
       pilot_(config_.params.pilot),
       paused_(config_.paused),
       speed_(config_.speed),
       mode_(config_.mode),
-      input_(config_.input) {
+      input_(config_.input),
+      pacer_(std::make_unique<rt::Pacer>(clock_, pacerOptions(config_))) {
   ui_paused_.store(paused_);
 }
 
@@ -75,7 +89,9 @@ void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
     limits.max_steps = static_cast<std::int64_t>(std::ceil(config_.timeout / config_.params.sim.dt));
   plans_.reset();
   step_ = std::make_unique<sim::EpisodeStep>(config_.params, *plant_, *op_, scenario_, mode_, limits);
+  step_->addObserver(this);
   ended_ = false;
+  clock_.enter();  // the force loop's thread, before the planner thread can fall asleep on a manual clock
   resetEpisode();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -85,14 +101,18 @@ void Session::load(const sim::Scenario& scenario, std::uint64_t seed) {
   }
   publish(true);
   quit_.store(false);
-  thread_ = std::thread([this] { loop(); });
+  thread_ = std::thread([this] {
+    loop();
+    clock_.leave();
+  });
 }
 
 void Session::stop() {
   quit_.store(true);
+  clock_.cancel();
   if (thread_.joinable()) thread_.join();
   if (rt_) rt_->stop();
-  if (recorder_) finishRecording(sim::Outcome::OperatorStopped);
+  if (recorder_) finishRecording();
 }
 
 // ---- UI side -----------------------------------------------------------------------
@@ -193,14 +213,15 @@ LoopStats Session::stats() const {
     std::lock_guard<std::mutex> lock(mutex_);
     s = shared_.stats;
   }
-  if (!thread_.joinable() && lag_.count() > 0) s.lag_p99_s = lag_.percentile(99);  // stopped: the histogram is ours
+  const rt::Histogram& lag = pacer_->stats().lag;
+  if (!thread_.joinable() && lag.count() > 0) s.lag_p99_s = lag.percentile(99);  // stopped: the histogram is ours
   return s;
 }
 
 // ---- force-loop thread -------------------------------------------------------------
 
 void Session::notice(const std::string& text) {
-  std::fprintf(stderr, "conav-view: %s\n", text.c_str());
+  log::info("conav-view", text);
   std::lock_guard<std::mutex> lock(mutex_);
   shared_.message = text;
   ++shared_.message_id;
@@ -215,6 +236,7 @@ void Session::makeRealtimePlanner() {
   // Replan at most every sim.replan_period of sim time: plans per sim second stay the same at any speed.
   o.min_period_s = speed_ > 0.0 ? config_.params.sim.replan_period / speed_ : 0.0;
   o.seed = seed_;
+  o.clock = &clock_;
   rt_ = std::make_unique<core::RealtimePlanner>(*planner_, config_.params, scenario_.obstacles, o);
   rt_->start();
 }
@@ -227,7 +249,7 @@ void Session::makePlanSource() {
 }
 
 void Session::resetEpisode() {
-  if (recorder_) finishRecording(sim::Outcome::OperatorStopped);
+  if (recorder_) finishRecording();
   pilot_.reset(scenario_.start, scenario_.goal);
   live_.reset(scenario_.start, scenario_.goal);
   makeRealtimePlanner();
@@ -250,7 +272,7 @@ void Session::resetEpisode() {
   last_plot_step_ = -1;
   last_plan_status_ = core::PlanStatus::NoPath;
   ++episode_;
-  episode_wall0_ = Clock::now();
+  episode_wall0_ = clock_.now();
 }
 
 void Session::applyRequests(Requests& r) {
@@ -278,7 +300,7 @@ void Session::applyRequests(Requests& r) {
     step_->setOperator(*op_);
     if (recorder_) mixed_input_ = true;
   }
-  if (r.stop_record && recorder_) finishRecording(sim::Outcome::OperatorStopped);
+  if (r.stop_record && recorder_) finishRecording();
   if (r.reset || r.record) {
     resetEpisode();
     reanchor_ = true;
@@ -286,7 +308,7 @@ void Session::applyRequests(Requests& r) {
   if (r.record) startRecorder(*r.record);
   for (const auto& dir : r.toggles) {
     if (recorder_) {
-      finishRecording(sim::Outcome::OperatorStopped);
+      finishRecording();
     } else {
       resetEpisode();
       reanchor_ = true;
@@ -306,32 +328,29 @@ void Session::startRecorder(const std::filesystem::path& dir) {
   }
 }
 
-sim::EpisodeSummary Session::currentSummary(sim::Outcome outcome) const {
-  sim::EpisodeSummary s =
-      step_->finish(plant_->state().t, std::chrono::duration<double>(Clock::now() - episode_wall0_).count());
-  s.outcome = outcome;
-  s.reached_goal = outcome == sim::Outcome::ReachedGoal;
-  s.collided = outcome == sim::Outcome::Collided;
+sim::EpisodeSummary Session::currentSummary() const {
+  sim::EpisodeSummary s = step_->finish(plant_->state().t, rt::seconds(clock_.now() - episode_wall0_),
+                                        sim::Outcome::OperatorStopped);
   s.operator_name = mixed_input_ ? "mixed" : op_->name();
   s.condition = mixed_mode_ ? "mixed" : conditionName(mode_);
   return s;
 }
 
-void Session::finishRecording(sim::Outcome outcome) {
+void Session::finishRecording() {
   std::unique_ptr<Recorder> r = std::move(recorder_);
   try {
-    r->finish(currentSummary(outcome));
-    notice("saved " + r->dir().string() + " (" + sim::toString(outcome) + ")");
+    const sim::EpisodeSummary summary = currentSummary();
+    r->finish(summary);
+    notice("saved " + r->dir().string() + " (" + sim::toString(summary.outcome) + ")");
   } catch (const std::exception& e) {
     notice(std::string("recording failed: ") + e.what());
   }
 }
 
-void Session::endEpisode(sim::Outcome outcome) {
+void Session::endEpisode() {
   ended_ = true;
-  step_->end(outcome);
-  const sim::EpisodeSummary s = currentSummary(outcome);
-  if (recorder_) finishRecording(outcome);
+  const sim::EpisodeSummary s = currentSummary();  // the step's own outcome: it ended the episode
+  if (recorder_) finishRecording();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     last_summary_ = s;
@@ -339,7 +358,7 @@ void Session::endEpisode(sim::Outcome outcome) {
   publish(false);  // the window's snapshot says "ended" by the time ended() does
   ended_flag_.store(true);
   char text[200];
-  std::snprintf(text, sizeof text, "%s after %.2f s, min obstacle distance %.3f m", sim::toString(outcome),
+  std::snprintf(text, sizeof text, "%s after %.2f s, min obstacle distance %.3f m", sim::toString(s.outcome),
                 s.duration_s, s.min_obstacle_distance);
   notice(text);
 }
@@ -350,16 +369,20 @@ void Session::tick() {
   in.t = plant_->state().t;
   in.dt = dt;
   in.obstacles = core::Span<core::Circle>(scenario_.obstacles);
-  if (!step_->tick(in, plans_.get())) return endEpisode(step_->summary().outcome);
-  if (const core::PlanResult* plan = step_->plan()) {
-    ++plans_total_;
-    last_plan_status_ = plan->status;
-    if (recorder_) recorder_->onPlan(*plan, in.t);
-  }
-  if (recorder_) recorder_->onStep(step_->record(), step_->guidance());
+  if (!step_->tick(in, plans_.get())) return endEpisode();
   ++ticks_;
   sim_time_ += dt;
   session_time_.store(sim_time_, std::memory_order_relaxed);
+}
+
+void Session::onPlan(const core::PlanResult& plan, double t) {
+  ++plans_total_;
+  last_plan_status_ = plan.status;
+  if (recorder_) recorder_->onPlan(plan, t);
+}
+
+void Session::onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) {
+  if (recorder_) recorder_->onStep(record, guidance);
 }
 
 void Session::publish(bool path_changed) {
@@ -400,8 +423,8 @@ void Session::publish(bool path_changed) {
   f.stats.running_wall_s = running_wall_;
   f.stats.loop_hz = loop_hz_;
   f.stats.sim_rate = sim_rate_;
-  f.stats.lag_max_s = lag_max_;
-  f.stats.slips = slips_;
+  f.stats.lag_max_s = pacer_->stats().lag_max_s;
+  f.stats.slips = pacer_->stats().slips;
   f.stats.plans = plans_total_;
   f.has_plan = summary.plans > 0;
   f.plan_status = last_plan_status_;
@@ -431,90 +454,69 @@ void Session::publish(bool path_changed) {
 }
 
 void Session::loop() {
-  using Seconds = std::chrono::duration<double>;
-  std::string scheduler = "SCHED_OTHER";
-  if (config_.rt_priority > 0) {
-    const std::string why = rt::setRealtimePriority(config_.rt_priority);
-    if (why.empty()) scheduler = "SCHED_FIFO " + std::to_string(config_.rt_priority);
-    else notice("cannot run the force loop as SCHED_FIFO " + std::to_string(config_.rt_priority) + " (" + why +
-                "): SCHED_OTHER");
-  }
+  pacer_->start();
+  if (!pacer_->refusal().empty())
+    notice("cannot run the force loop as SCHED_FIFO " + std::to_string(config_.rt_priority) + " (" +
+           pacer_->refusal() + "): SCHED_OTHER");
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    shared_.stats.scheduler = scheduler;
+    shared_.stats.scheduler = pacer_->scheduler();
   }
-  auto anchor = Clock::now();
-  std::uint64_t n = 0;  // ticks since the anchor
-  bool was_running = false;
-  auto last = Clock::now();
-  window_start_ = last;
-  window_ticks_ = 0;
-  window_sim_ = 0.0;
+  was_running_ = false;
   try {
     while (!quit_.load(std::memory_order_relaxed)) {
       applyRequests(pending_);
-      const bool running = !paused_ && !ended_;
-      if (!running) {
-        if (pending_steps_ > 0 && !ended_) {  // single step while paused
-          --pending_steps_;
-          tick();
-        } else {
-          std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        }
-        was_running = false;
-        loop_hz_ = sim_rate_ = 0.0;
-        publish(step_->guidanceOutput().path_swapped);
-        continue;
-      }
-      pending_steps_ = 0;
-      auto now = Clock::now();
-      if (!was_running || reanchor_) {
-        anchor = now;
-        n = 0;
-        last = now;
-        window_start_ = now;
-        window_ticks_ = 0;
-        window_sim_ = 0.0;
-        was_running = true;
-        reanchor_ = false;
-      }
-      if (speed_ > 0.0) {
-        const auto due = anchor + std::chrono::duration_cast<Clock::duration>(
-                                      Seconds(static_cast<double>(n + 1) * config_.params.sim.dt / speed_));
-        if (now < due) {
-          std::this_thread::sleep_until(due);
-          now = Clock::now();
-        }
-        const double lag = Seconds(now - due).count();
-        lag_.add(lag);
-        lag_max_ = std::max(lag_max_, lag);
-        if (lag > kMaxBehind) {  // far behind (the machine stalled): drop the backlog
-          anchor = now;
-          n = 0;
-          ++slips_;
-        }
-      }
-      const double sim0 = sim_time_;
-      tick();
-      ++n;
-      running_wall_ += Seconds(now - last).count();
-      last = now;
-      ++window_ticks_;
-      window_sim_ += sim_time_ - sim0;
-      const double window = Seconds(now - window_start_).count();
-      if (window >= kStatsWindow) {
-        loop_hz_ = static_cast<double>(window_ticks_) / window;
-        sim_rate_ = window_sim_ / window;
-        window_start_ = now;
-        window_ticks_ = 0;
-        window_sim_ = 0.0;
-      }
+      if (!paused_ && !ended_) runningTick();
+      else stoppedTick();
       publish(step_->guidanceOutput().path_swapped);
     }
   } catch (const std::exception& e) {
     ended_ = true;
     ended_flag_.store(true);
     notice(std::string("the force loop stopped: ") + e.what());
+  }
+  pacer_->stop();
+}
+
+void Session::stoppedTick() {
+  if (pending_steps_ > 0 && !ended_) {  // single step while paused
+    --pending_steps_;
+    tick();
+  } else {
+    clock_.sleepUntil(clock_.now() + kIdleWait, &quit_);
+  }
+  was_running_ = false;
+  loop_hz_ = sim_rate_ = 0.0;
+}
+
+void Session::reanchor() {
+  pacer_->setPeriod(speed_ > 0.0 ? config_.params.sim.dt / speed_ : 0.0);  // ≤ 0: unpaced
+  last_wake_ = window_start_ = clock_.now();
+  window_ticks_ = 0;
+  window_sim_ = 0.0;
+  was_running_ = true;
+  reanchor_ = false;
+}
+
+void Session::runningTick() {
+  pending_steps_ = 0;
+  if (!was_running_ || reanchor_) reanchor();
+  const Clock::time_point now = pacer_->wait(&quit_);
+  if (quit_.load(std::memory_order_relaxed)) return;  // woken by stop()
+  const double sim0 = sim_time_;
+  tick();
+  pacer_->done();
+  running_wall_ += rt::seconds(now - last_wake_);
+  last_wake_ = now;
+  ++window_ticks_;
+  window_sim_ += sim_time_ - sim0;
+  const double window = rt::seconds(now - window_start_);
+  if (window >= kStatsWindow) {
+    loop_hz_ = static_cast<double>(window_ticks_) / window;
+    sim_rate_ = window_sim_ / window;
+    window_start_ = now;
+    window_ticks_ = 0;
+    window_sim_ = 0.0;
   }
 }
 

@@ -1,15 +1,21 @@
 // Runs a program with a time limit and captures its output (stdout + stderr),
 // for the conav-view tests: the window is a separate process, as a user runs it.
+// A helper thread blocks until the child exits (waitid, without reaping it, so
+// that its pid stays ours to signal); this thread waits on a condition variable
+// until then or until the SIGTERM or the time limit is due: nothing polls.
 #pragma once
 
 #include <fcntl.h>
+#include <errno.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -48,24 +54,33 @@ inline ProcessResult runProcess(const std::vector<std::string>& args, const Proc
     _exit(127);
   }
   close(out_fd);
-  bool termed = false;
-  int status = 0;
-  for (;;) {
-    const pid_t w = waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!termed && o.sigterm_after_s >= 0.0 && t >= o.sigterm_after_s) {
-      kill(pid, SIGTERM);
-      termed = true;
+  std::mutex m;
+  std::condition_variable cv;
+  bool exited = false;
+  std::thread waiter([&] {
+    siginfo_t info{};
+    while (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) != 0 && errno == EINTR) {
     }
-    if (t >= o.timeout_s) {
+    std::lock_guard<std::mutex> lock(m);
+    exited = true;
+    cv.notify_all();
+  });
+  {
+    std::unique_lock<std::mutex> lock(m);
+    const auto seconds = [](double s) {
+      return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+    };
+    const bool term = o.sigterm_after_s >= 0.0 && o.sigterm_after_s < o.timeout_s;
+    if (term && !cv.wait_until(lock, t0 + seconds(o.sigterm_after_s), [&] { return exited; })) kill(pid, SIGTERM);
+    if (!cv.wait_until(lock, t0 + seconds(o.timeout_s), [&] { return exited; })) {
       kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
       r.timed_out = true;
-      break;
+      cv.wait(lock, [&] { return exited; });
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  waiter.join();
+  int status = 0;
+  waitpid(pid, &status, 0);  // reaps the child the waiter saw exit
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   std::ifstream in(path);

@@ -1,6 +1,8 @@
 // The live episode behind the window, without a window: pacing to the wall
 // clock, pause / single step / reset, guidance and input switching, and
 // recordings in `conav run`'s format (byte for byte on the deterministic schedule).
+// The session runs on a manual clock (rt::ManualClock) that the test moves, so
+// rates are exact counts and no test waits on the machine.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -9,7 +11,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include "conav/config/params_yaml.hpp"
 #include "conav/sim/episode_setup.hpp"
@@ -48,23 +49,24 @@ viewer::FrameState snap(const viewer::Session& s) {
   return f;
 }
 
-template <class Pred>
-bool waitFor(Pred pred, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
+// A session on its own manual clock.
+struct Clocked {
+  rt::ManualClock clock;
+  /// Runs the clock in steps of 1 ms until `pred` holds or `seconds` of clock time passed.
+  template <class Pred>
+  bool runUntil(Pred pred, double seconds) {
+    return clock.runUntilTrue(pred, 1ms, rt::toDuration(seconds));
   }
-  return pred();
-}
-
-viewer::SessionConfig sessionConfig(viewer::InputKind input, double speed) {
-  viewer::SessionConfig c;
-  c.params = paper();
-  c.input = input;
-  c.speed = speed;
-  return c;
-}
+  void runFor(std::chrono::milliseconds d) { clock.runFor(d); }
+  viewer::SessionConfig config(viewer::InputKind input, double speed) {
+    viewer::SessionConfig c;
+    c.params = paper();
+    c.input = input;
+    c.speed = speed;
+    c.clock = &clock;
+    return c;
+  }
+};
 
 }  // namespace
 
@@ -82,7 +84,8 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
     spec.seed = 5;
     expected = sim::runEpisode(spec, {&log, &paths});
   }
-  viewer::SessionConfig c = sessionConfig(viewer::InputKind::Pilot, 0.0);  // unpaced
+  Clocked k;
+  viewer::SessionConfig c = k.config(viewer::InputKind::Pilot, 0.0);  // unpaced
   c.schedule = viewer::Schedule::Deterministic;
   c.timeout = p.sim.timeout;
   c.paused = true;
@@ -90,7 +93,7 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
   s.load(sc, 5);
   s.startRecording(b);
   s.setPaused(false);
-  ASSERT_TRUE(waitFor([&] { return s.ended(); }, 120.0));
+  ASSERT_TRUE(k.runUntil([&] { return s.ended(); }, 1.0));  // unpaced: the whole episode in one go
   s.stop();
   ASSERT_TRUE(s.lastSummary().has_value());
   const sim::EpisodeSummary got = *s.lastSummary();
@@ -115,62 +118,70 @@ TEST(Session, DeterministicPilotRecordingEqualsConavRunByteForByte) {
 }
 
 TEST(Session, RealtimeScheduleKeepsSimTimeWithTheWallClock) {
-  viewer::Session s(sessionConfig(viewer::InputKind::Pilot, 1.0));
+  Clocked k;
+  viewer::Session s(k.config(viewer::InputKind::Pilot, 1.0));
   const core::Params p = paper();
   s.load(gap(p), 1);
-  std::this_thread::sleep_for(1500ms);
+  k.runFor(1500ms);
   s.stop();
   const viewer::LoopStats st = s.stats();
-  ASSERT_GT(st.running_wall_s, 1.0);
-  const double rate = st.sim_s / st.running_wall_s;
-  EXPECT_GT(rate, 0.9) << "sim " << st.sim_s << " s in " << st.running_wall_s << " s, " << st.slips << " slips";
-  EXPECT_LT(rate, 1.01);
+  EXPECT_EQ(st.ticks, 1500u);  // one tick per sim.dt of the clock
+  EXPECT_NEAR(st.running_wall_s, 1.5, 1e-9);
+  EXPECT_NEAR(st.sim_s / st.running_wall_s, 1.0, 1e-9) << st.slips << " slips";
   EXPECT_NEAR(static_cast<double>(st.ticks) * p.sim.dt, st.sim_s, 1e-6);
-  EXPECT_GT(st.plans, 3u);  // the planner thread delivered paths
-  EXPECT_GE(st.lag_p99_s, 0.0);
+  EXPECT_EQ(st.slips, 0u);
+  EXPECT_NEAR(st.loop_hz, 1000.0, 1e-6);
+  EXPECT_NEAR(st.sim_rate, 1.0, 1e-9);
+  EXPECT_GT(st.plans, 3u);  // the planner thread delivered paths (one per sim.replan_period at most)
+  EXPECT_LE(st.plans, 16u);
+  EXPECT_EQ(st.lag_p99_s, 0.0);  // every tick woke on time
+  EXPECT_EQ(st.scheduler, "SCHED_OTHER");
 }
 
 TEST(Session, SpeedScalesSimTime) {
-  viewer::Session s(sessionConfig(viewer::InputKind::Pilot, 4.0));
+  Clocked k;
+  viewer::Session s(k.config(viewer::InputKind::Pilot, 4.0));
   s.load(gap(paper()), 1);
-  std::this_thread::sleep_for(700ms);
+  k.runFor(700ms);
   s.stop();
   const viewer::LoopStats st = s.stats();
-  EXPECT_GT(st.sim_s / st.running_wall_s, 3.5);
-  EXPECT_LT(st.sim_s / st.running_wall_s, 4.05);
+  EXPECT_EQ(st.ticks, 2800u);
+  EXPECT_NEAR(st.sim_s / st.running_wall_s, 4.0, 1e-9);
 }
 
 TEST(Session, PauseFreezesTimeSingleStepAdvancesOneTickResetRestarts) {
-  viewer::SessionConfig c = sessionConfig(viewer::InputKind::Pilot, 1.0);
+  Clocked k;
+  viewer::SessionConfig c = k.config(viewer::InputKind::Pilot, 1.0);
   c.paused = true;
   viewer::Session s(c);
   s.load(gap(paper()), 1);
-  std::this_thread::sleep_for(100ms);
+  k.runFor(100ms);
   EXPECT_EQ(snap(s).step, 0);
   EXPECT_TRUE(snap(s).paused);
   s.stepOnce(3);
-  ASSERT_TRUE(waitFor([&] { return snap(s).step == 3; }, 5.0));
-  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).step == 3; }, 0.1));
+  k.runFor(50ms);
   EXPECT_EQ(snap(s).step, 3);
   EXPECT_NEAR(snap(s).t, 0.003, 1e-9);
   s.setPaused(false);
-  ASSERT_TRUE(waitFor([&] { return snap(s).t > 0.3; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).t > 0.3; }, 0.5));
   EXPECT_GT(snap(s).plant.pose.x, -2.0 + 0.1);  // the pilot drove off
   const std::uint64_t episode = snap(s).episode;
   s.reset();
-  ASSERT_TRUE(waitFor([&] { return snap(s).episode != episode; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).episode != episode; }, 0.1));
   EXPECT_LT(snap(s).t, 0.2);
   EXPECT_FALSE(snap(s).trajectory.empty());
   EXPECT_NEAR(snap(s).trajectory.front().x(), -2.0, 1e-9);  // the history restarted too
 }
 
 TEST(Session, LiveIntentDrivesTheRobotAndGuidanceCanBeSwitchedOff) {
-  viewer::SessionConfig c = sessionConfig(viewer::InputKind::Keyboard, 1.0);
+  Clocked k;
+  viewer::SessionConfig c = k.config(viewer::InputKind::Keyboard, 1.0);
   c.mode = core::GuidanceMode::None;
   viewer::Session s(c);
   s.load(gap(paper()), 1);
   s.setIntent({1.0, 0.0});
-  ASSERT_TRUE(waitFor([&] { return snap(s).t > 0.5; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).t > 0.5; }, 1.0));
   viewer::FrameState f = snap(s);
   EXPECT_DOUBLE_EQ(f.user.v, 1.0);
   EXPECT_DOUBLE_EQ(f.command.v, 1.0);  // no guidance: command = intent
@@ -178,28 +189,29 @@ TEST(Session, LiveIntentDrivesTheRobotAndGuidanceCanBeSwitchedOff) {
   EXPECT_NEAR(f.plant.pose.theta, 0.0, 1e-9);
   s.setIntent({0.0, 2.0});
   const double t0 = f.t;
-  ASSERT_TRUE(waitFor([&] { return snap(s).t > t0 + 0.3; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).t > t0 + 0.3; }, 1.0));
   EXPECT_GT(snap(s).plant.pose.theta, 0.3);
   EXPECT_EQ(snap(s).mode, core::GuidanceMode::None);
   EXPECT_DOUBLE_EQ(snap(s).guidance.f.norm(), 0.0);
   s.setMode(core::GuidanceMode::CollisionOnly);
-  ASSERT_TRUE(waitFor([&] { return snap(s).mode == core::GuidanceMode::CollisionOnly; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).mode == core::GuidanceMode::CollisionOnly; }, 0.1));
   s.setInput(viewer::InputKind::Pilot);
-  ASSERT_TRUE(waitFor([&] { return snap(s).input == viewer::InputKind::Pilot; }, 5.0));
-  EXPECT_TRUE(waitFor([&] { return snap(s).user.v == paper().pilot.speed; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).input == viewer::InputKind::Pilot; }, 0.1));
+  EXPECT_TRUE(k.runUntil([&] { return snap(s).user.v == paper().pilot.speed; }, 5.0));
 }
 
 TEST(Session, StoppedRecordingIsCompleteAndMarksOperatorStopped) {
   const fs::path dir = tempDir("stopped");
-  viewer::Session s(sessionConfig(viewer::InputKind::Mouse, 2.0));
+  Clocked k;
+  viewer::Session s(k.config(viewer::InputKind::Mouse, 2.0));
   s.load(gap(paper()), 3);
-  std::this_thread::sleep_for(100ms);
+  k.runFor(100ms);
   s.startRecording(dir / "rec");
-  ASSERT_TRUE(waitFor([&] { return snap(s).recording && snap(s).t > 0.5; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).recording && snap(s).t > 0.5; }, 1.0));
   s.setMode(core::GuidanceMode::None);  // a change during the recording
-  std::this_thread::sleep_for(100ms);
+  k.runFor(100ms);
   s.stopRecording();
-  ASSERT_TRUE(waitFor([&] { return !snap(s).recording; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return !snap(s).recording; }, 0.1));
   s.stop();
   ASSERT_TRUE(fs::exists(dir / "rec" / "summary.json"));
   const auto j = nlohmann::json::parse(slurp(dir / "rec" / "summary.json"));
@@ -215,21 +227,23 @@ TEST(Session, StoppedRecordingIsCompleteAndMarksOperatorStopped) {
 }
 
 TEST(Session, AnUnwritableRecordingFolderIsANoticeNotACrash) {
-  viewer::Session s(sessionConfig(viewer::InputKind::Pilot, 1.0));
+  Clocked k;
+  viewer::Session s(k.config(viewer::InputKind::Pilot, 1.0));
   s.load(gap(paper()), 1);
   s.startRecording("/proc/conav-cannot-write-here");
-  ASSERT_TRUE(waitFor([&] { return snap(s).message.find("cannot record") != std::string::npos; }, 5.0))
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).message.find("cannot record") != std::string::npos; }, 0.1))
       << snap(s).message;
   EXPECT_FALSE(snap(s).recording);
-  EXPECT_TRUE(waitFor([&] { return snap(s).t > 0.1; }, 5.0));  // still running
+  EXPECT_TRUE(k.runUntil([&] { return snap(s).t > 0.1; }, 0.5));  // still running
 }
 
 TEST(Session, MujocoPlantPublishesItsJointState) {
-  viewer::SessionConfig c = sessionConfig(viewer::InputKind::Pilot, 1.0);
+  Clocked k;
+  viewer::SessionConfig c = k.config(viewer::InputKind::Pilot, 1.0);
   c.plant = "mujoco";
   viewer::Session s(c);
   s.load(gap(paper()), 1);
-  ASSERT_TRUE(waitFor([&] { return snap(s).t > 0.3; }, 10.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).t > 0.3; }, 1.0));
   const viewer::FrameState f = snap(s);
   ASSERT_GE(f.qpos.size(), 7u);
   EXPECT_NEAR(f.qpos[0], f.plant.pose.x, 0.05);  // the free joint leads qpos: x, y
@@ -238,11 +252,12 @@ TEST(Session, MujocoPlantPublishesItsJointState) {
 TEST(Session, ReachedGoalEndsTheEpisodeAndKeepsTheSummary) {
   // The deterministic schedule: the real-time planner's paths depend on how
   // busy the machine is (the viewer.app.Pilot test drives that schedule).
-  viewer::SessionConfig c = sessionConfig(viewer::InputKind::Pilot, 8.0);
+  Clocked k;
+  viewer::SessionConfig c = k.config(viewer::InputKind::Pilot, 8.0);
   c.schedule = viewer::Schedule::Deterministic;
   viewer::Session s(c);
   s.load(gap(paper()), 1);
-  ASSERT_TRUE(waitFor([&] { return s.ended(); }, 30.0));
+  ASSERT_TRUE(k.runUntil([&] { return s.ended(); }, 30.0));
   const auto sum = s.lastSummary();
   ASSERT_TRUE(sum.has_value());
   EXPECT_TRUE(sum->reached_goal) << sim::toString(sum->outcome);
@@ -252,19 +267,20 @@ TEST(Session, ReachedGoalEndsTheEpisodeAndKeepsTheSummary) {
 
 TEST(Session, TwoRecordingTogglesInARowStartThenStop) {
   const fs::path dir = tempDir("toggles");
-  viewer::SessionConfig c = sessionConfig(viewer::InputKind::Pilot, 1.0);
+  Clocked k;
+  viewer::SessionConfig c = k.config(viewer::InputKind::Pilot, 1.0);
   c.paused = true;  // both toggles reach the force loop in one batch
   viewer::Session s(c);
   s.load(gap(paper()), 1);
   s.toggleRecording(dir / "a");
   s.toggleRecording(dir / "b");
   s.setPaused(false);
-  ASSERT_TRUE(waitFor([&] { return snap(s).t > 0.2; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).t > 0.2; }, 0.5));
   EXPECT_FALSE(snap(s).recording);
   EXPECT_TRUE(fs::exists(dir / "a" / "summary.json"));
   EXPECT_FALSE(fs::exists(dir / "b"));
   s.toggleRecording(dir / "c");
-  ASSERT_TRUE(waitFor([&] { return snap(s).recording; }, 5.0));
+  ASSERT_TRUE(k.runUntil([&] { return snap(s).recording; }, 0.1));
   s.stop();  // stopping the session finishes the recording
   EXPECT_TRUE(fs::exists(dir / "c" / "summary.json"));
 }

@@ -4,10 +4,13 @@
 // (sim::EpisodeStep: termination → the newest plan of the planner thread →
 // Algorithm 2 → operator.act with f → plant.step), then the record to the
 // recorder and a copy of what the window draws to FrameState (a lock held for
-// microseconds). Ticks are due every sim.dt / speed of wall time; a tick that
-// wakes late is followed by back-to-back catch-up ticks, so sim time keeps up
-// with the wall clock (it re-anchors, counting a slip, only when more than
-// 0.5 s behind). GL-free: tests run it without a display.
+// microseconds). The step tells the session (an EpisodeObserver) of its plans
+// and rows, which it hands to the recorder. The force loop is paced by
+// rt::Pacer on the configured clock: ticks are due every sim.dt / speed of
+// wall time; a tick that wakes late is followed by back-to-back catch-up
+// ticks, so sim time keeps up with the wall clock (it re-anchors, counting a
+// slip, only when more than 0.5 s behind). GL-free: tests run it without a
+// display, on a manual clock.
 #pragma once
 
 #include <atomic>
@@ -26,7 +29,7 @@
 #include "conav/core/pilot.hpp"
 #include "conav/core/plant.hpp"
 #include "conav/core/realtime_planner.hpp"
-#include "conav/rt/timing.hpp"
+#include "conav/rt/pacer.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
 #include "conav/sim/scenario.hpp"
@@ -65,6 +68,7 @@ struct SessionConfig {
   /// SCHED_FIFO priority of the force-loop thread (0: leave the scheduler alone). Needs
   /// CAP_SYS_NICE or an rtprio limit; without them the loop says so and runs as before.
   int rt_priority = 0;
+  core::Clock* clock = nullptr;      ///< the force loop's and the planner's clock (nullptr: the steady clock)
 };
 
 /// Force-loop pacing figures, measured on the force-loop thread.
@@ -117,7 +121,7 @@ inline constexpr double kTrajectorySpacing = 0.02;  ///< m, as render::TraceOpti
 inline constexpr double kPlotPeriod = 0.02;         ///< s, as render::TraceOptions
 inline constexpr std::size_t kMaxHistory = 200000;  ///< points kept per episode (over an hour of plot)
 
-class Session {
+class Session : private sim::EpisodeObserver {
  public:
   explicit Session(SessionConfig config);
   ~Session();
@@ -161,7 +165,7 @@ class Session {
   const SessionConfig& config() const { return config_; }
 
  private:
-  using Clock = std::chrono::steady_clock;
+  using Clock = rt::Clock;
   struct Requests {
     std::optional<bool> paused;
     bool reset = false;
@@ -178,12 +182,18 @@ class Session {
   };
 
   void loop();
+  void runningTick();   // a tick on the pacer's schedule
+  void stoppedTick();   // paused or ended: a single step if one is asked for, else a short wait
+  void reanchor();      // the pacer's next tick one period from now, the rate window restarted
   void applyRequests(Requests& r);
   void resetEpisode();
   void tick();
-  void endEpisode(sim::Outcome outcome);
-  sim::EpisodeSummary currentSummary(sim::Outcome outcome) const;
-  void finishRecording(sim::Outcome outcome);
+  void onPlan(const core::PlanResult& plan, double t) override;
+  void onStep(const sim::StepRecord& record, const core::GuidanceController& guidance) override;
+  void endEpisode();
+  /// The step's summary with the session's names; a running episode counts as stopped by the operator.
+  sim::EpisodeSummary currentSummary() const;
+  void finishRecording();
   void startRecorder(const std::filesystem::path& dir);
   void publish(bool path_changed);
   void makeRealtimePlanner();
@@ -191,6 +201,7 @@ class Session {
   void notice(const std::string& text);
 
   SessionConfig config_;
+  core::Clock& clock_;
   sim::Scenario scenario_;
   std::uint64_t seed_ = 1;
 
@@ -208,11 +219,11 @@ class Session {
   Requests pending_;               // taken from requests_ at the last publish
   int pending_steps_ = 0;
   bool reanchor_ = false;
+  bool was_running_ = false;
   std::size_t last_path_size_ = static_cast<std::size_t>(-1);
   std::int64_t last_plot_step_ = -1;
   core::PlanStatus last_plan_status_ = core::PlanStatus::NoPath;
   std::uint64_t episode_ = 0;
-  double lag_max_ = 0.0;
   bool ended_ = false;
   bool paused_ = false;
   double speed_ = 1.0;
@@ -222,9 +233,9 @@ class Session {
   Clock::time_point episode_wall0_;
   double sim_time_ = 0.0;           // session sim time
   std::uint64_t ticks_ = 0;
-  rt::Histogram lag_{1e-5, 1.0};   // tick lag: 10 µs bins up to 1 s (allocated once)
+  std::unique_ptr<rt::Pacer> pacer_;  // its lag histogram: 10 µs bins up to 1 s (allocated once)
   double running_wall_ = 0.0;
-  std::uint64_t slips_ = 0;
+  Clock::time_point last_wake_;
   Clock::time_point window_start_;
   std::uint64_t window_ticks_ = 0;
   double window_sim_ = 0.0;
