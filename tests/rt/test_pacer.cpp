@@ -78,24 +78,37 @@ TEST(Pacer, CatchUpRunsTheLateTicksBackToBack) {
   EXPECT_NEAR(st.compute.max(), 5e-3, 1e-12);
 }
 
-TEST(Pacer, WithoutCatchUpTheLateTicksAreSkippedAndThePhaseKept) {
+namespace {
+
+// Tick 10 of a 1 kHz pacer stalls for `stall`: when ticks 11 and 12 start (after the pacer's start), and the
+// late-tick figures.
+struct Stalled {
+  Clock::duration tick11, tick12;
+  std::uint64_t overruns, slips;
+};
+Stalled stallTick10(bool catch_up, milliseconds stall) {
   ManualClock clock;
   const Clock::time_point t0 = clock.now();
-  Pacer pacer(clock, every(0.001, false));
-  const auto wakes = runTicks(clock, pacer, 12, 10, milliseconds(5));
-  EXPECT_EQ(wakes[10], t0 + milliseconds(15));  // the ticks due at 11 … 14 ms are skipped
-  EXPECT_EQ(wakes[11], t0 + milliseconds(16));
-  EXPECT_EQ(pacer.stats().overruns, 4u);
+  Pacer pacer(clock, every(0.001, catch_up));
+  const auto wakes = runTicks(clock, pacer, 12, 10, stall);
+  return {wakes[10] - t0, wakes[11] - t0, pacer.stats().overruns, pacer.stats().slips};
+}
+
+}  // namespace
+
+TEST(Pacer, WithoutCatchUpTheLateTicksAreSkippedAndThePhaseKept) {
+  const Stalled s = stallTick10(false, milliseconds(5));
+  EXPECT_EQ(s.tick11, milliseconds(15));  // the ticks due at 11 … 14 ms are skipped
+  EXPECT_EQ(s.tick12, milliseconds(16));
+  EXPECT_EQ(s.overruns, 4u);
+  EXPECT_EQ(s.slips, 0u);
 }
 
 TEST(Pacer, FarBehindItDropsTheBacklogAndReanchors) {
-  ManualClock clock;
-  const Clock::time_point t0 = clock.now();
-  Pacer pacer(clock, every(0.001));
-  const auto wakes = runTicks(clock, pacer, 13, 10, milliseconds(600));  // > max_behind_s = 0.5 s
-  EXPECT_EQ(wakes[10], t0 + milliseconds(611));  // one period after the stall, not 600 ticks back to back
-  EXPECT_EQ(wakes[11], t0 + milliseconds(612));
-  EXPECT_EQ(pacer.stats().slips, 1u);
+  const Stalled s = stallTick10(true, milliseconds(600));  // > max_behind_s = 0.5 s
+  EXPECT_EQ(s.tick11, milliseconds(611));  // one period after the stall, not 600 ticks back to back
+  EXPECT_EQ(s.tick12, milliseconds(612));
+  EXPECT_EQ(s.slips, 1u);
 }
 
 TEST(Pacer, RestartAndANewPeriodStartFromNow) {
