@@ -17,6 +17,7 @@ add_library(conav_core
   supervisor.cpp
   log.cpp
   number_format.cpp
+  clock.cpp
 )
 add_library(conav::core ALIAS conav_core)
 set_target_properties(conav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME conav_core)

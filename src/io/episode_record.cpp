@@ -16,6 +16,12 @@ const char* toString(Outcome o) {
   return "unknown";
 }
 
+void setOutcome(EpisodeSummary& s, Outcome outcome) {
+  s.outcome = outcome;
+  s.reached_goal = outcome == Outcome::ReachedGoal;
+  s.collided = outcome == Outcome::Collided;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());

@@ -59,6 +59,9 @@ struct EpisodeSummary {
   std::string protocol;  ///< Scenario::protocol: the random protocol that drew the scene, empty for a file
 };
 
+/// Sets `summary`'s outcome and the flags that follow from it (reached_goal, collided).
+void setOutcome(EpisodeSummary& summary, Outcome outcome);
+
 /// What the episode runner tells while it runs: the scene and parameters, each plan, each step and the
 /// summary. Observers watch; they never drive.
 class EpisodeObserver {

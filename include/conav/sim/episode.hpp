@@ -26,6 +26,7 @@ using io::mixSeed;
 using io::Outcome;
 using io::percentile;
 using io::Scenario;
+using io::setOutcome;
 using io::StepRecord;
 using io::toString;
 
