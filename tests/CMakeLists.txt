@@ -66,3 +66,9 @@ add_test(NAME install.consumer_builds_against_package
           ${CMAKE_CURRENT_SOURCE_DIR}/install ${PROJECT_BINARY_DIR}/install-test)
 set_tests_properties(install.consumer_builds_against_package PROPERTIES
   LABELS "no-sanitizer" TIMEOUT 300 RUN_SERIAL TRUE)
+
+# docs/architecture.md's target graph is the build's, and the reader libraries link neither sim nor MuJoCo.
+add_test(NAME docs.architecture_targets
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_architecture.py
+          --doc ${PROJECT_SOURCE_DIR}/docs/architecture.md --targets ${PROJECT_BINARY_DIR}/conav_targets.txt)
+set_tests_properties(docs.architecture_targets PROPERTIES LABELS "no-sanitizer;docs")

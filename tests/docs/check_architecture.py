@@ -5,7 +5,8 @@ The build writes BUILD/conav_targets.txt ("target: item item ...", every target 
 docs/architecture.md holds the graph in a fenced block whose info string is `targets`, a line per target:
 `NAME -> DEP DEP ...` (conav targets only; `#` starts a comment). This checks that
 
-- every target of this build is in the doc, and links exactly the conav targets the doc says;
+- every target of this build is in the doc, and links exactly the conav targets the doc says (of those this
+  build has: a dependency behind an option that is off is not counted);
 - the doc names no target the build lacks, unless its comment says which option builds it ("CONAV_WITH_...");
 - a library that only reads or draws results (conav_io, conav_plot, conav_suite_files) has neither
   conav_sim nor MuJoCo anywhere on its link line (the transitive closure of what it links).
@@ -72,7 +73,7 @@ def main():
         links = {i for i in items if i in built}
         if name not in doc:
             problems.append(f"target {name} (links {sorted(links)}) is not in the doc's targets block")
-        elif doc[name] != links:
+        elif {d for d in doc[name] if d in built} != links:
             problems.append(f"target {name}: the build links {sorted(links)}, the doc says {sorted(doc[name])}")
     for name in sorted(set(doc) - set(built)):
         if name not in optional:
