@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "conav/core/steering.hpp"
+
 namespace conav::core {
 
 double steeringHeading(double phi, const ControlLawGains& g) { return std::atan(-g.k_phi * phi); }
@@ -9,10 +11,7 @@ double steeringHeading(double phi, const ControlLawGains& g) { return std::atan(
 double curvature(const Egocentric& c, const ControlLawGains& g) { return curvature(c, std::sin(c.delta), g); }
 
 double curvature(const Egocentric& c, double sin_delta, const ControlLawGains& g) {
-  const double kp = g.k_phi * c.phi;
-  const double bracket =
-      g.k_delta * (c.delta - steeringHeading(c.phi, g)) + (1.0 + g.k_phi / (1.0 + kp * kp)) * sin_delta;
-  return -bracket / c.r;
+  return lawCurvature<LibmTrig>(c, sin_delta, g);
 }
 
 Twist controlLaw(const Pose2& robot, const Pose2& target, double v_max, const ControlLawGains& g) {

@@ -55,6 +55,24 @@ double PlanningObstacles::clearance(const Vec2& p) const {
   return best;
 }
 
+void PlanningObstacles::nearby(const Vec2& centre, double reach, PlanningObstacles& out) const {
+  out.start_ = start_;
+  out.near2_ = near2_;
+  out.relaxed_ = relaxed_;
+  out.center_.clear();
+  out.grown2_.clear();
+  out.near_grown2_.clear();
+  for (std::size_t i = 0; i < center_.size(); ++i) {
+    // grown2_ >= near_grown2_: a circle farther than its full grown radius plus `reach` (with a relative margin
+    // for rounding) holds no point within `reach` of `centre`, whichever of its two sizes applies there.
+    const double lim = std::sqrt(grown2_[i]) + reach;
+    if ((centre - center_[i]).squaredNorm() >= lim * lim * (1.0 + 1e-9)) continue;
+    out.center_.push_back(center_[i]);
+    out.grown2_.push_back(grown2_[i]);
+    out.near_grown2_.push_back(near_grown2_[i]);
+  }
+}
+
 bool PlanningObstacles::coversSquare(const Vec2& c, double half) const {
   for (std::size_t i = 0; i < center_.size(); ++i) {
     // The square's corner farthest from the circle's centre lies strictly inside: so does the whole square.

@@ -43,12 +43,19 @@ void fromPose(const Pose2& p, ob::State* s) {
 /// scans' hot loop. The same expression, so the same doubles
 /// (identical trees on the bench problems); a single-ulp difference under
 /// another compiler's contraction would still be eq. 5, deterministically.
+/// `Trig` (fast_trig.hpp) gives its inverse tangents and hypotenuse.
+template <class Trig>
 inline double eq5Distance(const Pose2& from, const Pose2& to, const ControlLawGains& g) {
   const double dx = to.x - from.x, dy = to.y - from.y;
-  const double los = std::atan2(dy, dx);
-  const double r = std::hypot(dx, dy);
+  const double los = Trig::atan2(dy, dx);
+  const double r = Trig::hypot(dx, dy);
   const double phi = wrapAngle(to.theta - los), delta = wrapAngle(from.theta - los);
-  return std::sqrt(r * r + g.k_phi * g.k_phi * phi * phi) + g.k_delta * std::abs(delta - std::atan(-g.k_phi * phi));
+  return std::sqrt(r * r + g.k_phi * g.k_phi * phi * phi) + g.k_delta * std::abs(delta - Trig::atan(-g.k_phi * phi));
+}
+
+/// eq5Distance with libm's functions or fast_trig.hpp's (planner.fast_trig).
+inline double eq5Distance(const Pose2& from, const Pose2& to, const ControlLawGains& g, bool fast) {
+  return fast ? eq5Distance<FastTrig>(from, to, g) : eq5Distance<LibmTrig>(from, to, g);
 }
 
 /// Squared lower bound on eq. 5, Dist(from → to), from (dx, dy) = p_to − p_from, the target heading (hx, hy) and
@@ -173,29 +180,18 @@ NhRrtStar::NhRrtStar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "NhRrt
 
 void NhRrtStar::clear() {
   Planner::clear();
-  nodes_.clear();
-  keys_.clear();
-  node_x_.clear();
-  node_y_.clear();
-  node_theta_.clear();
-  goal_nodes_.clear();
-  dense_.clear();
-  iterations_ = 0;
-  proved_unreachable_ = false;
-  first_solution_s_ = -1.0;
-  first_solution_iteration_ = -1;
-  best_cost_ = 0.0;
+  resetSearch();
+}
+
+bool NhRrtStar::inBounds(const Pose2& pose) const {
+  // SE2StateSpace::satisfiesBounds, inlined: x, y within the bounds up to one epsilon, yaw in [−π, π].
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  if (pose.x - eps > bx_hi_ || pose.x + eps < bx_lo_ || pose.y - eps > by_hi_ || pose.y + eps < by_lo_) return false;
+  return pose.theta <= kPi && pose.theta >= -kPi;
 }
 
 bool NhRrtStar::poseValid(const Pose2& pose) const {
-  if (obstacles_ != nullptr) {
-    // Our own checker, inlined: SE2StateSpace::satisfiesBounds (x, y within the
-    // bounds up to one epsilon, yaw in [−π, π]), then the grown obstacles.
-    constexpr double eps = std::numeric_limits<double>::epsilon();
-    if (pose.x - eps > bx_hi_ || pose.x + eps < bx_lo_ || pose.y - eps > by_hi_ || pose.y + eps < by_lo_) return false;
-    if (!(pose.theta <= kPi && pose.theta >= -kPi)) return false;
-    return !obstacles_->blocked(pose.position());
-  }
+  if (obstacles_ != nullptr) return inBounds(pose) && !obstacles_->blocked(pose.position());  // our own checker
   fromPose(pose, scratch_);
   return si_->isValid(scratch_);  // any other checker: through OMPL
 }
@@ -272,7 +268,7 @@ namespace {
 /// distance so far. Only measured distances decide, so the answer is the
 /// linear scan's, bit for bit.
 int nearestByBounds(const double* px, const double* py, const double* pt, std::size_t n, const Pose2& sample,
-                    const ControlLawGains& gains, const Eq5Bound& lb, std::vector<double>& bound2) {
+                    const ControlLawGains& gains, const Eq5Bound& lb, std::vector<double>& bound2, bool fast) {
   if (n == 0) return -1;
   bound2.resize(n);
   double* b = bound2.data();
@@ -292,10 +288,10 @@ int nearestByBounds(const double* px, const double* py, const double* pt, std::s
   for (std::size_t i = 1; i < n; ++i)
     if (b[i] < b[first]) first = i;
   int nearest = static_cast<int>(first);
-  double best = eq5Distance({px[first], py[first], pt[first]}, sample, gains);
+  double best = eq5Distance({px[first], py[first], pt[first]}, sample, gains, fast);
   for (std::size_t i = 0; i < n; ++i) {
     if (i == first || b[i] > best * best) continue;
-    const double d = eq5Distance({px[i], py[i], pt[i]}, sample, gains);
+    const double d = eq5Distance({px[i], py[i], pt[i]}, sample, gains, fast);
     const int id = static_cast<int>(i);
     if (d < best || (d == best && id < nearest)) {
       best = d;
@@ -314,7 +310,7 @@ int NhRrtStar::nearestTo(const Pose2& sample) const {
   lb.c = lb_c_;
   lb.quadrature = lb_quadrature_;
   return nearestByBounds(node_x_.data(), node_y_.data(), node_theta_.data(), node_x_.size(), sample, settings_.gains,
-                         lb, bound2_);
+                         lb, bound2_, settings_.fast_trig);
 }
 
 int NhRrtStar::nearestNode(const std::vector<Pose2>& nodes, const Pose2& sample, const ControlLawGains& gains) {
@@ -324,7 +320,8 @@ int NhRrtStar::nearestNode(const std::vector<Pose2>& nodes, const Pose2& sample,
     y.push_back(p.y);
     theta.push_back(p.theta);
   }
-  return nearestByBounds(x.data(), y.data(), theta.data(), nodes.size(), sample, gains, eq5Bound(gains), scratch);
+  return nearestByBounds(x.data(), y.data(), theta.data(), nodes.size(), sample, gains, eq5Bound(gains), scratch,
+                         false);
 }
 
 void NhRrtStar::withinRadius(const Vec2& p, double r, std::vector<int>& out) const {
@@ -347,14 +344,26 @@ bool NhRrtStar::edge(const Pose2& from, const Pose2& target, double max_length, 
                      RolloutResult& out) const {
   RolloutLimits lim = settings_.rollout;
   lim.max_length = max_length;
-  out = rollout(from, target, settings_.gains, lim, [this](const Pose2& q) { return poseValid(q); });
+  if (obstacles_ != nullptr) {
+    // Every pose of the rollout lies within its arc length of `from`: only the circles that can reach that far
+    // are checked, with the same answer as all of them.
+    obstacles_->nearby(from.position(), max_length + 1e-6, local_obstacles_);
+    auto valid = [this](const Pose2& q) { return inBounds(q) && !local_obstacles_.blocked(q.position()); };
+    out = settings_.fast_trig ? rollout<FastTrig>(from, target, settings_.gains, lim, valid)
+                              : rollout<LibmTrig>(from, target, settings_.gains, lim, valid);
+  } else {
+    auto valid = [this](const Pose2& q) { return poseValid(q); };
+    out = settings_.fast_trig ? rollout<FastTrig>(from, target, settings_.gains, lim, valid)
+                              : rollout<LibmTrig>(from, target, settings_.gains, lim, valid);
+  }
   if (out.blocked || out.length <= 0.0) return false;
   if (must_reach && (!out.reached || std::abs(out.heading_error) > settings_.connect_heading_tolerance)) return false;
   return true;
 }
 
 double NhRrtStar::edgeCost(const Pose2& from, const RolloutResult& ro) const {
-  return settings_.edge_cost == EdgeCost::Eq5 ? eq5Distance(from, ro.end, settings_.gains) : ro.length;
+  return settings_.edge_cost == EdgeCost::Eq5 ? eq5Distance(from, ro.end, settings_.gains, settings_.fast_trig)
+                                               : ro.length;
 }
 
 bool NhRrtStar::inGoal(const Pose2& p) const {
@@ -499,20 +508,7 @@ void NhRrtStar::propagateCost(int node, double delta) {
   }
 }
 
-ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
-  checkValidity();
-  const auto t0 = Clock::now();
-  const ob::State* start_state = pis_.nextStart();
-  if (start_state == nullptr) return ob::PlannerStatus::INVALID_START;
-  scratch_ = si_->allocState();
-  struct FreeScratch {
-    NhRrtStar* self;
-    ~FreeScratch() {
-      self->si_->freeState(self->scratch_);
-      self->scratch_ = nullptr;
-    }
-  } free_scratch{this};
-
+void NhRrtStar::resetSearch() {
   nodes_.clear();
   keys_.clear();
   node_x_.clear();
@@ -524,8 +520,13 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   proved_unreachable_ = false;
   first_solution_s_ = -1.0;
   first_solution_iteration_ = -1;
+  best_cost_ = 0.0;
   best_cost_bound_ = std::numeric_limits<double>::infinity();
   best_goal_cost_ = std::numeric_limits<double>::infinity();
+}
+
+bool NhRrtStar::beginSearch(const ob::State* start_state, Clock::time_point t0) {
+  resetSearch();
   const auto* bounds_space = si_->getStateSpace()->as<ob::SE2StateSpace>();
   const ob::RealVectorBounds& b = bounds_space->getBounds();
   bx_lo_ = b.low[0];
@@ -553,16 +554,139 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
       goalUnreachable(*obstacles_, bx_lo_, by_lo_, bx_hi_, by_hi_, root.pose.position(), settings_.goal.position(),
                       settings_.goal_position_tolerance, settings_.rollout.step)) {
     proved_unreachable_ = true;
-    return ob::PlannerStatus::TIMEOUT;
+    return false;
   }
+  return true;
+}
+
+Pose2 NhRrtStar::drawSample(Random& rng) const {
+  // The goal with probability goal_bias (anywhere in its heading band), else uniform in the box and heading window.
+  Pose2 sample;
+  if (rng.uniform() < settings_.goal_bias) {
+    sample = settings_.goal;
+    sample.theta = wrapAngle(sample.theta + rng.uniform(-1.0, 1.0) * settings_.goal_heading_tolerance);
+  } else {
+    sample = {rng.uniform(bx_lo_, bx_hi_), rng.uniform(by_lo_, by_hi_),
+              wrapAngle(rng.uniform(settings_.theta_min, settings_.theta_max))};
+  }
+  return sample;
+}
+
+void NhRrtStar::chooseParent(Node& fresh, int nearest, double r) {
+  // "Near to x_new": Dist(n → x_new) ≤ r, cheapest first by a lower bound.
+  const ControlLawGains& g = settings_.gains;
+  const double hx = std::cos(fresh.pose.theta), hy = std::sin(fresh.pose.theta);
+  candidates_.clear();
+  for (const int i : near_) {
+    if (i == nearest) continue;
+    const Node& n = nodes_[static_cast<std::size_t>(i)];
+    const double e = (n.pose.position() - fresh.pose.position()).norm();
+    if (e > r || e < 1e-9) continue;
+    if (eq5LowerBound2(fresh.pose.x - n.pose.x, fresh.pose.y - n.pose.y, hx, hy,
+                       headingGap(fresh.pose.theta, n.pose.theta), lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > r * r)
+      continue;
+    if (eq5Distance(n.pose, fresh.pose, g, settings_.fast_trig) > r) continue;
+    candidates_.emplace_back(n.cost + e, i);
+  }
+  std::sort(candidates_.begin(), candidates_.end());
+  const double connect_max = 2.0 * r + settings_.rollout.max_length;
+  RolloutResult ro;
+  for (const auto& [lower_bound, i] : candidates_) {
+    if (lower_bound >= fresh.cost) break;  // no later candidate can be cheaper
+    if (!edge(nodes_[i].pose, fresh.pose, connect_max, true, ro)) continue;
+    const double c = nodes_[i].cost + edgeCost(nodes_[i].pose, ro);
+    if (c < fresh.cost) {
+      fresh.cost = c;
+      fresh.parent = i;
+      fresh.edge_target = fresh.pose;
+      fresh.edge_max = connect_max;
+    }
+  }
+}
+
+void NhRrtStar::rewire(int id, double r) {
+  // "Near from x_new": Dist(x_new → n) ≤ r, its own rollouts (no reuse of chooseParent's checks). The same
+  // nodes within r, in index order (x_new itself is not among them).
+  const Node fresh = nodes_[static_cast<std::size_t>(id)];
+  const double connect_max = 2.0 * r + settings_.rollout.max_length;
+  RolloutResult ro;
+  for (const int ii : near_) {
+    const auto i = static_cast<std::size_t>(ii);
+    if (ii == fresh.parent || i == 0) continue;
+    Node& n = nodes_[i];
+    const double e = (n.pose.position() - fresh.pose.position()).norm();
+    if (e > r || e < 1e-9 || fresh.cost + e >= n.cost) continue;
+    const NodeKey& k = keys_[i];
+    if (eq5LowerBound2(n.pose.x - fresh.pose.x, n.pose.y - fresh.pose.y, k.hx, k.hy,
+                       headingGap(n.pose.theta, fresh.pose.theta), lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > r * r)
+      continue;
+    if (eq5Distance(fresh.pose, n.pose, settings_.gains, settings_.fast_trig) > r) continue;
+    if (!edge(fresh.pose, n.pose, connect_max, true, ro)) continue;
+    const double c = fresh.cost + edgeCost(fresh.pose, ro);
+    if (c >= n.cost) continue;
+    // Re-parent n under x_new unless that would close a cycle (x_new descends from n).
+    bool cycle = false;
+    for (int a = fresh.parent; a >= 0; a = nodes_[a].parent)
+      if (a == ii) {
+        cycle = true;
+        break;
+      }
+    if (cycle) continue;
+    auto& siblings = nodes_[n.parent].children;
+    siblings.erase(std::find(siblings.begin(), siblings.end(), ii));
+    const double delta = c - n.cost;
+    n.parent = id;
+    n.cost = c;
+    n.edge_target = n.pose;
+    n.edge_max = connect_max;
+    nodes_[id].children.push_back(ii);
+    propagateCost(ii, delta);
+  }
+}
+
+void NhRrtStar::iterate(Random& rng, Clock::time_point t0) {
+  const Pose2 sample = drawSample(rng);
+  if (!poseValid(sample)) return;
+  // Nearest by eq. 5 from node to sample (one bounded pass over the tree, nearestByBounds).
+  const int nearest = nearestTo(sample);
+  if (nearest < 0) return;
+  // Steer: a control-law rollout toward the sample, at most one edge long.
+  RolloutResult ro;
+  if (!edge(nodes_[nearest].pose, sample, settings_.rollout.max_length, false, ro)) return;
+  Node fresh;
+  fresh.pose = ro.end;
+  fresh.parent = nearest;
+  fresh.cost = nodes_[nearest].cost + edgeCost(nodes_[nearest].pose, ro);
+  fresh.edge_target = sample;
+  fresh.edge_max = settings_.rollout.max_length;
+  const double r = nearRadius();
+  withinRadius(fresh.pose.position(), r, near_);
+  chooseParent(fresh, nearest, r);
+  const int id = addNode(fresh);
+  nodes_[static_cast<std::size_t>(fresh.parent)].children.push_back(id);
+  rewire(id, r);
+  if (inGoal(nodes_[id].pose)) addGoalNode(id, t0);
+  else tryConnectGoal(id, t0);
+}
+
+ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  const auto t0 = Clock::now();
+  const ob::State* start_state = pis_.nextStart();
+  if (start_state == nullptr) return ob::PlannerStatus::INVALID_START;
+  scratch_ = si_->allocState();
+  struct FreeScratch {
+    NhRrtStar* self;
+    ~FreeScratch() {
+      self->si_->freeState(self->scratch_);
+      self->scratch_ = nullptr;
+    }
+  } free_scratch{this};
+  if (!beginSearch(start_state, t0)) return ob::PlannerStatus::TIMEOUT;  // proved unreachable
 
   Random rng(settings_.seed);
-  const ControlLawGains& g = settings_.gains;
-  std::vector<std::pair<double, int>> candidates;
-  RolloutResult ro;
-
   // Early stop (Settings::optimality_gap): against the straight line to q_g.
-  const double straight = (root.pose.position() - settings_.goal.position()).norm();
+  const double straight = (nodes_[0].pose.position() - settings_.goal.position()).norm();
   const double good_enough = settings_.optimality_gap > 0.0 ? (1.0 + settings_.optimality_gap) * straight : -1.0;
   // Early stop (Settings::refine_iterations): a bounded refinement after the first solution.
   auto refined = [&] {
@@ -571,99 +695,7 @@ ob::PlannerStatus NhRrtStar::solve(const ob::PlannerTerminationCondition& ptc) {
   };
   while (iterations_ < settings_.max_iterations && !ptc && !(best_goal_cost_ <= good_enough) && !refined()) {
     ++iterations_;
-    // Sample: the goal with probability goal_bias, else uniform in the search box and heading window.
-    Pose2 sample;
-    if (rng.uniform() < settings_.goal_bias) {
-      sample = settings_.goal;  // anywhere in the goal region's heading band
-      sample.theta = wrapAngle(sample.theta + rng.uniform(-1.0, 1.0) * settings_.goal_heading_tolerance);
-    } else {
-      sample = {rng.uniform(b.low[0], b.high[0]), rng.uniform(b.low[1], b.high[1]),
-                wrapAngle(rng.uniform(settings_.theta_min, settings_.theta_max))};
-    }
-    if (!poseValid(sample)) continue;
-
-    // Nearest by eq. 5 from node to sample (grid rings, pruned by lower bounds on Dist).
-    const int nearest = nearestTo(sample);
-    if (nearest < 0) continue;
-
-    // Steer: a control-law rollout toward the sample, at most one edge long.
-    if (!edge(nodes_[nearest].pose, sample, settings_.rollout.max_length, false, ro)) continue;
-    Node fresh;
-    fresh.pose = ro.end;
-    fresh.parent = nearest;
-    fresh.cost = nodes_[nearest].cost + edgeCost(nodes_[nearest].pose, ro);
-    fresh.edge_target = sample;
-    fresh.edge_max = settings_.rollout.max_length;
-
-    // Choose parent among "near to x_new": Dist(n → x_new) ≤ r, cheapest first by a lower bound.
-    const double r = nearRadius();
-    withinRadius(fresh.pose.position(), r, near_);
-    const double hx = std::cos(fresh.pose.theta), hy = std::sin(fresh.pose.theta);
-    candidates.clear();
-    for (const int i : near_) {
-      if (i == nearest) continue;
-      const Node& n = nodes_[static_cast<std::size_t>(i)];
-      const double e = (n.pose.position() - fresh.pose.position()).norm();
-      if (e > r || e < 1e-9) continue;
-      if (eq5LowerBound2(fresh.pose.x - n.pose.x, fresh.pose.y - n.pose.y, hx, hy,
-                         headingGap(fresh.pose.theta, n.pose.theta), lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > r * r)
-        continue;
-      if (eq5Distance(n.pose, fresh.pose, g) > r) continue;
-      candidates.emplace_back(n.cost + e, i);
-    }
-    std::sort(candidates.begin(), candidates.end());
-    const double connect_max = 2.0 * r + settings_.rollout.max_length;
-    for (const auto& [lower_bound, i] : candidates) {
-      if (lower_bound >= fresh.cost) break;  // no later candidate can be cheaper
-      if (!edge(nodes_[i].pose, fresh.pose, connect_max, true, ro)) continue;
-      const double c = nodes_[i].cost + edgeCost(nodes_[i].pose, ro);
-      if (c < fresh.cost) {
-        fresh.cost = c;
-        fresh.parent = i;
-        fresh.edge_target = fresh.pose;
-        fresh.edge_max = connect_max;
-      }
-    }
-    const int id = addNode(fresh);
-    nodes_[static_cast<std::size_t>(fresh.parent)].children.push_back(id);
-
-    // Rewire "near from x_new": Dist(x_new → n) ≤ r, its own rollouts (no reuse of the checks above).
-    // The same nodes within r, in index order (x_new itself is not among them).
-    for (const int ii : near_) {
-      const auto i = static_cast<std::size_t>(ii);
-      if (ii == fresh.parent || i == 0) continue;
-      Node& n = nodes_[i];
-      const double e = (n.pose.position() - fresh.pose.position()).norm();
-      if (e > r || e < 1e-9 || fresh.cost + e >= n.cost) continue;
-      const NodeKey& k = keys_[i];
-      if (eq5LowerBound2(n.pose.x - fresh.pose.x, n.pose.y - fresh.pose.y, k.hx, k.hy,
-                         headingGap(n.pose.theta, fresh.pose.theta), lb_kphi2_, lb_t_, lb_c_, lb_quadrature_) > r * r)
-        continue;
-      if (eq5Distance(fresh.pose, n.pose, g) > r) continue;
-      if (!edge(fresh.pose, n.pose, connect_max, true, ro)) continue;
-      const double c = fresh.cost + edgeCost(fresh.pose, ro);
-      if (c >= n.cost) continue;
-      // Re-parent n under x_new unless that would close a cycle (x_new descends from n).
-      bool cycle = false;
-      for (int a = fresh.parent; a >= 0; a = nodes_[a].parent)
-        if (a == static_cast<int>(i)) {
-          cycle = true;
-          break;
-        }
-      if (cycle) continue;
-      auto& siblings = nodes_[n.parent].children;
-      siblings.erase(std::find(siblings.begin(), siblings.end(), static_cast<int>(i)));
-      const double delta = c - n.cost;
-      n.parent = id;
-      n.cost = c;
-      n.edge_target = n.pose;
-      n.edge_max = connect_max;
-      nodes_[id].children.push_back(static_cast<int>(i));
-      propagateCost(static_cast<int>(i), delta);
-    }
-
-    if (inGoal(nodes_[id].pose)) addGoalNode(id, t0);
-    else tryConnectGoal(id, t0);
+    iterate(rng, t0);
   }
 
   if (goal_nodes_.empty()) return ob::PlannerStatus::TIMEOUT;  // "no path": never an approximate one
@@ -696,10 +728,12 @@ void NhRrtStar::buildDensePath(int goal_node) {
     RolloutLimits lim = settings_.rollout;
     lim.max_length = child.edge_max;
     Pose2 from = nodes_[chain[k - 1]].pose;
-    rollout(from, child.edge_target, settings_.gains, lim, [this](const Pose2& q) {
+    auto keep = [this](const Pose2& q) {
       dense_.push_back(q);
       return true;
-    });
+    };
+    if (settings_.fast_trig) rollout<FastTrig>(from, child.edge_target, settings_.gains, lim, keep);
+    else rollout<LibmTrig>(from, child.edge_target, settings_.gains, lim, keep);
   }
 }
 
@@ -803,6 +837,7 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.direct_first = pp.direct_first == Switch::On;
   s.infeasibility_check = pp.infeasibility_check == Switch::On;
   if (pp.warm_start == Switch::On) s.warm_path = req.warm_start;
+  s.fast_trig = pp.fast_trig == Switch::On;
   s.seed = budget.seed;
   planner.setSettings(s);
   planner.setProblemDefinition(prob.pdef);

@@ -84,6 +84,8 @@ const std::vector<ParamInfo>& paramTable() {
                    "in the search area (paper: off)", "off", "on"),
       CONAV_CHOICE(planner, warm_start, "start each plan from the path being followed, re-rolled from q_r and "
                    "checked (paper: off)", "off", "on"),
+      CONAV_CHOICE(planner, fast_trig, "NH-RRT* rollouts and eq. 5 with inline inverse tangents within an ulp of "
+                   "libm's (off: libm's)", "off", "on"),
       CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
       CONAV_REAL(pilot, kp, "1/s", "pilot heading proportional gain"),
       CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),

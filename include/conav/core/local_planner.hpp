@@ -94,6 +94,9 @@ class PlanningObstacles {
   bool coversSquare(const Vec2& centre, double half) const;
   /// Signed distance to the nearest grown edge (+inf without obstacles).
   double clearance(const Vec2& point) const;
+  /// Into `out` (capacity reused), the circles that can hold a point within `reach` of `centre`: for every such
+  /// point out.blocked(point) == blocked(point). A rollout of arc length L checks only points within L of its start.
+  void nearby(const Vec2& centre, double reach, PlanningObstacles& out) const;
   /// How many circles hold q_r inside their λ_sf_obs band (relaxed near q_r).
   int relaxed() const { return relaxed_; }
   std::size_t size() const { return center_.size(); }

@@ -15,12 +15,14 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
 
 #include "conav/core/local_planner.hpp"
+#include "conav/core/random.hpp"
 #include "conav/core/steering.hpp"
 
 namespace conav::core {
@@ -55,6 +57,9 @@ class NhRrtStar : public ompl::base::Planner {
     /// Before sampling, prove "no path" where goalUnreachable can (the planner's own obstacle checker only): such
     /// a plan ends at once with no iterations, where sampling would have spent the whole budget and failed.
     bool infeasibility_check = false;
+    /// The rollouts' and eq. 5's inverse tangents from fast_trig.hpp instead of libm (planner.fast_trig): within an
+    /// ulp, several times cheaper; off gives libm's paths bit for bit.
+    bool fast_trig = false;
     /// A path to seed the tree with (PlanRequest::warm_start), read during solve(); empty: none.
     Span<Pose2> warm_path;
   };
@@ -113,7 +118,20 @@ class NhRrtStar : public ompl::base::Planner {
     void insert(int id, const Pose2& pose);
   };
 
+  /// Empties the tree and every result of a search (clear() and solve() both start from this).
+  void resetSearch();
+  /// resetSearch, the box, checker and grid of this problem, the root, the direct rollout and the warm start.
+  /// False when goalUnreachable proved "no path" (Settings::infeasibility_check).
+  bool beginSearch(const ompl::base::State* start_state, std::chrono::steady_clock::time_point t0);
+  /// One RRT* iteration: sample, nearest, steer, choose a parent, rewire, connect to the goal.
+  void iterate(Random& rng, std::chrono::steady_clock::time_point t0);
+  Pose2 drawSample(Random& rng) const;
+  /// The cheapest parent of `fresh` among near_ (nodes within r), its edge re-rolled.
+  void chooseParent(Node& fresh, int nearest, double r);
+  /// Re-parents the nodes of near_ that node `id` reaches more cheaply.
+  void rewire(int id, double r);
   bool poseValid(const Pose2& pose) const;
+  bool inBounds(const Pose2& pose) const;  ///< the search box and a yaw in [−π, π] (our own checker's first test)
   void setLowerBoundGains(const ControlLawGains& gains);
   int addNode(const Node& node);
   int nearestTo(const Pose2& sample) const;
@@ -148,7 +166,9 @@ class NhRrtStar : public ompl::base::Planner {
   mutable std::vector<double> bound2_;
   NodeGrid grid_;
   std::vector<int> near_;
+  std::vector<std::pair<double, int>> candidates_;  ///< chooseParent's (lower bound, node), reused
   const PlanningObstacles* obstacles_ = nullptr;  ///< the fast path when the checker is ours
+  mutable PlanningObstacles local_obstacles_;     ///< the circles one rollout can reach (edge())
   double bx_lo_ = 0.0, bx_hi_ = 0.0, by_lo_ = 0.0, by_hi_ = 0.0;
   // The neighbour scans prune with a lower bound on eq. 5, Dist(from → to),
   // that needs no trigonometry, from d = p_to − p_from (e = |d|), the target's

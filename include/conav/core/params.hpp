@@ -119,6 +119,9 @@ struct PlannerParams {
   /// Start each plan from the path being followed: a chain of rollouts from q_r through its poses ahead, every
   /// edge checked against the current obstacles, before sampling (paper: off, every plan starts from q_r alone).
   Switch warm_start = Switch::Off;
+  /// The NH-RRT*'s inverse tangents (rollouts, eq. 5) from fast_trig.hpp, within an ulp of libm's (off: libm's,
+  /// the paths of earlier versions bit for bit).
+  Switch fast_trig = Switch::Off;
   /// The inflation q_g's extension tests against: λ_sf_obs, or 0 (the paper's "inside the obstacle").
   double goalExtensionInflation() const { return goal_extension_test == GoalExtensionTest::Inflated ? lambda_sf_obs : 0.0; }
 };

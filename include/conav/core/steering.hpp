@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "conav/core/control_law.hpp"
+#include "conav/core/fast_trig.hpp"
 
 namespace conav::core {
 
@@ -44,7 +45,7 @@ inline Pose2 advanceArc(const Pose2& p, double kappa, double ds) {
 /// heading h = (c, s) and its normal, and (c, s) turns by the rotation (cos Δθ, sin Δθ). For |Δθ| ≤ 0.1 (every
 /// step of a rollout with |κ| ≤ 5 /m and ds ≤ 2 cm) both factors are their Taylor series to x⁸, whose
 /// remainder (< 3e-18) is below a double's resolution; larger turns use sin and cos.
-inline Pose2 advanceArcCarried(const Pose2& p, double& c, double& s, double kappa, double ds) {
+CONAV_FAST_INLINE Pose2 advanceArcCarried(const Pose2& p, double& c, double& s, double kappa, double ds) {
   const double dth = kappa * ds;
   double sinc, cm1;  // sin(Δθ)/Δθ and (cos(Δθ) − 1)/Δθ
   if (std::abs(dth) <= 0.1) {
@@ -63,13 +64,24 @@ inline Pose2 advanceArcCarried(const Pose2& p, double& c, double& s, double kapp
   return next;
 }
 
+/// The control law's curvature (control_law.hpp) with the steering heading's atan taken from `Trig`:
+/// lawCurvature<LibmTrig> is curvature(coords, sin_delta, gains), the same expression, bit for bit.
+template <class Trig>
+double lawCurvature(const Egocentric& c, double sin_delta, const ControlLawGains& g) {
+  const double kp = g.k_phi * c.phi;
+  const double bracket =
+      g.k_delta * (c.delta - Trig::atan(-g.k_phi * c.phi)) + (1.0 + g.k_phi / (1.0 + kp * kp)) * sin_delta;
+  return -bracket / c.r;
+}
+
 /// Drives the control law's geometric path from `from` toward `to`, calling
 /// `visit(pose)` for every pose after `from` (return false to stop: blocked).
 /// The last step is shortened so the rollout ends as close to `to` as the
 /// curvature allows. Per step one atan2 (the line of sight) and one atan (the
 /// law's steering heading): sin δ comes from the carried heading,
-/// sin δ = (sin θ·dx − cos θ·dy)/r, and the arc from advanceArcCarried.
-template <class Visit>
+/// sin δ = (sin θ·dx − cos θ·dy)/r, and the arc from advanceArcCarried. `Trig` computes both inverse
+/// tangents (fast_trig.hpp): LibmTrig, the default, or FastTrig (planner.fast_trig).
+template <class Trig = LibmTrig, class Visit>
 RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains& gains, const RolloutLimits& lim,
                       Visit&& visit) {
   RolloutResult res;
@@ -88,10 +100,10 @@ RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains&
       res.reached = true;
       break;
     }
-    const double los = std::atan2(dy, dx);
+    const double los = Trig::atan2(dy, dx);
     const Egocentric e{r, wrapAngle(to.theta - los), wrapAngle(pose.theta - los)};
     const double kappa =
-        std::clamp(curvature(e, (s * dx - c * dy) / r, gains), -lim.max_curvature, lim.max_curvature);
+        std::clamp(lawCurvature<Trig>(e, (s * dx - c * dy) / r, gains), -lim.max_curvature, lim.max_curvature);
     const double ds = std::min({lim.step, lim.max_length - res.length, std::max(r, 0.25 * lim.reach_position)});
     pose = advanceArcCarried(pose, c, s, kappa, ds);
     if (!visit(static_cast<const Pose2&>(pose))) {

@@ -1,0 +1,212 @@
+// The planner's fast paths: the inline inverse tangents (planner.fast_trig), the rollout they drive, the
+// per-rollout obstacle subset (PlanningObstacles::nearby) and the search's reset between solves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+#include "conav/core/fast_trig.hpp"
+#include "conav/core/nh_rrt_star.hpp"
+#include "conav/core/random.hpp"
+#include "conav/core/steering.hpp"
+
+using namespace conav::core;
+namespace ob = ompl::base;
+
+TEST(FastTrig, AtanIsWithinTwoUlpOfLibm) {
+  Random rng(11);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    // Every reduction branch: |x| below 0.66, up to tan(3π/8), and beyond (out to 1e6).
+    const double x = std::tan(rng.uniform(-0.5 * kPi + 1e-6, 0.5 * kPi - 1e-6));
+    worst = std::max(worst, std::abs(fastAtan(x) - std::atan(x)));
+  }
+  EXPECT_LE(worst, 4.5e-16);
+  EXPECT_EQ(fastAtan(0.0), 0.0);
+  EXPECT_TRUE(std::signbit(fastAtan(-0.0)));
+  EXPECT_NEAR(fastAtan(1e300), 0.5 * kPi, 1e-16);
+  EXPECT_NEAR(fastAtan(-1e300), -0.5 * kPi, 1e-16);
+}
+
+TEST(FastTrig, Atan2IsWithinFourUlpOfLibmWithItsQuadrants) {
+  Random rng(12);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double a = rng.uniform(-kPi, kPi), r = std::exp(rng.uniform(-9.0, 3.0));
+    const double y = r * std::sin(a), x = r * std::cos(a);
+    worst = std::max(worst, std::abs(fastAtan2(y, x) - std::atan2(y, x)));
+  }
+  EXPECT_LE(worst, 9e-16);
+  EXPECT_EQ(fastAtan2(0.0, -1.0), kPi);
+  EXPECT_EQ(fastAtan2(-0.0, -1.0), -kPi);
+  EXPECT_EQ(fastAtan2(0.0, 2.0), 0.0);
+  EXPECT_EQ(fastAtan2(3.0, 0.0), 0.5 * kPi);
+  EXPECT_EQ(fastAtan2(-3.0, -0.0), -0.5 * kPi);
+  EXPECT_NEAR(fastAtan2(1.0, 1.0), 0.25 * kPi, 2e-16);
+  EXPECT_NEAR(fastAtan2(-1.0, -1.0), -0.75 * kPi, 5e-16);
+}
+
+TEST(FastTrig, LawCurvatureWithLibmIsTheControlLawsBitForBit) {
+  const ControlLawGains g;
+  Random rng(13);
+  for (int i = 0; i < 10000; ++i) {
+    const Egocentric e{rng.uniform(0.01, 3.0), rng.uniform(-kPi, kPi), rng.uniform(-kPi, kPi)};
+    EXPECT_EQ(lawCurvature<LibmTrig>(e, std::sin(e.delta), g), curvature(e, g));
+  }
+}
+
+TEST(FastTrig, RolloutFollowsTheLibmRolloutWithinANanometre) {
+  const ControlLawGains g;
+  const RolloutLimits lim{0.02, 2.0, 5.0, 0.0125};
+  Random rng(14);
+  int reached = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Pose2 from{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-kPi, kPi)};
+    const Pose2 to{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-kPi, kPi)};
+    std::vector<Pose2> a, b;
+    const RolloutResult ra = rollout<LibmTrig>(from, to, g, lim, [&](const Pose2& q) {
+      a.push_back(q);
+      return true;
+    });
+    const RolloutResult rb = rollout<FastTrig>(from, to, g, lim, [&](const Pose2& q) {
+      b.push_back(q);
+      return true;
+    });
+    ASSERT_EQ(a.size(), b.size()) << "rollout " << i;
+    ASSERT_EQ(ra.reached, rb.reached);
+    reached += ra.reached ? 1 : 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_NEAR(a[k].x, b[k].x, 1e-9) << "rollout " << i << " pose " << k;
+      ASSERT_NEAR(a[k].y, b[k].y, 1e-9);
+      ASSERT_NEAR(std::abs(wrapAngle(a[k].theta - b[k].theta)), 0.0, 1e-9);
+    }
+    EXPECT_NEAR(ra.length, rb.length, 1e-12);
+  }
+  EXPECT_GT(reached, 200);  // the comparison covers rollouts that arrive, not only ones cut at the length limit
+}
+
+TEST(PlanningObstaclesNearby, AgreesWithEveryCircleWithinReach) {
+  Random rng(15);
+  for (int scene = 0; scene < 200; ++scene) {
+    std::vector<Circle> circles;
+    for (int i = 0; i < 6; ++i) circles.push_back({Vec2(rng.uniform(-3, 3), rng.uniform(-3, 3)), rng.uniform(0.1, 0.6)});
+    const Vec2 start(rng.uniform(-3, 3), rng.uniform(-3, 3));
+    PlanningObstacles all, near;
+    all.build(start, circles, 0.25, rng.uniform(0.0, 1.0));  // some scenes relax the circles near the start
+    const Vec2 centre(rng.uniform(-3, 3), rng.uniform(-3, 3));
+    const double reach = rng.uniform(0.0, 2.0);
+    all.nearby(centre, reach, near);
+    EXPECT_LE(near.size(), all.size());
+    int blocked = 0;
+    for (int k = 0; k < 500; ++k) {
+      const double a = rng.uniform(-kPi, kPi), d = reach * std::sqrt(rng.uniform());
+      const Vec2 p = centre + d * Vec2(std::cos(a), std::sin(a));
+      ASSERT_EQ(near.blocked(p), all.blocked(p)) << "scene " << scene << " point " << k;
+      blocked += all.blocked(p) ? 1 : 0;
+    }
+    if (reach > 1.0 && blocked == 0) EXPECT_LT(near.size(), all.size());
+  }
+}
+
+namespace {
+
+/// A bare NhRrtStar on an open 4 × 4 m box (every state valid: OMPL's checker path).
+struct OpenBox {
+  std::shared_ptr<ob::SE2StateSpace> space = std::make_shared<ob::SE2StateSpace>();
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  OpenBox(const Pose2& start, const Pose2& goal) {
+    ob::RealVectorBounds bounds(2);
+    bounds.setLow(-2.0);
+    bounds.setHigh(2.0);
+    space->setBounds(bounds);
+    si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker([](const ob::State*) { return true; });
+    si->setup();
+    pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
+    s->setXY(start.x, start.y);
+    s->setYaw(start.theta);
+    g->setXY(goal.x, goal.y);
+    g->setYaw(goal.theta);
+    pdef->addStartState(s);
+    pdef->setGoalState(g);
+  }
+};
+
+}  // namespace
+
+TEST(NhRrtStarReset, ClearEmptiesEveryResultAndASecondSolveRepeatsTheFirst) {
+  const Pose2 start{-1.5, 0.0, 0.0}, goal{1.5, 0.5, kPi};  // facing away: the direct rollout is not in the goal band
+  OpenBox box(start, goal);
+  NhRrtStar planner(box.si);
+  NhRrtStar::Settings s;
+  s.goal = goal;
+  s.goal_heading_tolerance = 0.3;
+  s.max_iterations = 300;
+  s.seed = 5;
+  planner.setSettings(s);
+  planner.setProblemDefinition(box.pdef);
+  planner.setup();
+  ASSERT_EQ(planner.solve(ob::plannerNonTerminatingCondition()), ob::PlannerStatus::EXACT_SOLUTION);
+  const std::vector<Pose2> first = planner.densePath();
+  const double cost = planner.bestCost();
+  const int iterations = planner.iterations();
+  EXPECT_GT(cost, 0.0);
+  EXPECT_GT(planner.treeSize(), 1u);
+  planner.clear();
+  EXPECT_EQ(planner.iterations(), 0);
+  EXPECT_EQ(planner.treeSize(), 0u);
+  EXPECT_EQ(planner.bestCost(), 0.0);
+  EXPECT_LT(planner.firstSolutionSeconds(), 0.0);
+  EXPECT_TRUE(planner.densePath().empty());
+  box.pdef->clearSolutionPaths();
+  planner.setProblemDefinition(box.pdef);
+  ASSERT_EQ(planner.solve(ob::plannerNonTerminatingCondition()), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(planner.iterations(), iterations);
+  EXPECT_EQ(planner.bestCost(), cost);
+  ASSERT_EQ(planner.densePath().size(), first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(planner.densePath()[i].x, first[i].x);
+    EXPECT_EQ(planner.densePath()[i].y, first[i].y);
+  }
+}
+
+TEST(NhRrtStarFastTrig, FindsTheSamePlansAsLibmOnCrowdedScenes) {
+  Params libm;
+  Params fast = libm;
+  fast.planner.fast_trig = Switch::On;
+  NhRrtStarPlanner a(libm), b(fast);
+  Random rng(16);
+  int sampled = 0, found = 0, same_length = 0;
+  for (int k = 0; k < 60; ++k) {
+    // A wall of circles across the way to q_g ahead, with random gaps: most plans need the tree.
+    std::vector<Circle> wall;
+    for (double y = -1.2; y <= 1.2; y += 0.4)
+      if (rng.uniform() > 0.3) wall.push_back({Vec2(rng.uniform(0.5, 0.9), y), rng.uniform(0.12, 0.2)});
+    const Pose2 pose{0.0, rng.uniform(-0.3, 0.3), rng.uniform(-0.4, 0.4)};
+    PlanBudget budget;
+    budget.iterations = 600;
+    budget.seed = 100 + static_cast<std::uint64_t>(k);
+    const PlanRequest req{pose, unicycleRate(pose, {1.0, 0.0}), wall};
+    const PlanResult ra = a.plan(req, budget), rb = b.plan(req, budget);
+    ASSERT_EQ(ra.status, rb.status) << "scene " << k;
+    EXPECT_EQ(ra.iterations, rb.iterations);
+    sampled += ra.iterations > 0 ? 1 : 0;
+    if (!ra.found()) continue;
+    ++found;
+    // An ulp can still tip a tie or a check at a boundary somewhere in 600 iterations: then the tree differs
+    // from there on, and the path is another of about the same length.
+    const double rel = std::abs(rb.path.length() - ra.path.length()) / ra.path.length();
+    same_length += rel <= 1e-9 ? 1 : 0;
+    EXPECT_LE(rel, 0.05) << "scene " << k;
+  }
+  EXPECT_GT(sampled, 10);
+  EXPECT_GT(found, 10);
+  EXPECT_GE(same_length, found * 9 / 10);
+}
