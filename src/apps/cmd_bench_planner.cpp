@@ -133,8 +133,13 @@ struct RunSpec {
 nlohmann::json stats(const std::vector<Outcome>& runs, const std::vector<Problem>& problems) {
   std::vector<double> first_ms, total_ms, cpu_ms, length, iterations;
   int found = 0, hard = 0, hard_found = 0;
+  double sampled_cpu_s = 0.0, sampled_iterations = 0.0;  // plans that ran iterations (the others end before)
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Outcome& o = runs[i];
+    if (o.iterations > 0) {
+      sampled_cpu_s += o.cpu_s;
+      sampled_iterations += o.iterations;
+    }
     if (!problems[i].direct_free) {
       ++hard;
       hard_found += o.found ? 1 : 0;
@@ -159,6 +164,8 @@ nlohmann::json stats(const std::vector<Outcome>& runs, const std::vector<Problem
           {"cpu_ms_p99", sim::percentile(cpu_ms, 99)},
           {"iterations_median", sim::percentile(iterations, 50)},
           {"path_length_m_median", sim::percentile(length, 50)},
+          {"path_length_m_p90", sim::percentile(length, 90)},
+          {"iteration_us_mean", sampled_iterations > 0.0 ? 1e6 * sampled_cpu_s / sampled_iterations : 0.0},
           {"direct_rollout_blocked", hard},
           {"direct_rollout_blocked_found", hard_found}};
 }
@@ -307,19 +314,21 @@ int benchPlanner(const BenchPlannerArgs& a) {
               "path), config %s, t_ahead %.2f s\n",
               problems.size(), static_cast<long long>(a.seed), direct_free, with_previous, a.config.c_str(),
               params.tAhead());
-  std::printf("%-16s %-13s %-9s %8s %8s %19s %19s %19s %9s\n", "planner", "schedule", "budget", "success",
-              "blocked", "first ms med / p99", "final ms med / p99", "cpu ms med / p99", "length m");
+  std::printf("%-16s %-13s %-9s %8s %8s %19s %19s %19s %9s %9s %8s\n", "planner", "schedule", "budget", "success",
+              "blocked", "first ms med / p99", "final ms med / p99", "cpu ms med / p99", "length m", "p90 m",
+              "us/iter");
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const nlohmann::json& s = out["runs"][specs[k].key];
     const int hard = s["direct_rollout_blocked"].get<int>();
-    std::printf("%-16s %-13s %-9s %7.1f%% %7.1f%% %8.2f / %8.2f %8.2f / %8.2f %8.2f / %8.2f %9.3f\n",
+    std::printf("%-16s %-13s %-9s %7.1f%% %7.1f%% %8.2f / %8.2f %8.2f / %8.2f %8.2f / %8.2f %9.3f %9.3f %8.2f\n",
                 specs[k].planner.c_str(), specs[k].schedule.c_str(), specs[k].budget.c_str(),
                 100.0 * s["success_rate"].get<double>(),
                 hard > 0 ? 100.0 * s["direct_rollout_blocked_found"].get<int>() / hard : 0.0,
                 s["first_solution_ms_median"].get<double>(), s["first_solution_ms_p99"].get<double>(),
                 s["final_path_ms_median"].get<double>(), s["final_path_ms_p99"].get<double>(),
                 s["cpu_ms_median"].get<double>(), s["cpu_ms_p99"].get<double>(),
-                s["path_length_m_median"].get<double>());
+                s["path_length_m_median"].get<double>(), s["path_length_m_p90"].get<double>(),
+                s["iteration_us_mean"].get<double>());
   }
   for (const char* which : {"realtime", "iterations"}) {
     const nlohmann::json& c = out["nh_rrt_star_where_baseline_found"][which];
@@ -337,7 +346,7 @@ int benchPlanner(const BenchPlannerArgs& a) {
   }
   std::printf("blocked = success on the problems the direct rollout does not solve; first = wall time to the "
               "first solution (found problems); final = wall time of the whole call; cpu = its thread CPU time; "
-              "length = median over found paths; warm = planner.warm_start on, from the previous replan's path; "
+              "length = median (p90) over found paths; us/iter = CPU time per iteration of the plans that sampled; warm = planner.warm_start on, from the previous replan's path; "
               "one thread, calls back to back\n");
   return 0;
 }
