@@ -183,7 +183,7 @@ void NhRrtStar::clear() {
   resetSearch();
 }
 
-bool NhRrtStar::inBounds(const Pose2& pose) const {
+CONAV_FAST_INLINE bool NhRrtStar::inBounds(const Pose2& pose) const {
   // SE2StateSpace::satisfiesBounds, inlined: x, y within the bounds up to one epsilon, yaw in [−π, π].
   constexpr double eps = std::numeric_limits<double>::epsilon();
   if (pose.x - eps > bx_hi_ || pose.x + eps < bx_lo_ || pose.y - eps > by_hi_ || pose.y + eps < by_lo_) return false;

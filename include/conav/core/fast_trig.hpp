@@ -65,8 +65,8 @@ struct LibmTrig {
 
 /// fastAtan and fastAtan2, and a plain square root for the hypotenuse (planner.fast_trig: on).
 struct FastTrig {
-  static double atan(double x) { return fastAtan(x); }
-  static double atan2(double y, double x) { return fastAtan2(y, x); }
+  CONAV_FAST_INLINE static double atan(double x) { return fastAtan(x); }
+  CONAV_FAST_INLINE static double atan2(double y, double x) { return fastAtan2(y, x); }
   static double hypot(double x, double y) { return std::sqrt(x * x + y * y); }  ///< no overflow for planner ranges
 };
 
