@@ -378,12 +378,13 @@ double NhRrtStar::nearRadius() const {
 }
 
 void NhRrtStar::tryConnectGoal(int id, Clock::time_point t0) {
-  // Goal connection: one full control-law rollout from the new node to q_g.
-  // Cheap next to the neighbour searches, and it turns every node that sees
-  // the goal into a solution at once.
+  // Goal connection: one full control-law rollout from the new node to q_g (three target headings). It turns
+  // every node that sees the goal into a solution at once; from far out, where an obstacle in between blocks
+  // it, it is most of a hard plan's time (Settings::goal_connect_radius).
   const Node& from = nodes_[id];
   const double e = (from.pose.position() - settings_.goal.position()).norm();
   if (!goal_nodes_.empty() && from.cost + e >= best_cost_bound_) return;  // cannot improve
+  if (id != 0 && settings_.goal_connect_radius > 0.0 && e > settings_.goal_connect_radius) return;
   const double max_len = 2.0 * e + settings_.rollout.max_length;
   // q_g's heading is only a guess (eq. 4): aim at it and at the edges of the
   // heading tolerance, since an extended goal right behind an obstacle is
@@ -838,6 +839,7 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.infeasibility_check = pp.infeasibility_check == Switch::On;
   if (pp.warm_start == Switch::On) s.warm_path = req.warm_start;
   s.fast_trig = pp.fast_trig == Switch::On;
+  s.goal_connect_radius = pp.goal_connect_radius;
   s.seed = budget.seed;
   planner.setSettings(s);
   planner.setProblemDefinition(prob.pdef);

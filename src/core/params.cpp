@@ -84,6 +84,8 @@ const std::vector<ParamInfo>& paramTable() {
                    "in the search area (paper: off)", "off", "on"),
       CONAV_CHOICE(planner, warm_start, "start each plan from the path being followed, re-rolled from q_r and "
                    "checked (paper: off)", "off", "on"),
+      CONAV_REAL(planner, goal_connect_radius, "m", "NH-RRT* goal connection only from nodes this close to q_g "
+                 "(0: from every node)"),
       CONAV_CHOICE(planner, fast_trig, "NH-RRT* rollouts and eq. 5 with inline inverse tangents within an ulp of "
                    "libm's (off: libm's)", "off", "on"),
       CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
@@ -274,7 +276,7 @@ std::vector<ParamError> validate(const Params& p) {
                           "supervisor.rate", "protocol.arena_width",
                           "protocol.arena_height", "protocol.min_radius"})
     c.positive(key);
-  for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "pilot.kp", "pilot.kd", "stylus.hand_damping",
+  for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "planner.goal_connect_radius", "pilot.kp", "pilot.kd", "stylus.hand_damping",
                           "stylus.reaction_delay", "stylus.force_gain", "stylus.intent_noise_v", "stylus.intent_noise_w",
                           "guidance.fc_lead_time", "guidance.fc_merge_gap", "guidance.fc_tangential",
                           "protocol.min_start_goal", "protocol.start_heading_spread"})

@@ -177,25 +177,43 @@ TEST(NhRrtStarReset, ClearEmptiesEveryResultAndASecondSolveRepeatsTheFirst) {
   }
 }
 
-TEST(NhRrtStarFastTrig, FindsTheSamePlansAsLibmOnCrowdedScenes) {
-  Params libm;
-  Params fast = libm;
-  fast.planner.fast_trig = Switch::On;
-  NhRrtStarPlanner a(libm), b(fast);
-  Random rng(16);
-  int sampled = 0, found = 0, same_length = 0;
-  for (int k = 0; k < 60; ++k) {
-    // A wall of circles across the way to q_g ahead, with random gaps: most plans need the tree.
-    std::vector<Circle> wall;
+namespace {
+
+/// `n` wall problems (circles across the way ahead of q_r, with random gaps: most plans need the tree), each
+/// planned with the default parameters (a) and with `changed` (b), 600 iterations, the same seed.
+struct WallPlans {
+  std::vector<Circle> wall;
+  PlanResult a, b;
+};
+
+std::vector<WallPlans> planWalls(int n, std::uint64_t seed, const Params& changed) {
+  NhRrtStarPlanner a{Params{}}, b(changed);
+  Random rng(seed);
+  std::vector<WallPlans> out(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    WallPlans& w = out[static_cast<std::size_t>(k)];
     for (double y = -1.2; y <= 1.2; y += 0.4)
-      if (rng.uniform() > 0.3) wall.push_back({Vec2(rng.uniform(0.5, 0.9), y), rng.uniform(0.12, 0.2)});
+      if (rng.uniform() > 0.3) w.wall.push_back({Vec2(rng.uniform(0.5, 0.9), y), rng.uniform(0.12, 0.2)});
     const Pose2 pose{0.0, rng.uniform(-0.3, 0.3), rng.uniform(-0.4, 0.4)};
+    const PlanRequest req{pose, unicycleRate(pose, {1.0, 0.0}), w.wall};
     PlanBudget budget;
     budget.iterations = 600;
-    budget.seed = 100 + static_cast<std::uint64_t>(k);
-    const PlanRequest req{pose, unicycleRate(pose, {1.0, 0.0}), wall};
-    const PlanResult ra = a.plan(req, budget), rb = b.plan(req, budget);
-    ASSERT_EQ(ra.status, rb.status) << "scene " << k;
+    budget.seed = seed * 1000 + static_cast<std::uint64_t>(k);
+    w.a = a.plan(req, budget);
+    w.b = b.plan(req, budget);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(NhRrtStarFastTrig, FindsTheSamePlansAsLibmOnCrowdedScenes) {
+  Params fast;
+  fast.planner.fast_trig = Switch::On;
+  int sampled = 0, found = 0, same_length = 0;
+  for (const WallPlans& w : planWalls(60, 16, fast)) {
+    const PlanResult &ra = w.a, &rb = w.b;
+    ASSERT_EQ(ra.status, rb.status);
     EXPECT_EQ(ra.iterations, rb.iterations);
     sampled += ra.iterations > 0 ? 1 : 0;
     if (!ra.found()) continue;
@@ -204,9 +222,43 @@ TEST(NhRrtStarFastTrig, FindsTheSamePlansAsLibmOnCrowdedScenes) {
     // from there on, and the path is another of about the same length.
     const double rel = std::abs(rb.path.length() - ra.path.length()) / ra.path.length();
     same_length += rel <= 1e-9 ? 1 : 0;
-    EXPECT_LE(rel, 0.05) << "scene " << k;
+    EXPECT_LE(rel, 0.05);
   }
   EXPECT_GT(sampled, 10);
   EXPECT_GT(found, 10);
   EXPECT_GE(same_length, found * 9 / 10);
+}
+
+TEST(NhRrtStarGoalConnectRadius, BeyondTheSearchBoxItChangesNoPlan) {
+  Params far;
+  far.planner.goal_connect_radius = 100.0;  // farther than any node can be from q_g
+  int sampled = 0;
+  for (const WallPlans& w : planWalls(30, 17, far)) {
+    const PlanResult &ra = w.a, &rb = w.b;
+    ASSERT_EQ(ra.status, rb.status);
+    EXPECT_EQ(ra.iterations, rb.iterations);
+    ASSERT_EQ(ra.path.size(), rb.path.size());
+    for (std::size_t i = 0; i < ra.path.size(); ++i) EXPECT_EQ(ra.path[i].x, rb.path[i].x);
+    sampled += ra.iterations > 0 ? 1 : 0;
+  }
+  EXPECT_GT(sampled, 5);
+}
+
+TEST(NhRrtStarGoalConnectRadius, ASmallRadiusStillFindsTheWaysThroughTheWall) {
+  Params near;
+  near.planner.goal_connect_radius = 0.3;  // well inside the wall's distance to q_g: only the tree's last reach
+  int found_every = 0, found_near = 0, different = 0;
+  for (const WallPlans& w : planWalls(30, 18, near)) {
+    const PlanResult &ra = w.a, &rb = w.b;
+    found_every += ra.found() ? 1 : 0;
+    found_near += rb.found() ? 1 : 0;
+    if (rb.found()) {
+      for (const Pose2& q : rb.path.poses())
+        for (const Circle& c : w.wall) ASSERT_GE((q.position() - c.center).norm(), c.radius);
+    }
+    different += ra.found() && rb.found() && ra.path.length() != rb.path.length() ? 1 : 0;
+  }
+  EXPECT_GT(found_every, 10);
+  EXPECT_GE(found_near, found_every - 2);
+  EXPECT_GT(different, 0);  // the radius does change which connections are tried
 }

@@ -60,6 +60,10 @@ class NhRrtStar : public ompl::base::Planner {
     /// The rollouts' and eq. 5's inverse tangents from fast_trig.hpp instead of libm (planner.fast_trig): within an
     /// ulp, several times cheaper; off gives libm's paths bit for bit.
     bool fast_trig = false;
+    /// Try the goal connection only from nodes within this distance (m) of q_g (the root always): from farther
+    /// out the connection is a long rollout (up to 2·distance + an edge) that an obstacle in between blocks,
+    /// and most of a hard plan's time. 0: from every node.
+    double goal_connect_radius = 0.0;
     /// A path to seed the tree with (PlanRequest::warm_start), read during solve(); empty: none.
     Span<Pose2> warm_path;
   };

@@ -122,6 +122,9 @@ struct PlannerParams {
   /// The NH-RRT*'s inverse tangents (rollouts, eq. 5) from fast_trig.hpp, within an ulp of libm's (off: libm's,
   /// the paths of earlier versions bit for bit).
   Switch fast_trig = Switch::Off;
+  /// The NH-RRT*'s goal connection (a rollout from a new node to q_g) only from nodes within this distance of
+  /// q_g, q_r's direct rollout always; 0: from every node.
+  double goal_connect_radius = 0.0;
   /// The inflation q_g's extension tests against: λ_sf_obs, or 0 (the paper's "inside the obstacle").
   double goalExtensionInflation() const { return goal_extension_test == GoalExtensionTest::Inflated ? lambda_sf_obs : 0.0; }
 };
