@@ -59,6 +59,8 @@ planner:
   goal_extension_test: inflated  # q_g extended out of the lambda_sf_obs band (paper: obstacle)
   infeasibility_check: on        # walled-off goal regions fail at once, not after the whole budget (paper: off)
   warm_start: off                # each plan starts from q_r alone (on: from the path being followed, docs/parameters.md)
+  fast_trig: off                 # libm's atan2/atan in the rollouts (on: fast_trig.hpp's, within 1-2 ulp; docs/parameters.md)
+  goal_connect_radius: 0         # goal connection from every node (1.5: only within 1.5 m of q_g; docs/parameters.md)
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)

@@ -62,6 +62,8 @@ planner:
   goal_extension_test: obstacle # paper: Alg. 1 line 2, q_g inside an obstacle
   infeasibility_check: off      # paper: every plan samples its whole budget
   warm_start: off               # paper: each plan starts from q_r alone
+  fast_trig: off                # libm's inverse tangents (an implementation choice; the paper's planner has no such key)
+  goal_connect_radius: 0        # paper: no radius (conav's goal connection from every node)
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)
