@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "progress.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/experiment/batch.hpp"
@@ -84,7 +85,7 @@ void printOutcome(const char* who, const experiment::BatchResult& b, const std::
 
 int runBatchCmd(const BatchArgs& args) {
   experiment::BatchSpec spec;
-  try {
+  const int checked = exitCodeOf<std::exception>("conav batch", [&] {
     if (args.seed < 0) throw experiment::BatchError("--seed " + std::to_string(args.seed) + ": must be >= 0");
     spec.meta.config_path = args.config;
     spec.meta.plant = args.plant;
@@ -112,28 +113,23 @@ int runBatchCmd(const BatchArgs& args) {
       throw experiment::BatchError("--repeats " + std::to_string(args.repeats) + " needs --scenarios");
     }
     io::prepareOutputDir(args.out);  // fail before a long run, not after it
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav batch: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (checked != 0) return checked;
   ProgressBar bar(args.quiet);
   TestSignalAfter test_signal;
   installStopHandlers();
   experiment::BatchResult result;
-  try {
+  const int rc = exitCodeOf<experiment::BatchError, io::OutputError>("conav batch", [&] {
     result = experiment::runBatchToDir(args.out, spec, args.resume ? experiment::Resume::Same : experiment::Resume::Fresh,
                                        [&bar, &test_signal](const experiment::BatchProgress& p) {
                                          bar(p);
                                          test_signal(p.done - p.resumed);
                                        },
                                        &stopRequests());
-  } catch (const experiment::BatchError& e) {
-    std::fprintf(stderr, "conav batch: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const io::OutputError& e) {
-    std::fprintf(stderr, "conav batch: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (rc != 0) return rc;
   if (!result.complete) {
     const experiment::TrialRange r = experiment::shardTrials(spec.meta.trials, spec.meta.shard);
     std::fprintf(stderr,
@@ -162,7 +158,7 @@ int runBatchCmd(const BatchArgs& args) {
 
 int runMergeCmd(const std::vector<std::string>& dirs, const std::string& out) {
   experiment::BatchResult merged;
-  try {
+  const int rc = exitCodeOf<experiment::BatchError, io::OutputError>("conav merge", [&] {
     std::error_code ec;
     const fs::path out_abs = fs::weakly_canonical(out, ec);
     std::vector<experiment::BatchResult> parts;
@@ -173,13 +169,9 @@ int runMergeCmd(const std::vector<std::string>& dirs, const std::string& out) {
     }
     merged = experiment::mergeBatches(parts, dirs);
     experiment::writeBatch(out, merged);
-  } catch (const experiment::BatchError& e) {
-    std::fprintf(stderr, "conav merge: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const io::OutputError& e) {
-    std::fprintf(stderr, "conav merge: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (rc != 0) return rc;
   printOutcome("conav merge", merged, out);
   return 0;
 }

@@ -7,6 +7,7 @@
 //      that it is still under way when sim.timeout = 20 s ends it) run with
 //      --video, simulation included: wall time against simulated time.
 #include "commands.hpp"
+#include "exit_codes.hpp"
 
 #ifdef CONAV_WITH_RENDER
 #include <nlohmann/json.hpp>
@@ -53,20 +54,19 @@ std::vector<double> ms(const std::vector<double>& s) {
 int benchRender(const BenchRenderArgs& a) {
   io::EpisodeSpec spec;
   render::RenderOptions options;
-  try {
+  const int loaded = exitCodeOf<std::exception>("conav bench render", [&] {
     spec.params = config::loadParams(a.config);
     spec.scenario = io::loadScenario(a.scenario, spec.params);
     options = toRenderOptions(a.video);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav bench render: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (loaded != 0) return loaded;
   if (a.repetitions < 1) {
     std::fprintf(stderr, "conav bench render: --repetitions %d: must be at least 1\n", a.repetitions);
     return kExitBadInput;
   }
   const fs::path work = a.work_dir.empty() ? fs::temp_directory_path() / "conav-bench-render" : fs::path(a.work_dir);
-  try {
+  return exitCodeOf<std::exception>("\nconav bench render", [&] {
     io::prepareOutputDir(work);
     // 1. Replay: simulate once, render from the files R times.
     {
@@ -153,10 +153,7 @@ int benchRender(const BenchRenderArgs& a) {
                   episode_wall);
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nconav bench render: %s\n", e.what());
-    return kExitBadInput;
-  }
+  });
 }
 
 }  // namespace

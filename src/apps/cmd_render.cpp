@@ -4,6 +4,7 @@
 // rewrites the golden keyframes in renders/ on purpose.
 // Also the video options `conav run --video` shares (addVideoOptions).
 #include "commands.hpp"
+#include "exit_codes.hpp"
 
 #ifdef CONAV_WITH_RENDER
 #include <cstdio>
@@ -95,29 +96,25 @@ int renderLog(const RenderArgs& a) {
   const fs::path summary = a.no_summary ? fs::path() : a.summary.empty() ? dir / "summary.png" : fs::path(a.summary);
   render::RenderOptions options;
   render::EpisodeFiles files;
-  try {
+  const int loaded = exitCodeOf<std::exception>("conav render", [&] {
     options = toRenderOptions(a.video);
     std::optional<core::Params> params;
     if (!a.config.empty()) params = config::loadParams(a.config);
     files = render::readEpisodeFiles(dir, params);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav render: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (loaded != 0) return loaded;
   if (!files.has_paths)
     std::fprintf(stderr, "conav render: note: %s has no plans.csv and paths.csv; rendering without the planned paths\n",
                  dir.c_str());
-  try {
+  return exitCodeOf<render::RenderError>("conav render", [&] {
     const render::RenderStats s = render::renderEpisodeFiles(files, options, video, summary);
     std::printf("%s: %lld frames at %g fps, %dx%d, %s camera, %s; render %.2f s, encode %.2f s, wall %.2f s; wrote %s%s%s\n",
                 dir.c_str(), static_cast<long long>(s.frames), options.video.fps, options.video.width,
                 options.video.height, render::toString(options.camera), s.encoder.c_str(), s.render_s, s.encode_s,
                 s.wall_s, video.c_str(), summary.empty() ? "" : " and ", summary.c_str());
     return 0;
-  } catch (const render::RenderError& e) {
-    std::fprintf(stderr, "conav render: %s\n", e.what());
-    return kExitBadInput;
-  }
+  });
 }
 
 }  // namespace
@@ -141,12 +138,9 @@ void addRenderCommand(CLI::App& app, Registry& registry) {
   sub->add_option("--source-dir", a->source_dir, "repository root for --update-goldens (default .)");
   log->excludes(update);
   registry.add(sub, [a]() {
-    try {
+    return exitCodeOf<render::RenderError>("conav render", [&] {
       return a->update_goldens ? updateGoldens(*a) : renderLog(*a);
-    } catch (const render::RenderError& e) {
-      std::fprintf(stderr, "conav render: %s\n", e.what());
-      return kExitBadInput;
-    }
+    });
   });
 }
 

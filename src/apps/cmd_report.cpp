@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "conav/plot/plot.hpp"
 #include "conav/experiment/batch.hpp"
 #include "conav/io/logs.hpp"
@@ -355,7 +356,7 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
 int runReport(const std::vector<std::string>& dirs, std::string out) {
   std::vector<Loaded> loaded;
   std::string sweeps;
-  try {
+  const int rc = exitCodeOf<experiment::BatchError, io::OutputError>("conav report", [&] {
     if (out.empty()) {
       if (dirs.size() > 1) throw experiment::BatchError("several batch directories: say where the report goes with --out DIR");
       out = dirs.front();
@@ -392,13 +393,9 @@ int runReport(const std::vector<std::string>& dirs, std::string out) {
     }
     io::prepareOutputDir(out);
     writeReport(loaded, dirs, out, sweeps);
-  } catch (const experiment::BatchError& e) {
-    std::fprintf(stderr, "conav report: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const io::OutputError& e) {
-    std::fprintf(stderr, "conav report: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (rc != 0) return rc;
   std::printf("conav report: wrote %s/report.md and its figures (PNG and PDF) from %zu batch director%s\n", out.c_str(),
               loaded.size(), loaded.size() == 1 ? "y" : "ies");
   return 0;

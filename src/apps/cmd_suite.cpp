@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "conav/render/episode_render.hpp"
 #include "conav/io/logs.hpp"
 #include "conav/suite/suite.hpp"
@@ -40,21 +41,20 @@ struct SuiteAcceptArgs {
 
 int runSuiteCommand(const SuiteRunArgs& a) {
   suite::Suite s;
-  try {
+  const int loaded = exitCodeOf<std::exception>("conav suite run", [&] {
     s = suite::loadSuite(a.suite, a.config, a.sets);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav suite run: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (loaded != 0) return loaded;
   installStopHandlers();
   ProgressBar bar(a.quiet, "conav suite run");
   suite::SuiteResult r;
-  try {
+  // OutputError, BatchError (another suite's folder on --resume) or SuiteError: all bad input
+  const int ran = exitCodeOf<std::exception>("conav suite run", [&] {
     r = suite::runSuite(s, a.out, a.jobs, a.resume, [&bar](const experiment::BatchProgress& p) { bar(p); }, &stopRequests());
-  } catch (const std::exception& e) {  // OutputError, BatchError (another suite's folder on --resume), SuiteError
-    std::fprintf(stderr, "conav suite run: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (ran != 0) return ran;
   if (!r.complete) {
     std::fprintf(stderr, "conav suite run: stopped with %zu of %zu cases done; the same command with --resume goes on\n",
                  r.cases.size(), s.cases.size());
@@ -75,7 +75,7 @@ int runSuiteCommand(const SuiteRunArgs& a) {
 
 int compareCommand(const SuiteCompareArgs& a) {
   suite::SuiteResult base, now;
-  try {
+  const int read = exitCodeOf<std::exception>("conav suite compare", [&] {
     base = suite::readSuiteResult(a.baseline);
     now = suite::readSuiteResult(a.now);
     if (!now.complete)
@@ -90,24 +90,22 @@ int compareCommand(const SuiteCompareArgs& a) {
       o.video.fps = a.fps;
       render::checkRenderOptions(o);
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav suite compare: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (read != 0) return read;
   const suite::Comparison c = suite::compare(base, now, now.tolerances);
   suite::CompareOptions o;
   o.width = a.width;
   o.height = a.height;
   o.fps = a.fps;
   o.videos = !a.no_videos;
-  try {
+  const int wrote = exitCodeOf<std::exception>("conav suite compare", [&] {
     suite::writeComparison(a.out, c, base, now, o, [&](const std::string& line) {
       if (!a.quiet) std::fprintf(stderr, "conav suite compare: %s\n", line.c_str());
     });
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav suite compare: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return 0;
+  });
+  if (wrote != 0) return wrote;
   for (const auto& k : c.cases) {
     if (k.change == suite::Change::Unchanged) continue;
     std::string what;
@@ -122,7 +120,7 @@ int compareCommand(const SuiteCompareArgs& a) {
 }
 
 int acceptCommand(const SuiteAcceptArgs& a) {
-  try {
+  return exitCodeOf<std::exception>("conav suite accept", [&] {
     suite::SuiteResult r = suite::readSuiteResult(a.now);
     if (!r.complete) throw suite::SuiteError(a.now + ": an unfinished suite run cannot be a baseline");
     for (auto& c : r.cases) c.dir.clear();  // metrics only: the run folders stay where they are
@@ -130,10 +128,7 @@ int acceptCommand(const SuiteAcceptArgs& a) {
     std::printf("conav suite accept: %zu cases of %s are the baseline in %s\n", r.cases.size(), a.now.c_str(),
                 a.to.c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "conav suite accept: %s\n", e.what());
-    return kExitBadInput;
-  }
+  });
 }
 
 }  // namespace

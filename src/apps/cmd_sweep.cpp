@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "conav/experiment/batch.hpp"
 #include "conav/io/logs.hpp"
 #include "conav/experiment/sweep.hpp"
@@ -74,6 +75,9 @@ void record(experiment::SweepRow& row, const experiment::BatchResult& batch) {
   row.done = true;
 }
 
+/// The lines `conav sweep` prints when every cell is done: the cells' outcomes and where the tables are.
+void printSweepSummary(const SweepArgs& a, std::size_t cells, int skipped, const std::vector<experiment::SweepRow>& rows);
+
 int runSweepCmd(const SweepArgs& a) {
   std::vector<experiment::SweepAxis> axes;
   std::vector<experiment::SweepCell> cells;
@@ -130,7 +134,7 @@ int runSweepCmd(const SweepArgs& a) {
   };
   int skipped = 0;
   installStopHandlers();
-  try {
+  return exitCodeOf<io::OutputError, experiment::BatchError>("conav sweep", [&] {
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (stopRequests().load() > 0) {  // stopped between two cells: the next one is not started
         writeTables();
@@ -162,22 +166,20 @@ int runSweepCmd(const SweepArgs& a) {
       writeTables();  // after every cell: the table so far is on disk
     }
     writeTables();
-  } catch (const io::OutputError& e) {
-    std::fprintf(stderr, "conav sweep: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const experiment::BatchError& e) {
-    std::fprintf(stderr, "conav sweep: %s\n", e.what());
-    return kExitBadInput;
-  }
+    printSweepSummary(a, cells.size(), skipped, rows);
+    return 0;
+  });
+}
+
+void printSweepSummary(const SweepArgs& a, std::size_t cells, int skipped, const std::vector<experiment::SweepRow>& rows) {
   double wall = 0.0;
   for (const auto& r : rows) wall += r.elapsed_s > 0 ? r.elapsed_s : 0.0;
-  std::printf("conav sweep: %zu cells x %d trials (%d complete already, skipped), %s of batches\n", cells.size(),
+  std::printf("conav sweep: %zu cells x %d trials (%d complete already, skipped), %s of batches\n", cells,
               a.trials, skipped, seconds(wall).c_str());
   for (const auto& r : rows)
     std::printf("  %-60s reached %d/%d, collided %d, timed out %d, closest %.3f m\n", r.cell.dir.c_str(),
                 r.agg.reached_goal, r.agg.trials, r.agg.collisions, r.agg.timeouts, r.agg.min_obstacle_distance);
   std::printf("  wrote %s/{sweep.csv,sweep.md,sweep.json} and a batch folder per cell\n", a.out.c_str());
-  return 0;
 }
 
 }  // namespace
