@@ -204,9 +204,8 @@ std::string slug(const std::string& s) {
   return o;
 }
 
-/// report.md and the plots; throws OutputError.
-void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& dirs, const std::string& out,
-                 const std::string& sweeps) {
+/// Orders the batches by plant, operator and condition, and numbers labels that would repeat.
+void sortAndLabel(std::vector<Loaded>& loaded) {
   std::stable_sort(loaded.begin(), loaded.end(), [](const Loaded& a, const Loaded& b) {
     const auto& ma = a.batch.meta;
     const auto& mb = b.batch.meta;
@@ -218,13 +217,32 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
   for (auto& l : loaded)
     if (++label_count[l.label] > 1) l.label += " #" + std::to_string(label_count[l.label]);
 
+}
+
+/// The distance axis every histogram shares (m).
+double distanceAxis(const std::vector<Loaded>& loaded) {
   // One distance axis for every plot, so that the conditions compare at a glance; what lies
   // beyond 0.6 m (far from every obstacle) is not the interesting part.
   double x_max = 0.3;
   for (const auto& l : loaded)
     for (const auto& t : l.batch.trials) x_max = std::max(x_max, t.summary.min_obstacle_distance + 0.01);
   x_max = std::min(0.6, std::ceil(x_max / 0.05) * 0.05);
+  return x_max;
+}
 
+/// The batches grouped by plant (and operator, when not the pilot), in the order of `loaded`.
+using PlantGroups = std::map<std::string, std::vector<const Loaded*>>;
+
+PlantGroups byPlant(const std::vector<Loaded>& loaded) {
+  PlantGroups by_plant;
+  for (const auto& l : loaded)
+    by_plant[l.batch.meta.plant + (l.batch.meta.op == "pilot" ? "" : " " + l.batch.meta.op)].push_back(&l);
+  return by_plant;
+}
+
+/// The title, the outcome table, the failed acceptance checks and the outcome bars (out/outcomes.*).
+std::string outcomesSection(const std::vector<Loaded>& loaded, const std::vector<std::string>& dirs,
+                            const std::string& out, const std::string& sweeps) {
   std::string r = "# conav batch report\n\n";
   r += "Written by `conav report";
   for (const auto& d : dirs) r += " " + d;
@@ -269,10 +287,12 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
          [&](plot::Painter& p) { plot::drawOutcomeBars(p, {8, 6, 466, 58 + 28.0 * static_cast<double>(bars.size())}, "Outcomes", bars); });
   r += "\n![Outcomes](outcomes.png)\n";
 
-  std::map<std::string, std::vector<const Loaded*>> by_plant;
-  for (const auto& l : loaded)
-    by_plant[l.batch.meta.plant + (l.batch.meta.op == "pilot" ? "" : " " + l.batch.meta.op)].push_back(&l);
+  return r;
+}
 
+/// A table of closest-approach histograms per plant (out/hist-*.*).
+std::string histogramsSection(const PlantGroups& by_plant, double x_max, const std::string& out) {
+  std::string r;
   r += "\n## Minimum obstacle distance\n\n";
   r += "One count per trial (bins of 1 cm, the same distance axis in every plot, larger distances in the last "
        "bin). Red line: the Proposition 3 bound; grey dashed: "
@@ -292,6 +312,12 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
     r += "\n\n";
   }
 
+  return r;
+}
+
+/// Per plant: the side-by-side comparison of conditions and each batch's montage (out/compare-*.*, montage-*.*).
+std::string trajectoriesSection(const PlantGroups& by_plant, const std::string& out) {
+  std::string r;
   r += "## Trajectories\n\n";
   r += "Top-down, y up. Grey discs: obstacles; light grey: the f_c activation band lambda_a around them; green: "
        "start and heading; red cross and circle: goal and the pilot's stop distance; blue: the robot's path; a red "
@@ -318,6 +344,12 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
     }
   }
 
+  return r;
+}
+
+/// The first failed trials of each batch with their replay commands.
+std::string failuresSection(const std::vector<Loaded>& loaded) {
+  std::string r;
   r += "## Failures\n\n";
   bool any = false;
   for (const auto& l : loaded) {
@@ -338,6 +370,12 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
   }
   if (!any) r += "None: every trial reached the goal.\n\n";
 
+  return r;
+}
+
+/// Where each batch came from: directory, config, choices, seeds, shard, wall time, threads.
+std::string runsSection(const std::vector<Loaded>& loaded) {
+  std::string r;
   r += "## Runs\n\n| directory | config (hash) | plant | operator | planner | condition | seeds | shard | wall | "
        "threads |\n|---|---|---|---|---|---|---|---|--:|--:|\n";
   for (const auto& l : loaded) {
@@ -350,6 +388,20 @@ void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& di
          (l.batch.elapsed_s >= 0 ? fmt("%.1f s", l.batch.elapsed_s) : "–") + " | " +
          (m.jobs > 0 ? std::to_string(m.jobs) : "–") + " |\n";
   }
+  return r;
+}
+
+/// report.md and the plots; throws OutputError.
+void writeReport(std::vector<Loaded>& loaded, const std::vector<std::string>& dirs, const std::string& out,
+                 const std::string& sweeps) {
+  sortAndLabel(loaded);
+  const double x_max = distanceAxis(loaded);
+  const PlantGroups by_plant = byPlant(loaded);
+  std::string r = outcomesSection(loaded, dirs, out, sweeps);
+  r += histogramsSection(by_plant, x_max, out);
+  r += trajectoriesSection(by_plant, out);
+  r += failuresSection(loaded);
+  r += runsSection(loaded);
   io::writeFileAtomic(fs::path(out) / "report.md", r);
 }
 
