@@ -223,11 +223,8 @@ class Checker {
   std::vector<ParamError>& out_;
 };
 
-}  // namespace
-
-std::vector<ParamError> validate(const Params& p) {
-  std::vector<ParamError> errors;
-  Checker c(p, errors);
+/// Every value is a finite number; reports each that is not and returns whether all are.
+bool checkFinite(const Params& p, Checker& c) {
   bool all_finite = true;
   for (const auto& info : paramTable()) {
     if (!std::isfinite(paramValue(p, info))) {
@@ -235,8 +232,11 @@ std::vector<ParamError> validate(const Params& p) {
       all_finite = false;
     }
   }
-  if (!all_finite) return errors;  // the relational rules are meaningless with NaN/inf
+  return all_finite;
+}
 
+/// Each value within the physical range of its unit.
+void checkRanges(const Params& p, Checker& c) {
   // Physical ranges by unit: far outside them a value is a typo or a unit mistake (mm for m, ms for s).
   struct Range {
     const char* unit;
@@ -255,7 +255,10 @@ std::vector<ParamError> validate(const Params& p) {
         c.fail(info.key, "must be within +-" + num(r.max) + " " + r.unit + " (" + r.why +
                              "; a larger value is out of any physical range)");
   }
+}
 
+/// The signs of the gains, lengths and times, the choices, and the hand model's limits.
+void checkSigns(const Params& p, Checker& c) {
   for (const char* key : {"control_law.k_phi", "control_law.k_delta", "control_law.lambda", "robot.radius",
                           "robot.v_max", "robot.a_max", "robot.w_max", "guidance.k", "guidance.lambda_a",
                           "guidance.detection_radius", "guidance.angular_gain", "guidance.path_irrelevance",
@@ -284,7 +287,10 @@ std::vector<ParamError> validate(const Params& p) {
   }
   if (p.stylus.reaction_delay > 1.0) c.fail("stylus.reaction_delay", "must be <= 1 s (a human reacts in 0.1-0.3 s)");
   if (p.stylus.force_gain > 5.0) c.fail("stylus.force_gain", "must be <= 5 (a hand that amplifies the force fivefold)");
+}
 
+/// The latency model: delays, rates and the dropout probability.
+void checkLatency(const Params& p, Checker& c) {
   const LatencyParams& lat = p.latency;
   for (const char* key : {"latency.plan_min", "latency.plan_max", "latency.force_rate", "latency.pose_delay",
                           "latency.pose_rate", "latency.pose_noise", "latency.pose_noise_theta", "latency.pose_dropout",
@@ -297,7 +303,10 @@ std::vector<ParamError> validate(const Params& p) {
     if (c.v(key) * p.sim.dt > 1.0 + 1e-9)
       c.fail(key, "must be <= 1 / sim.dt = " + num(1.0 / p.sim.dt) + " Hz (0: every step), nothing runs faster than the physics");
   if (lat.pose_dropout >= 1.0) c.fail("latency.pose_dropout", "must be < 1 (1 loses every measurement)");
+}
 
+/// The planner's iteration counts, replanning, the f_c lead and the supervisor.
+void checkPlanningAndSupervisor(const Params& p, Checker& c) {
   if (p.planner.iterations < 1) c.fail("planner.iterations", "must be an integer >= 1");
   if (p.sim.replan == ReplanMode::Event && p.sim.replan_max_period < p.sim.replan_period)
     c.fail("sim.replan_max_period", "must be >= sim.replan_period = " + num(p.sim.replan_period) +
@@ -311,7 +320,10 @@ std::vector<ParamError> validate(const Params& p) {
     c.fail("supervisor.stop_distance", "must be > robot.radius = " + num(p.robot.radius) + " (the distance it defends)");
   if (p.supervisor.rate * p.sim.dt > 1.0)
     c.fail("supervisor.rate", "must be <= 1 / sim.dt = " + num(1.0 / p.sim.dt) + " or one step overshoots the limit");
+}
 
+/// The random scene protocol: counts, radii and room in the arena.
+void checkProtocol(const Params& p, Checker& c) {
   const ProtocolParams& pr = p.protocol;
   if (pr.obstacles < 0 || pr.obstacles > 1000) c.fail("protocol.obstacles", "must be an integer in [0, 1000]");
   if (pr.max_radius < pr.min_radius)
@@ -323,10 +335,17 @@ std::vector<ParamError> validate(const Params& p) {
                                           " m, or no start and goal can be placed");
   if (pr.arena_width > 0.0 && pr.arena_height > 0.0 && 2.0 * pr.min_radius >= std::min(pr.arena_width, pr.arena_height))
     c.fail("protocol.min_radius", "must leave room in the arena: 2 x min_radius < min(arena_width, arena_height)");
+}
+
+/// The planner's steering cone and goal bias.
+void checkPlannerShape(const Params& p, Checker& c) {
   if (p.planner.psi <= 0.0 || p.planner.psi > kPi) c.fail("planner.psi", "must lie in (0, pi]");
   if (p.planner.goal_bias < 0.0 || p.planner.goal_bias > 1.0)
     c.fail("planner.goal_bias", "must lie in [0, 1]");
+}
 
+/// The guidance thresholds and the detection radius against the braking reach.
+void checkGuidance(const Params& p, Checker& c) {
   const auto& g = p.guidance;
   if (g.c_min < 0.0) c.fail("guidance.c_min", "must be >= 0 (rule 0 <= C_min < C_max <= C_act)");
   if (!(g.c_min < g.c_max))
@@ -345,7 +364,11 @@ std::vector<ParamError> validate(const Params& p) {
              "must be >= guidance.lambda_a + robot.v_max * guidance.fc_lead_time + robot.v_max^2 / (2 robot.a_max) = " +
                  num(reach) + " or f_c on a plant with inertia misses an obstacle it must brake for");
   }
+}
 
+/// Section III's safety margin and Proposition 3's gain and bound.
+void checkSafetyMargins(const Params& p, Checker& c) {
+  const GuidanceParams& g = p.guidance;
   // Section III: λ_sf_obs > v_max Δt + R, or one step can carry the robot into an obstacle.
   const double sf_min = p.robot.v_max * p.sim.dt + p.robot.radius;
   if (!(p.planner.lambda_sf_obs > sf_min))
@@ -365,6 +388,22 @@ std::vector<ParamError> validate(const Params& p) {
                                " which must exceed robot.radius = " + num(p.robot.radius) +
                                " (raise k or lambda_a, or lower pilot.speed)");
   }
+}
+
+}  // namespace
+
+std::vector<ParamError> validate(const Params& p) {
+  std::vector<ParamError> errors;
+  Checker c(p, errors);
+  if (!checkFinite(p, c)) return errors;  // the relational rules are meaningless with NaN/inf
+  checkRanges(p, c);
+  checkSigns(p, c);
+  checkLatency(p, c);
+  checkPlanningAndSupervisor(p, c);
+  checkProtocol(p, c);
+  checkPlannerShape(p, c);
+  checkGuidance(p, c);
+  checkSafetyMargins(p, c);
   return errors;
 }
 
