@@ -292,12 +292,10 @@ std::string outcomesSection(const std::vector<Loaded>& loaded, const std::vector
 
 /// A table of closest-approach histograms per plant (out/hist-*.*).
 std::string histogramsSection(const PlantGroups& by_plant, double x_max, const std::string& out) {
-  std::string r;
-  r += "\n## Minimum obstacle distance\n\n";
-  r += "One count per trial (bins of 1 cm, the same distance axis in every plot, larger distances in the last "
-       "bin). Red line: the Proposition 3 bound; grey dashed: "
-       "the robot radius R (contact); green dashed: the paper's minimum, 0.19 m. Red bars: trials that did not reach "
-       "the goal.\n\n";
+  std::string r = "\n## Minimum obstacle distance\n\nOne count per trial (bins of 1 cm, the same distance axis in "
+                  "every plot, larger distances in the last bin). Red line: the Proposition 3 bound; grey dashed: "
+                  "the robot radius R (contact); green dashed: the paper's minimum, 0.19 m. Red bars: trials that "
+                  "did not reach the goal.\n\n";
   for (const auto& [plant, group] : by_plant) {
     r += "### " + plant + "\n\n|";
     for (const auto* l : group) r += " " + l->batch.meta.condition + " |";
@@ -311,18 +309,16 @@ std::string histogramsSection(const PlantGroups& by_plant, double x_max, const s
     }
     r += "\n\n";
   }
-
   return r;
 }
 
 /// Per plant: the side-by-side comparison of conditions and each batch's montage (out/compare-*.*, montage-*.*).
 std::string trajectoriesSection(const PlantGroups& by_plant, const std::string& out) {
-  std::string r;
-  r += "## Trajectories\n\n";
-  r += "Top-down, y up. Grey discs: obstacles; light grey: the f_c activation band lambda_a around them; green: "
-       "start and heading; red cross and circle: goal and the pilot's stop distance; blue: the robot's path; a red "
-       "ring marks where a failed trial ended; axes in metres with a scale bar. Tiles: failures first, then the "
-       "closest passes. Every figure is also a PDF next to its PNG.\n\n";
+  std::string r = "## Trajectories\n\nTop-down, y up. Grey discs: obstacles; light grey: the f_c activation band "
+                  "lambda_a around them; green: start and heading; red cross and circle: goal and the pilot's stop "
+                  "distance; blue: the robot's path; a red ring marks where a failed trial ended; axes in metres "
+                  "with a scale bar. Tiles: failures first, then the closest passes. Every figure is also a PDF next "
+                  "to its PNG.\n\n";
   for (const auto& [plant, group] : by_plant) {
     if (group.size() > 1) {
       const std::string png = "compare-" + slug(plant) + ".png";
