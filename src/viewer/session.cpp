@@ -32,6 +32,12 @@ rt::PacerOptions pacerOptions(const SessionConfig& c) {
   return o;
 }
 
+/// Copies the named members of `from` into `to`: the frame's plain fields, which a snapshot takes whole.
+template <class T, class... Member>
+void copyMembers(T& to, const T& from, Member T::*... member) {
+  ((to.*member = from.*member), ...);
+}
+
 }  // namespace
 
 const char* toString(Schedule s) { return s == Schedule::Realtime ? "realtime" : "deterministic"; }
@@ -163,31 +169,13 @@ void Session::snapshot(FrameState& out) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const FrameState& s = shared_;
   if (out.generation != s.generation) out.scenario = s.scenario;
-  out.generation = s.generation;
-  out.t = s.t;
-  out.step = s.step;
-  out.plant = s.plant;
-  out.user = s.user;
-  out.command = s.command;
-  out.guidance = s.guidance;
   if (out.path_version != s.path_version) out.path = s.path;
-  out.path_version = s.path_version;
-  out.active = s.active;
-  out.qpos = s.qpos;
-  out.paused = s.paused;
-  out.ended = s.ended;
-  out.outcome = s.outcome;
-  out.mode = s.mode;
-  out.input = s.input;
-  out.speed = s.speed;
-  out.recording = s.recording;
-  out.message = s.message;
-  out.stats = s.stats;
-  out.plan_failures = s.plan_failures;
-  out.has_plan = s.has_plan;
-  out.plan_status = s.plan_status;
-  out.plans = s.plans;
-  out.message_id = s.message_id;
+  // Everything but the scenario, the path and the histories, which are copied only when they changed.
+  using F = FrameState;
+  copyMembers(out, s, &F::generation, &F::t, &F::step, &F::plant, &F::user, &F::command, &F::guidance, &F::path_version,
+              &F::active, &F::qpos, &F::paused, &F::ended, &F::outcome, &F::mode, &F::input, &F::speed,
+              &F::recording, &F::message, &F::stats, &F::plan_failures, &F::has_plan, &F::plan_status, &F::plans,
+              &F::message_id);
   // Histories are append-only within an episode: copy only what is new.
   if (out.episode != s.episode || out.trajectory.size() > s.trajectory.size() || out.plot_t.size() > s.plot_t.size() ||
       out.plot_f.size() > s.plot_f.size()) {
