@@ -62,29 +62,22 @@ void RosHapticOperator::onStylus(const ::ros::MessageEvent<const geometry_msgs::
       std::snprintf(last_detail_, sizeof last_detail_, "non-finite value: position [%g, %g, %g]", p.x, p.y, p.z);
     }
   }
-  std::memcpy(s.detail, last_detail_, sizeof s.detail);
   std::snprintf(s.frame, sizeof s.frame, "%s", msg->header.frame_id.c_str());
-  s.sequence = ++cb_sequence_;
-  s.messages = cb_messages_;
-  s.invalid = cb_invalid_;
+  rt::stampSample(s, cb_sequence_, cb_messages_, cb_invalid_, last_detail_);
   samples_.publish();
 }
 
 const rt::StreamHealth& RosHapticOperator::poll() {
-  if (samples_.update()) {
-    const Sample& s = samples_.front();
-    if (rt::foldSample(s, seen_sequence_, health_)) {
-      if (s.valid) {
-        position_ = s.position;
-        if (options_.capture_center && !center_captured_) {
-          mapping_.center = position_;
-          center_captured_ = true;
-          log::info("conav-ros", log::format("stylus centre captured at [%.4f, %.4f, %.4f] m", position_.x(),
-                                             position_.y(), position_.z()));
-        }
-        if (frame_.empty() && s.frame[0] != '\0') frame_ = s.frame;  // once: no allocation afterwards
-      }
+  const Sample* s = rt::takeNewSample(samples_, seen_sequence_, health_);
+  if (s != nullptr && s->valid) {
+    position_ = s->position;
+    if (options_.capture_center && !center_captured_) {
+      mapping_.center = position_;
+      center_captured_ = true;
+      log::info("conav-ros", log::format("stylus centre captured at [%.4f, %.4f, %.4f] m", position_.x(),
+                                         position_.y(), position_.z()));
     }
+    if (frame_.empty() && s->frame[0] != '\0') frame_ = s->frame;  // once: no allocation afterwards
   }
   return health_;
 }

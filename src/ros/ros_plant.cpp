@@ -46,26 +46,19 @@ void RosPlant::onPose(const ::ros::MessageEvent<const geometry_msgs::PoseStamped
   } else {
     ++cb_invalid_;  // skipped: the next valid pose differentiates against the last valid one
   }
-  std::memcpy(s.detail, last_detail_, sizeof s.detail);  // the newest invalid message's fault
-  s.sequence = ++cb_sequence_;
-  s.messages = cb_messages_;
-  s.invalid = cb_invalid_;
+  rt::stampSample(s, cb_sequence_, cb_messages_, cb_invalid_, last_detail_);  // with the newest invalid message's fault
   samples_.publish();
 }
 
 const rt::StreamHealth& RosPlant::poll() {
-  if (samples_.update()) {
-    const Sample& s = samples_.front();
-    if (rt::foldSample(s, seen_sequence_, health_)) {
-      if (s.valid) {
-        state_.pose = s.pose;
-        state_.velocity = s.velocity.rate;
-        state_.twist = s.velocity.twist;
-        pending_latency_ = true;
-        pending_receipt_ = s.receipt;
-        pending_stamp_age_ = s.stamp_age_s;
-      }
-    }
+  const Sample* s = rt::takeNewSample(samples_, seen_sequence_, health_);
+  if (s != nullptr && s->valid) {
+    state_.pose = s->pose;
+    state_.velocity = s->velocity.rate;
+    state_.twist = s->velocity.twist;
+    pending_latency_ = true;
+    pending_receipt_ = s->receipt;
+    pending_stamp_age_ = s->stamp_age_s;
   }
   // Contact against the current obstacles (projected, so the pose is all we have).
   double clearance = std::numeric_limits<double>::infinity();

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "conav/rt/clock.hpp"
 
@@ -37,6 +38,27 @@ bool foldSample(const Sample& s, std::uint64_t& seen_sequence, StreamHealth& hea
   health.invalid_messages = s.invalid;
   if (!health.valid) std::memcpy(health.detail, s.detail, sizeof health.detail);
   return true;
+}
+
+/// The callback's side of foldSample: writes the stream's counters and the newest fault into `s`, the
+/// sample about to be published, and numbers it (`sequence` counts the published samples).
+template <class Sample>
+void stampSample(Sample& s, std::uint64_t& sequence, std::uint64_t messages, std::uint64_t invalid,
+                 const char* detail) {
+  std::memcpy(s.detail, detail, sizeof s.detail);
+  s.sequence = ++sequence;
+  s.messages = messages;
+  s.invalid = invalid;
+}
+
+/// Loop thread: takes the newest sample `buffer` published and folds it into `health`; returns it when it is
+/// new, nullptr when nothing arrived since the last call.
+template <class Buffer>
+auto takeNewSample(Buffer& buffer, std::uint64_t& seen_sequence, StreamHealth& health)
+    -> const std::remove_reference_t<decltype(buffer.front())>* {
+  if (!buffer.update()) return nullptr;
+  const auto& s = buffer.front();
+  return foldSample(s, seen_sequence, health) ? &s : nullptr;
 }
 
 class LiveInput {
