@@ -31,25 +31,25 @@ constexpr int kMaxGridLines = 200;
 
 }  // namespace
 
+// The cameras' names, in the order of enum Camera: toString, parseCamera and the CLI's check all read them.
 const std::vector<std::string>& cameraNames() {
   static const std::vector<std::string> n{"top", "chase", "stylus"};
   return n;
 }
 
 const char* toString(Camera c) {
-  switch (c) {
-    case Camera::Top: return "top";
-    case Camera::Chase: return "chase";
-    case Camera::Stylus: return "stylus";
-  }
-  return "top";
+  const auto i = static_cast<std::size_t>(c);
+  return i < cameraNames().size() ? cameraNames()[i].c_str() : "top";
 }
 
 Camera parseCamera(const std::string& name) {
-  if (name == "top") return Camera::Top;
-  if (name == "chase") return Camera::Chase;
-  if (name == "stylus") return Camera::Stylus;
-  throw std::invalid_argument("unknown camera '" + name + "' (expected one of: top, chase, stylus)");
+  const std::vector<std::string>& names = cameraNames();
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (name == names[i]) return static_cast<Camera>(i);
+    list += (i > 0 ? ", " : "") + names[i];
+  }
+  throw std::invalid_argument("unknown camera '" + name + "' (expected one of: " + list + ")");
 }
 
 void checkResolution(int width, int height) {
