@@ -5,11 +5,20 @@
 
 namespace conav::render {
 
+OverlayState startOverlay(const io::Scenario& scenario, const core::Params& params) {
+  OverlayState s;
+  s.start = scenario.start;
+  s.goal = scenario.goal;
+  s.pose = scenario.start;
+  s.stop_distance = params.pilot.stop_distance;
+  s.detection_radius = params.guidance.detection_radius;
+  s.robot_radius = params.robot.radius;
+  s.angular_gain = params.guidance.angular_gain;
+  return s;
+}
+
 EpisodeTrace::EpisodeTrace(const io::Scenario& scenario, const core::Params& params, TraceOptions options)
-    : params_(params), options_(options) {
-  state_.start = scenario.start;
-  state_.goal = scenario.goal;
-  state_.pose = scenario.start;
+    : params_(params), options_(options), state_(startOverlay(scenario, params)) {
   if (scenario.arena) {
     state_.has_arena = true;
     state_.arena_xmin = scenario.arena->xmin;
@@ -17,10 +26,6 @@ EpisodeTrace::EpisodeTrace(const io::Scenario& scenario, const core::Params& par
     state_.arena_ymin = scenario.arena->ymin;
     state_.arena_ymax = scenario.arena->ymax;
   }
-  state_.stop_distance = params.pilot.stop_distance;
-  state_.detection_radius = params.guidance.detection_radius;
-  state_.robot_radius = params.robot.radius;
-  state_.angular_gain = params.guidance.angular_gain;
   // Sample on step counts, not on accumulated times: exact in both replay and live runs.
   const double dt = params.sim.dt;
   plot_every_ = std::max<std::int64_t>(1, std::llround(options_.plot_period / dt));

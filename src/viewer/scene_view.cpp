@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "conav/render/episode_trace.hpp"
 #include "widgets.hpp"
 
 namespace conav::viewer {
@@ -56,14 +57,7 @@ void SceneView::build(const io::Scenario& sc, ViewCamera& camera) {
   stylus_x_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "stylus_x")];
   stylus_y_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "stylus_y")];
   camera.reset(m, sc);
-  ostate_ = render::OverlayState{};
-  ostate_.start = sc.start;
-  ostate_.goal = sc.goal;
-  ostate_.pose = sc.start;
-  ostate_.stop_distance = params_.pilot.stop_distance;
-  ostate_.detection_radius = params_.guidance.detection_radius;
-  ostate_.robot_radius = params_.robot.radius;
-  ostate_.angular_gain = params_.guidance.angular_gain;
+  ostate_ = render::startOverlay(sc, params_);
   path_version_ = static_cast<std::uint64_t>(-1);
 }
 

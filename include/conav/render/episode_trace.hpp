@@ -22,6 +22,10 @@ struct TraceOptions {
   double mark_min_force = 0.05;      ///< no arrow where |f| is below this
 };
 
+/// The overlay of an episode before its first step: the robot at the start, the goal, and the radii and gain
+/// the overlays draw with (the pilot's stop distance, the detection radius, the robot's radius, the angular gain).
+OverlayState startOverlay(const io::Scenario& scenario, const core::Params& params);
+
 class EpisodeTrace {
  public:
   EpisodeTrace(const io::Scenario& scenario, const core::Params& params, TraceOptions options = {});
