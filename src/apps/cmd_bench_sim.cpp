@@ -40,15 +40,17 @@ int benchSim(const BenchSimArgs& a) {
   if (!a.json)
     std::printf("%-10s %-8s %12s %12s %16s %10s %14s %s\n", "plant", "operator", "RTF median", "RTF p99-low",
                 "RTF w/o planner", "plan ms", "planner ms/s", "outcome");
-  for (const auto& [plant, op] : std::vector<std::pair<std::string, std::string>>{
-           {"kinematic", "pilot"}, {"mujoco", "pilot"}, {"mujoco", "stylus"}}) {
+  for (const auto& [plant, op] : std::vector<std::pair<io::PlantKind, io::OperatorKind>>{
+           {io::PlantKind::Kinematic, io::OperatorKind::Pilot},
+           {io::PlantKind::Mujoco, io::OperatorKind::Pilot},
+           {io::PlantKind::Mujoco, io::OperatorKind::Stylus}}) {
     io::EpisodeSpec spec = base;
     spec.plant = plant;
     spec.op = op;
     std::vector<double> rtf, rtf_physics, plan_ms, plan_ms_per_s;
     io::EpisodeSummary last;
     for (int r = 0; r < a.repetitions; ++r) {
-      std::fprintf(stderr, "\rconav bench sim: %s/%s %d/%d", plant.c_str(), op.c_str(), r + 1, a.repetitions);
+      std::fprintf(stderr, "\rconav bench sim: %s/%s %d/%d", io::name(plant), io::name(op), r + 1, a.repetitions);
       last = sim::runEpisode(spec);
       const double plan_s = std::accumulate(last.plan_times_s.begin(), last.plan_times_s.end(), 0.0);
       rtf.push_back(last.duration_s / last.wall_s);
@@ -61,8 +63,8 @@ int benchSim(const BenchSimArgs& a) {
     const double med = io::percentile(rtf, 50), low = io::percentile(rtf, 1);
     const double med_phys = io::percentile(rtf_physics, 50), plan_med = io::percentile(plan_ms, 50);
     const double per_s = io::percentile(plan_ms_per_s, 50);
-    out["results"].push_back({{"plant", plant},
-                              {"operator", op},
+    out["results"].push_back({{"plant", io::name(plant)},
+                              {"operator", io::name(op)},
                               {"sim_seconds", last.duration_s},
                               {"steps", last.steps},
                               {"plans", last.plans},
@@ -74,7 +76,7 @@ int benchSim(const BenchSimArgs& a) {
                               {"planner_ms_per_sim_s_median", per_s},
                               {"outcome", io::toString(last.outcome)}});
     if (!a.json)
-      std::printf("%-10s %-8s %11.1fx %11.1fx %15.1fx %10.2f %14.2f %s\n", plant.c_str(), op.c_str(), med, low,
+      std::printf("%-10s %-8s %11.1fx %11.1fx %15.1fx %10.2f %14.2f %s\n", io::name(plant), io::name(op), med, low,
                   med_phys, plan_med, per_s, io::toString(last.outcome));
   }
   if (a.json) std::printf("%s\n", out.dump(2).c_str());

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "choice_option.hpp"
 #include "commands.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/plot/plot.hpp"
@@ -31,19 +32,15 @@ void addEpisodeOptions(CLI::App* sub, EpisodeArgs& a, bool with_scenario) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--protocol", a.protocol, protocolHelp());
   addSetOption(sub, a.sets);
-  sub->add_option("--plant", a.plant, "what is driven: kinematic (eq. 8, the paper's model), mujoco (Jetbot physics)")->check(CLI::IsMember(io::plantNames()))->capture_default_str();
-  sub->add_option("--operator", a.op, "who steers: pilot (eq. 9 virtual pilot), stylus (the pilot's hand on the MuJoCo stylus)")
-      ->check(CLI::IsMember(io::operatorNames()))
-      ->capture_default_str();
-  sub->add_option("--condition", a.condition,
-                  "which forces are fed back: proposed (f_c + f_o, the paper), collision-only (f_c), none")
-      ->check(CLI::IsMember(io::conditionNames()))
-      ->capture_default_str();
-  sub->add_option("--planner", a.planner,
+  addChoiceOption(sub, "--plant", a.plant, io::parsePlant, io::plantNames(),
+                  "what is driven: kinematic (eq. 8, the paper's model), mujoco (Jetbot physics)");
+  addChoiceOption(sub, "--operator", a.op, io::parseOperator, io::operatorNames(),
+                  "who steers: pilot (eq. 9 virtual pilot), stylus (the pilot's hand on the MuJoCo stylus)");
+  addChoiceOption(sub, "--condition", a.condition, io::parseCondition, io::conditionNames(),
+                  "which forces are fed back: proposed (f_c + f_o, the paper), collision-only (f_c), none");
+  addChoiceOption(sub, "--planner", a.planner, io::parsePlanner, io::plannerNames(),
                   "local planner: nh-rrt (the paper's NH-RRT*), rs-rrt (OMPL RRT* on Reeds-Shepp, baseline; "
-                  "wall-clock budget, so not deterministic), direct (one control-law rollout)")
-      ->check(CLI::IsMember(io::plannerNames()))
-      ->capture_default_str();
+                  "wall-clock budget, so not deterministic), direct (one control-law rollout)");
 }
 
 std::string protocolHelp() {

@@ -32,7 +32,11 @@ struct Registry {
 
 /// The options every episode-running command shares (run, batch, render's live mode).
 struct EpisodeArgs {
-  std::string config, scenario, plant = "kinematic", op = "pilot", planner = "nh-rrt", condition = "proposed";
+  std::string config, scenario;
+  io::PlantKind plant = io::PlantKind::Kinematic;
+  io::OperatorKind op = io::OperatorKind::Pilot;
+  io::PlannerKind planner = io::PlannerKind::NhRrt;
+  core::GuidanceMode condition = core::GuidanceMode::Proposed;
   std::string protocol;  ///< --protocol: a named preset for the random scene's protocol section; empty: the config's
   std::vector<std::string> sets;  ///< --set KEY=VALUE, in order, after the file and --protocol
   std::int64_t seed = -1;

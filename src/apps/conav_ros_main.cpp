@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "choice_option.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/version.hpp"
 #include "conav/core/nh_rrt_star.hpp"
@@ -82,7 +83,8 @@ conav::rt::Vec3 parseCenter(const std::string& text, bool& capture) {
 
 /// Everything the command line sets.
 struct Cli {
-  std::string config, scenario_file, out, condition = "proposed";
+  std::string config, scenario_file, out;
+  conav::core::GuidanceMode condition = conav::core::GuidanceMode::Proposed;
   std::int64_t seed = 1;
   double timeout = -1.0, wait_timeout = 0.0, rate = -1.0, max_age = 0.1, planner_budget = -1.0, planner_period = -1.0;
   int rt_priority = 0;
@@ -116,9 +118,8 @@ void addRunOptions(CLI::App& app, Cli& c) {
                  "stylus (the virtual pilot's hand on the MuJoCo stylus)")
       ->check(CLI::IsMember(operators))
       ->capture_default_str();
-  app.add_option("--condition", c.condition, "forces fed back: proposed (f_c + f_o), collision-only, none")
-      ->check(CLI::IsMember(conav::sim::conditionNames()))
-      ->capture_default_str();
+  conav::app::addChoiceOption(&app, "--condition", c.condition, conav::io::parseCondition,
+                              conav::io::conditionNames(), "forces fed back: proposed (f_c + f_o), collision-only, none");
   app.add_option("--timeout", c.timeout, "episode time limit (s); default sim.timeout of the config");
   app.add_option("--wait-timeout", c.wait_timeout,
                  "give up (exit 3) when the streams are not healthy this long after start (s); 0 waits")
@@ -230,7 +231,6 @@ void loadInputs(Cli& c, Setup& s) {
     throw std::invalid_argument("--yaw-offset and --axle-offset must be finite numbers");
   s.params = conav::config::loadParams(c.config);
   s.scenario = conav::io::loadScenario(c.scenario_file, s.params);
-  s.run_opts.mode = conav::sim::parseCondition(c.condition);
   map.center = parseCenter(c.center, c.haptic_opts.capture_center);
   map.forward = conav::rt::parseAxis(c.forward_axis);
   map.left = conav::rt::parseAxis(c.left_axis);
@@ -271,8 +271,8 @@ void deriveOptions(Cli& c, Setup& s) {
   if (s.real_plant) c.vis.sim_pose_topic.clear();  // the real robot's pose is the motion capture's
   s.spec.params = params;
   s.spec.scenario = s.scenario;
-  s.spec.plant = s.real_plant ? "kinematic" : c.plant_name;
-  s.spec.op = s.real_operator ? "pilot" : c.op_name;
+  s.spec.plant = s.real_plant ? conav::io::PlantKind::Kinematic : conav::io::parsePlant(c.plant_name);
+  s.spec.op = s.real_operator ? conav::io::OperatorKind::Pilot : conav::io::parseOperator(c.op_name);
   s.spec.seed = static_cast<std::uint64_t>(c.seed);
   c.plant_opts.robot_radius = params.robot.radius;
   c.plant_opts.v_max = params.robot.v_max;

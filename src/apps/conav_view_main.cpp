@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "choice_option.hpp"
 #include "conav/version.hpp"
 #include "conav/sim/episode_setup.hpp"
 #include "conav/viewer/live_input.hpp"
@@ -32,20 +33,18 @@ int main(int argc, char** argv) {
                  "seeds the planner; without --scenario also draws a random scenario by the paper's protocol "
                  "(] and [ step through the seeds)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--plant", o.plant, "what is driven: kinematic (eq. 8) or mujoco (Jetbot physics)")
-      ->check(CLI::IsMember(conav::io::plantNames()))
-      ->capture_default_str();
+  conav::app::addChoiceOption(&app, "--plant", o.plant, conav::io::parsePlant, conav::io::plantNames(),
+                              "what is driven: kinematic (eq. 8) or mujoco (Jetbot physics)");
   app.add_option("--input", o.input,
                  "who steers: mouse (drag = the stylus), keyboard (arrows/WASD), gamepad (left stick; falls back to "
                  "the keyboard when none is connected), pilot (the virtual pilot of Section V)")
       ->check(CLI::IsMember(conav::viewer::inputNames()))
       ->capture_default_str();
-  app.add_option("--condition", o.condition, "feedback at start: proposed (f_c + f_o), collision-only, none (G cycles)")
-      ->check(CLI::IsMember(conav::io::conditionNames()))
-      ->capture_default_str();
-  app.add_option("--planner", o.planner, "local planner: nh-rrt, rs-rrt, direct")
-      ->check(CLI::IsMember(conav::io::plannerNames()))
-      ->capture_default_str();
+  conav::app::addChoiceOption(&app, "--condition", o.condition, conav::io::parseCondition,
+                              conav::io::conditionNames(),
+                              "feedback at start: proposed (f_c + f_o), collision-only, none (G cycles)");
+  conav::app::addChoiceOption(&app, "--planner", o.planner, conav::io::parsePlanner, conav::io::plannerNames(),
+                              "local planner: nh-rrt, rs-rrt, direct");
   app.add_option("--schedule", o.schedule,
                  "planner schedule: realtime (own thread, planner.time_budget of wall time per plan) or "
                  "deterministic (conav run's: planner.iterations every sim.replan_period inside the force loop, "

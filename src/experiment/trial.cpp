@@ -41,6 +41,16 @@ bool contains(const std::vector<std::string>& names, const std::string& n) {
   return std::find(names.begin(), names.end(), n) != names.end();
 }
 
+// The batch's names as an episode's choices (checkBatchSpec has checked them).
+EpisodeSpec namedSpec(const BatchMeta& m) {
+  EpisodeSpec es;
+  es.plant = io::parsePlant(m.plant);
+  es.op = io::parseOperator(m.op);
+  es.planner = io::parsePlanner(m.planner);
+  es.condition = io::parseCondition(m.condition);
+  return es;
+}
+
 }  // namespace
 
 void checkBatchSpec(const BatchSpec& spec) {
@@ -105,16 +115,12 @@ void loadBatchScenarios(BatchSpec& spec, const std::vector<std::string>& paths, 
 }
 
 TrialResult runTrial(const BatchSpec& spec, int trial) {
-  EpisodeSpec es;
+  EpisodeSpec es = namedSpec(spec.meta);
   es.params = spec.params;
   es.seed = trialSeed(spec.meta.seed, trial);
   es.scenario = spec.meta.scenarios.empty()
                     ? io::randomScenario(es.seed, spec.params)
                     : spec.scenario_list.at(static_cast<std::size_t>(trial / spec.meta.repeats));
-  es.plant = spec.meta.plant;
-  es.op = spec.meta.op;
-  es.planner = spec.meta.planner;
-  es.condition = spec.meta.condition;
   return recordTrial(trial, es, spec.meta.trajectory_period);
 }
 
@@ -145,10 +151,10 @@ TrialResult errorTrial(int trial, std::uint64_t seed, const std::string& scenari
   r.summary.scenario = scenario;
   r.summary.outcome = Outcome::Error;
   r.summary.min_obstacle_distance = r.summary.min_clearance = std::numeric_limits<double>::infinity();
-  r.summary.plant = names.plant;
-  r.summary.operator_name = names.op;
-  r.summary.planner = names.planner;
-  r.summary.condition = names.condition;
+  r.summary.plant = io::name(names.plant);
+  r.summary.operator_name = io::name(names.op);
+  r.summary.planner = io::name(names.planner);
+  r.summary.condition = io::name(names.condition);
   r.error = what;
   for (char& c : r.error)
     if (c == '\n' || c == '\r') c = ' ';  // one line: trials.csv holds it
@@ -163,16 +169,11 @@ TrialResult runTrialOrError(const BatchSpec& spec, int trial) {
     return spec.run_trial ? spec.run_trial(spec, trial) : runTrial(spec, trial);
   } catch (const std::exception& e) {
     const std::uint64_t seed = trialSeed(spec.meta.seed, trial);
-    EpisodeSpec names;
-    names.plant = spec.meta.plant;
-    names.op = spec.meta.op;
-    names.planner = spec.meta.planner;
-    names.condition = spec.meta.condition;
     return errorTrial(trial, seed,
                       spec.meta.scenarios.empty()
                           ? "random seed " + std::to_string(seed)
                           : spec.meta.scenarios.at(static_cast<std::size_t>(trial / spec.meta.repeats)),
-                      names, e.what());
+                      namedSpec(spec.meta), e.what());
   }
 }
 

@@ -1,5 +1,6 @@
 #include "conav/io/episode_spec.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace conav::io {
@@ -40,11 +41,31 @@ const std::vector<std::string>& conditionNames() {
   return n;
 }
 
-core::GuidanceMode parseCondition(const std::string& c) {
-  if (c == "proposed") return core::GuidanceMode::Proposed;
-  if (c == "collision-only") return core::GuidanceMode::CollisionOnly;
-  if (c == "none") return core::GuidanceMode::None;
-  unknownName("condition", c, conditionNames());
+namespace {
+
+// Each enum lists its choices in the order of its names above, so a name's place is its value; a build
+// without MuJoCo lists fewer names and so accepts fewer choices.
+template <class E>
+E byName(const char* what, const std::string& n, const std::vector<std::string>& names) {
+  const auto it = std::find(names.begin(), names.end(), n);
+  if (it == names.end()) unknownName(what, n, names);
+  return static_cast<E>(it - names.begin());
+}
+
+}  // namespace
+
+PlantKind parsePlant(const std::string& n) { return byName<PlantKind>("plant", n, plantNames()); }
+OperatorKind parseOperator(const std::string& n) { return byName<OperatorKind>("operator", n, operatorNames()); }
+PlannerKind parsePlanner(const std::string& n) { return byName<PlannerKind>("planner", n, plannerNames()); }
+core::GuidanceMode parseCondition(const std::string& n) {
+  return byName<core::GuidanceMode>("condition", n, conditionNames());
+}
+
+const char* name(PlantKind plant) { return plant == PlantKind::Mujoco ? "mujoco" : "kinematic"; }
+const char* name(OperatorKind op) { return op == OperatorKind::Stylus ? "stylus" : "pilot"; }
+const char* name(PlannerKind planner) { return plannerNames()[static_cast<std::size_t>(planner)].c_str(); }
+const char* name(core::GuidanceMode condition) {
+  return conditionNames()[static_cast<std::size_t>(condition)].c_str();
 }
 
 }  // namespace conav::io

@@ -45,10 +45,10 @@ std::vector<GoldenFrame> renderGoldenCase(const GoldenCase& golden, const fs::pa
     throw RenderError(std::string("golden case ") + golden.name + ": " + e.what());
   }
   spec.scenario.source = golden.scenario;  // the caption must not depend on where the tree lives
-  spec.plant = "kinematic";
-  spec.op = "pilot";
-  spec.planner = "nh-rrt";
-  spec.condition = "proposed";
+  spec.plant = io::PlantKind::Kinematic;
+  spec.op = io::OperatorKind::Pilot;
+  spec.planner = io::PlannerKind::NhRrt;
+  spec.condition = core::GuidanceMode::Proposed;
   spec.seed = 1;
 
   RenderOptions options;

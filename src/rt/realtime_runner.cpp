@@ -11,10 +11,11 @@
 #include "conav/core/log.hpp"
 #include "conav/core/obstacles.hpp"
 #include "conav/core/realtime_planner.hpp"
+#include "conav/io/episode_spec.hpp"
+#include "conav/io/logs.hpp"
 #include "conav/rt/pacer.hpp"
 #include "conav/rt/spsc_queue.hpp"
 #include "conav/sim/episode_step.hpp"
-#include "conav/io/logs.hpp"
 
 namespace conav::rt {
 
@@ -180,10 +181,10 @@ RealtimeRunner::Run::Run(RealtimeRunner& runner)
     : r(runner),
       o(runner.options_),
       dt(1.0 / o.rate_hz),
-      plan(o.mode == core::GuidanceMode::Proposed),
+      plan(o.condition == core::GuidanceMode::Proposed),
       wall0(r.clock_.now()),
       watchdog(o.max_age_s),
-      step(r.params_, r.plant_, r.operator_, r.scenario_, o.mode, sim::StepLimits{}),
+      step(r.params_, r.plant_, r.operator_, r.scenario_, o.condition, sim::StepLimits{}),
       planner(r.planner_, r.params_, obstaclesNow(), plannerOptions()),
       plans(planner),
       pacer(r.clock_, [this] {
@@ -220,7 +221,7 @@ sim::EpisodeSummary RealtimeRunner::Run::identity() const {
   id.plant = r.plant_.name();
   id.operator_name = r.operator_.name();
   id.planner = r.planner_.name();
-  id.condition = o.condition;
+  id.condition = io::name(o.condition);
   id.scenario = r.scenario_.source;
   id.protocol = r.scenario_.protocol;
   const double replan_floor = std::max({o.planner_period_s, 0.5 * o.planner_budget_s, 1e-3});

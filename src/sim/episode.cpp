@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "conav/core/obstacles.hpp"
+#include "conav/io/episode_spec.hpp"
 #include "conav/sim/episode_step.hpp"
 #include "conav/sim/latency.hpp"
 
@@ -128,7 +129,7 @@ EpisodeSummary EpisodeRunner::run() {
   const double dt = params_.sim.dt;
   StepLimits limits;
   limits.max_steps = static_cast<std::int64_t>(std::ceil(params_.sim.timeout / dt));
-  EpisodeStep step(params_, plant_, operator_, scenario_, options_.mode, limits);
+  EpisodeStep step(params_, plant_, operator_, scenario_, options_.condition, limits);
   const std::unique_ptr<PlanSource> plans =
       deterministicPlans(params_, planner_, options_.seed, options_.skip_discarded_plans);
 
@@ -137,7 +138,7 @@ EpisodeSummary EpisodeRunner::run() {
   identity.plant = plant_.name();
   identity.operator_name = operator_.name();
   identity.planner = planner_.name();
-  identity.condition = options_.condition;
+  identity.condition = io::name(options_.condition);
   identity.scenario = scenario_.source;
   identity.protocol = scenario_.protocol;
   step.reset(identity);

@@ -14,27 +14,37 @@
 namespace conav::sim {
 
 std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec) {
-  if (spec.plant == "kinematic")
-    return std::make_unique<core::KinematicPlant>(spec.params.robot.radius, spec.scenario.obstacles);
+  switch (spec.plant) {
+    case io::PlantKind::Kinematic:
+      return std::make_unique<core::KinematicPlant>(spec.params.robot.radius, spec.scenario.obstacles);
+    case io::PlantKind::Mujoco:
 #ifdef CONAV_WITH_MUJOCO
-  if (spec.plant == "mujoco") return std::make_unique<MujocoPlant>(spec.scenario, spec.params);
+      return std::make_unique<MujocoPlant>(spec.scenario, spec.params);
 #endif
-  io::unknownName("plant", spec.plant, plantNames());
+      break;
+  }
+  io::unknownName("plant", io::name(spec.plant), plantNames());
 }
 
 std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
-  if (spec.op == "pilot") return std::make_unique<core::ReasonableHumanOperator>(spec.params.pilot);
+  switch (spec.op) {
+    case io::OperatorKind::Pilot: return std::make_unique<core::ReasonableHumanOperator>(spec.params.pilot);
+    case io::OperatorKind::Stylus:
 #ifdef CONAV_WITH_MUJOCO
-  if (spec.op == "stylus") return std::make_unique<StylusOperator>(spec.params, spec.seed);
+      return std::make_unique<StylusOperator>(spec.params, spec.seed);
 #endif
-  io::unknownName("operator", spec.op, operatorNames());
+      break;
+  }
+  io::unknownName("operator", io::name(spec.op), operatorNames());
 }
 
 std::unique_ptr<core::LocalPlanner> makePlanner(const EpisodeSpec& spec) {
-  if (spec.planner == "nh-rrt") return std::make_unique<core::NhRrtStarPlanner>(spec.params);
-  if (spec.planner == "rs-rrt") return std::make_unique<core::ReedsSheppRrtStarPlanner>(spec.params);
-  if (spec.planner == "direct") return std::make_unique<core::DirectRolloutPlanner>(spec.params);
-  io::unknownName("planner", spec.planner, plannerNames());
+  switch (spec.planner) {
+    case io::PlannerKind::NhRrt: return std::make_unique<core::NhRrtStarPlanner>(spec.params);
+    case io::PlannerKind::RsRrt: return std::make_unique<core::ReedsSheppRrtStarPlanner>(spec.params);
+    case io::PlannerKind::Direct: return std::make_unique<core::DirectRolloutPlanner>(spec.params);
+  }
+  io::unknownName("planner", io::name(spec.planner), plannerNames());
 }
 
 EpisodeSummary runEpisode(const EpisodeSpec& spec, const std::vector<EpisodeObserver*>& observers) {
@@ -43,7 +53,6 @@ EpisodeSummary runEpisode(const EpisodeSpec& spec, const std::vector<EpisodeObse
   auto planner = makePlanner(spec);
   EpisodeOptions opt;
   opt.seed = spec.seed;
-  opt.mode = parseCondition(spec.condition);
   opt.condition = spec.condition;
   EpisodeRunner runner(spec.params, *plant, *op, *planner, spec.scenario, opt);
   for (auto* o : observers) runner.addObserver(o);

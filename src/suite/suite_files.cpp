@@ -147,9 +147,23 @@ void readTolerances(const YAML::Node& t, const std::string& src, Tolerances& tol
         unsignedValue(t["plan_failures"], src + "tolerances.plan_failures"), 1000000));
 }
 
+/// The names of a case's choices as the suite file gives them; each case checks and parses its own.
+struct CaseNames {
+  std::string plant, op, planner, condition;
+};
+
+/// `name` as `parse` reads it, or a SuiteError naming `what` and the allowed names.
+template <class E>
+E parseName(const std::string& name, E (*parse)(const std::string&), const std::vector<std::string>& allowed,
+            const std::string& what) {
+  checkName(name, allowed, what);
+  return parse(name);
+}
+
 /// The suite file's `defaults:` (plant, operator, planner, condition) over EpisodeSpec's.
-io::EpisodeSpec readDefaults(const YAML::Node& d, const std::string& src) {
-  io::EpisodeSpec defaults;
+CaseNames readDefaults(const YAML::Node& d, const std::string& src) {
+  const io::EpisodeSpec spec;
+  CaseNames defaults{io::name(spec.plant), io::name(spec.op), io::name(spec.planner), io::name(spec.condition)};
   if (!d) return defaults;
   if (!d.IsMap()) throw SuiteError(src + "defaults: expected a map" + at(d));
   checkKeys(d, {"plant", "operator", "planner", "condition"}, src + "defaults: ");
@@ -165,8 +179,8 @@ io::EpisodeSpec readDefaults(const YAML::Node& d, const std::string& src) {
 std::string Suite::identity() const {
   std::string s;
   for (const Case& c : cases)
-    s += c.name + "\n" + io::dumpScenario(c.spec.scenario) + c.spec.plant + " " + c.spec.op + " " +
-         c.spec.planner + " " + c.spec.condition + " " + std::to_string(c.spec.seed) + "\n" +
+    s += c.name + "\n" + io::dumpScenario(c.spec.scenario) + io::name(c.spec.plant) + " " + io::name(c.spec.op) +
+         " " + io::name(c.spec.planner) + " " + io::name(c.spec.condition) + " " + std::to_string(c.spec.seed) + "\n" +
          config::dumpParams(c.spec.params) + "---\n";
   return s;
 }
@@ -199,7 +213,7 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
   s.config_text = config::dumpParams(s.params);
   if (root["video"]) s.video = parseVideo(scalar(root["video"], src + "video"), src);
   if (const YAML::Node t = root["tolerances"]) readTolerances(t, src, s.tolerances);
-  const io::EpisodeSpec defaults = readDefaults(root["defaults"], src);
+  const CaseNames defaults = readDefaults(root["defaults"], src);
   const YAML::Node cases = root["cases"];
   if (!cases || !cases.IsSequence() || cases.size() == 0)
     throw SuiteError(src + "cases: expected a non-empty list of {name, scenario | random, ...}");
@@ -220,7 +234,6 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
       throw SuiteError(where + "give one of `scenario: FILE` and `random: SEED`");
     if (c["plant"] && c["plants"]) throw SuiteError(where + "give `plant:` or `plants:`, not both");
     Case base;
-    base.spec = defaults;
     base.sets = readSets(c["set"], where);
     base.spec.params = s.params;
     try {
@@ -254,20 +267,19 @@ Suite loadSuite(const fs::path& file, const std::string& config, const std::vect
       throw SuiteError(where + e.what());
     }
     if (c["seed"]) base.spec.seed = unsignedValue(c["seed"], where + "seed");
-    if (c["operator"]) base.spec.op = scalar(c["operator"], where + "operator");
-    if (c["planner"]) base.spec.planner = scalar(c["planner"], where + "planner");
-    if (c["condition"]) base.spec.condition = scalar(c["condition"], where + "condition");
-    checkName(base.spec.op, io::operatorNames(), where + "operator");
-    checkName(base.spec.planner, io::plannerNames(), where + "planner");
-    checkName(base.spec.condition, io::conditionNames(), where + "condition");
+    const std::string op = c["operator"] ? scalar(c["operator"], where + "operator") : defaults.op;
+    const std::string planner = c["planner"] ? scalar(c["planner"], where + "planner") : defaults.planner;
+    const std::string condition = c["condition"] ? scalar(c["condition"], where + "condition") : defaults.condition;
+    base.spec.op = parseName(op, io::parseOperator, io::operatorNames(), where + "operator");
+    base.spec.planner = parseName(planner, io::parsePlanner, io::plannerNames(), where + "planner");
+    base.spec.condition = parseName(condition, io::parseCondition, io::conditionNames(), where + "condition");
     const bool several = static_cast<bool>(c["plants"]);
     const std::vector<std::string> plants =
         several ? names(c["plants"], where + "plants")
                 : std::vector<std::string>{c["plant"] ? scalar(c["plant"], where + "plant") : defaults.plant};
     for (const std::string& plant : plants) {
-      checkName(plant, io::plantNames(), where + "plant");
       Case k = base;
-      k.spec.plant = plant;
+      k.spec.plant = parseName(plant, io::parsePlant, io::plantNames(), where + "plant");
       k.name = several ? name + "-" + plant : name;  // one case per plant
       if (!seen.insert(k.name).second) throw SuiteError(where + "a second case named '" + k.name + "'");
       s.cases.push_back(std::move(k));

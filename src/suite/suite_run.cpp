@@ -34,10 +34,10 @@ CaseMetrics metricsOf(const Case& c, const experiment::TrialResult& r) {
   const io::EpisodeSummary& s = r.summary;
   m.name = c.name;
   m.scene = c.scene;
-  m.plant = c.spec.plant;
-  m.op = c.spec.op;
-  m.planner = c.spec.planner;
-  m.condition = c.spec.condition;
+  m.plant = io::name(c.spec.plant);
+  m.op = io::name(c.spec.op);
+  m.planner = io::name(c.spec.planner);
+  m.condition = io::name(c.spec.condition);
   m.seed = c.spec.seed;
   m.sets = c.sets;
   m.outcome = io::toString(s.outcome);

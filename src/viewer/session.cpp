@@ -42,14 +42,6 @@ Schedule parseSchedule(const std::string& name) {
   throw std::invalid_argument("unknown schedule '" + name + "' (expected one of: realtime, deterministic)");
 }
 
-const char* conditionName(core::GuidanceMode mode) {
-  switch (mode) {
-    case core::GuidanceMode::Proposed: return "proposed";
-    case core::GuidanceMode::CollisionOnly: return "collision-only";
-    case core::GuidanceMode::None: return "none";
-  }
-  return "unknown";
-}
 
 Session::Session(SessionConfig config)
     : config_(std::move(config)),
@@ -57,7 +49,7 @@ Session::Session(SessionConfig config)
       pilot_(config_.params.pilot),
       paused_(config_.paused),
       speed_(config_.speed),
-      mode_(config_.mode),
+      mode_(config_.condition),
       input_(config_.input),
       pacer_(std::make_unique<rt::Pacer>(clock_, pacerOptions(config_))) {
   ui_paused_.store(paused_);
@@ -259,7 +251,7 @@ void Session::resetEpisode() {
   identity.plant = plant_->name();
   identity.operator_name = op_->name();
   identity.planner = planner_->name();
-  identity.condition = conditionName(mode_);
+  identity.condition = io::name(mode_);
   identity.scenario = scenario_.source;
   identity.protocol = scenario_.protocol;
   identity.plan_times_s.reserve(8192);
@@ -332,7 +324,7 @@ sim::EpisodeSummary Session::currentSummary() const {
   sim::EpisodeSummary s = step_->finish(plant_->state().t, rt::seconds(clock_.now() - episode_wall0_),
                                         sim::Outcome::OperatorStopped);
   s.operator_name = mixed_input_ ? "mixed" : op_->name();
-  s.condition = mixed_mode_ ? "mixed" : conditionName(mode_);
+  s.condition = mixed_mode_ ? "mixed" : io::name(mode_);
   return s;
 }
 

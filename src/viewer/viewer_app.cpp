@@ -253,7 +253,7 @@ class Viewer final : public InputHandler {
         "  force loop      %.1f Hz (%llu ticks; tick lag p99 %.3f ms, max %.3f ms; %llu slips; %s)\n"
         "  frame rate      %.1f fps (%llu frames in %.2f s; render %.1f ms median)\n"
         "  plans           %llu (%.1f per sim s)\n",
-        fw, fh, c.plant.c_str(), toString(input_.kind()), toString(c.schedule), c.speed, s.sim_s / run_wall, s.sim_s,
+        fw, fh, io::name(c.plant), toString(input_.kind()), toString(c.schedule), c.speed, s.sim_s / run_wall, s.sim_s,
         run_wall, static_cast<double>(s.ticks) / run_wall, static_cast<unsigned long long>(s.ticks),
         1e3 * s.lag_p99_s, 1e3 * s.lag_max_s, static_cast<unsigned long long>(s.slips), s.scheduler.c_str(),
         static_cast<double>(frames_) / std::max(1e-9, frame_wall), static_cast<unsigned long long>(frames_),
@@ -303,7 +303,7 @@ class Viewer final : public InputHandler {
                         : frame_.paused ? "paused" : "running";
     if (frame_.recording) state += "  [REC]";
     std::string labels = "scenario\ninput\nguidance\nrate\nstate";
-    std::string values = list_.stem() + "\n" + toString(frame_.input) + "\n" + conditionName(frame_.mode) + "\n" +
+    std::string values = list_.stem() + "\n" + toString(frame_.input) + "\n" + io::name(frame_.mode) + "\n" +
                          formatNumbers("x%g: %.2fx, %.0f Hz", frame_.speed, st.sim_rate, st.loop_hz) +
                          formatNumbers(", %.0f fps", fps_wall > 0 ? static_cast<double>(frames_) / fps_wall : 0.0) +
                          "\n" + state;
@@ -383,7 +383,7 @@ ViewerSetup checkOptions(const ViewerOptions& o) {
   sc.params = v.params;
   sc.plant = o.plant;
   sc.planner = o.planner;
-  sc.mode = sim::parseCondition(o.condition);
+  sc.condition = o.condition;
   sc.input = parseInputKind(o.input);
   sc.schedule = parseSchedule(o.schedule);
   sc.speed = o.speed;
@@ -391,10 +391,6 @@ ViewerSetup checkOptions(const ViewerOptions& o) {
   sc.paused = o.paused;
   sc.rt_priority = o.rt_priority;
   if (o.rt_priority < 0 || o.rt_priority > 99) throw std::invalid_argument("--rt-priority must be in [0, 99]");
-  if (std::find(sim::plantNames().begin(), sim::plantNames().end(), o.plant) == sim::plantNames().end())
-    throw std::invalid_argument("unknown plant '" + o.plant + "' (expected kinematic or mujoco)");
-  if (std::find(sim::plannerNames().begin(), sim::plannerNames().end(), o.planner) == sim::plannerNames().end())
-    throw std::invalid_argument("unknown planner '" + o.planner + "' (expected nh-rrt, rs-rrt or direct)");
   if (!(o.speed > 0.0) || o.speed > 16.0) throw std::invalid_argument("--speed must be in (0, 16]");
   if (o.width < 64 || o.height < 64 || o.width > 7680 || o.height > 4320)
     throw std::invalid_argument("--width/--height must be in [64, 7680] x [64, 4320]");

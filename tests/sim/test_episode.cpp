@@ -29,7 +29,7 @@ sim::EpisodeSummary runTo(const fs::path& dir, std::uint64_t seed, core::Guidanc
   test::KinematicEpisode parts(params, seed);
   sim::EpisodeOptions opt;
   opt.seed = seed;
-  opt.mode = mode;
+  opt.condition = mode;
   sim::EpisodeRunner runner = parts.runner(params, opt);
   io::prepareOutputDir(dir);
   io::CsvLogWriter log(dir / "log.csv");

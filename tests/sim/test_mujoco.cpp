@@ -271,8 +271,8 @@ TEST(MujocoEpisode, SameSeedAndConfigGiveTheSameLogByteForByte) {
   spec.params = paperParams();
   spec.params.sim.timeout = 1.5;
   spec.scenario = io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/showcase_gap.yaml", spec.params);
-  spec.plant = "mujoco";
-  spec.op = "stylus";
+  spec.plant = io::PlantKind::Mujoco;
+  spec.op = io::OperatorKind::Stylus;
   spec.seed = 5;
   const fs::path dir = fs::temp_directory_path() / "conav_mujoco_determinism";
   fs::remove_all(dir);

@@ -33,8 +33,8 @@ sim::EpisodeSummary run(const core::Params& params, const std::string& scene, co
   sim::EpisodeSpec spec;
   spec.params = params;
   spec.scenario = io::loadScenario(kSource + "/tests/sim/scenarios/" + scene + ".yaml", params);
-  spec.plant = plant;
-  spec.op = op;
+  spec.plant = io::parsePlant(plant);
+  spec.op = io::parseOperator(op);
   return sim::runEpisode(spec);
 }
 

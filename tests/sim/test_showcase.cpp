@@ -45,7 +45,7 @@ TEST_P(Showcase, ReachesTheGoalWithoutCollisionForPlannerSeeds1To5) {
   spec.params = config::loadParams(std::string(CONAV_SOURCE_DIR) + "/configs/paper.yaml");
   spec.scenario = io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + GetParam().scenario + ".yaml",
                                     spec.params);
-  spec.plant = GetParam().plant;
+  spec.plant = io::parsePlant(GetParam().plant);
   bool blocked = false;
   for (const auto& c : spec.scenario.obstacles)
     blocked = blocked || segmentHitsCircle(spec.scenario.start.position(), spec.scenario.goal.position(), c);
@@ -129,7 +129,7 @@ TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
       spec.params = params;
       spec.scenario =
           io::loadScenario(std::string(CONAV_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml", params);
-      spec.plant = plant;
+      spec.plant = io::parsePlant(plant);
       specs.push_back(spec);
     }
   for (std::uint64_t seed : {3, 17, 91}) {  // random paper-protocol scenes
@@ -145,7 +145,7 @@ TEST_P(Schedule, SkippingDiscardedPlansChangesNothingButThePlanCount) {
        std::to_string(GetParam().event));
   int planned_all = 0, planned_needed = 0;
   for (const io::EpisodeSpec& spec : specs) {
-    SCOPED_TRACE(spec.scenario.source + " on " + spec.plant);
+    SCOPED_TRACE(spec.scenario.source + " on " + io::name(spec.plant));
     const Logged all = runLogged(spec, false, dir / "all"), needed = runLogged(spec, true, dir / "needed");
     ASSERT_GT(all.log.size(), 1000u);
     EXPECT_EQ(all.log, needed.log);

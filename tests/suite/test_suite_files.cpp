@@ -60,7 +60,7 @@ TEST(SuiteFile, CasesExpandPerPlantAndTakeTheirOwnOverrides) {
   ASSERT_EQ(s.cases.size(), 3u);
   EXPECT_EQ(s.cases[0].name, "gap-kinematic");
   EXPECT_EQ(s.cases[1].name, "gap-mujoco");
-  EXPECT_EQ(s.cases[1].spec.plant, "mujoco");
+  EXPECT_EQ(s.cases[1].spec.plant, io::PlantKind::Mujoco);
   EXPECT_EQ(s.cases[0].spec.seed, 5u);
   EXPECT_EQ(s.cases[0].spec.params.guidance.k, 4.0);       // the suite's set
   EXPECT_EQ(s.cases[0].spec.params.sim.timeout, 30.0);     // --set, after the suite's

@@ -177,7 +177,7 @@ TEST(Session, PauseFreezesTimeSingleStepAdvancesOneTickResetRestarts) {
 TEST(Session, LiveIntentDrivesTheRobotAndGuidanceCanBeSwitchedOff) {
   Clocked k;
   viewer::SessionConfig c = k.config(viewer::InputKind::Keyboard, 1.0);
-  c.mode = core::GuidanceMode::None;
+  c.condition = core::GuidanceMode::None;
   viewer::Session s(c);
   s.load(gap(paper()), 1);
   s.setIntent({1.0, 0.0});
@@ -240,7 +240,7 @@ TEST(Session, AnUnwritableRecordingFolderIsANoticeNotACrash) {
 TEST(Session, MujocoPlantPublishesItsJointState) {
   Clocked k;
   viewer::SessionConfig c = k.config(viewer::InputKind::Pilot, 1.0);
-  c.plant = "mujoco";
+  c.plant = io::PlantKind::Mujoco;
   viewer::Session s(c);
   s.load(gap(paper()), 1);
   ASSERT_TRUE(k.runUntil([&] { return snap(s).t > 0.3; }, 1.0));

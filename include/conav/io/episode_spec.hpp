@@ -13,18 +13,26 @@
 
 namespace conav::io {
 
+/// What is driven: eq. 8's kinematic model or the MuJoCo Jetbot.
+enum class PlantKind { Kinematic, Mujoco };
+/// Who steers: eq. 9's virtual pilot or the pilot's hand on the MuJoCo stylus.
+enum class OperatorKind { Pilot, Stylus };
+/// The local planner: NH-RRT*, OMPL's Reeds-Shepp RRT*, or the direct rollout.
+enum class PlannerKind { NhRrt, RsRrt, Direct };
+// The guidance condition is core::GuidanceMode (proposed | collision-only | none).
+
 /// Everything that determines an episode: same spec, same log.
 struct EpisodeSpec {
   core::Params params;
   Scenario scenario;
-  std::string plant = "kinematic";     ///< kinematic | mujoco
-  std::string op = "pilot";            ///< pilot | stylus
-  std::string planner = "nh-rrt";      ///< nh-rrt | rs-rrt | direct
-  std::string condition = "proposed";  ///< proposed | collision-only | none
+  PlantKind plant = PlantKind::Kinematic;
+  OperatorKind op = OperatorKind::Pilot;
+  PlannerKind planner = PlannerKind::NhRrt;
+  core::GuidanceMode condition = core::GuidanceMode::Proposed;
   std::uint64_t seed = 1;
 };
 
-/// The names each option accepts (for --help and validation).
+/// The names each option accepts (for --help and validation), in the order of the enums' values.
 const std::vector<std::string>& plantNames();
 const std::vector<std::string>& operatorNames();
 const std::vector<std::string>& plannerNames();
@@ -35,7 +43,17 @@ std::string joinNames(const std::vector<std::string>& names);
 /// Throws std::invalid_argument "unknown WHAT 'VALUE' (expected one of: ...)".
 [[noreturn]] void unknownName(const char* what, const std::string& value, const std::vector<std::string>& names);
 
-/// Throws std::invalid_argument naming the value and the accepted ones.
-core::GuidanceMode parseCondition(const std::string& condition);
+/// The names as text comes in (command line, suite files, batch folders): each throws
+/// std::invalid_argument "unknown WHAT 'VALUE' (expected one of: ...)" for a name it does not know.
+PlantKind parsePlant(const std::string& name);
+OperatorKind parseOperator(const std::string& name);
+PlannerKind parsePlanner(const std::string& name);
+core::GuidanceMode parseCondition(const std::string& name);
+
+/// The one name of each choice, for every output (logs, summaries, CSV columns, folder names).
+const char* name(PlantKind plant);
+const char* name(OperatorKind op);
+const char* name(PlannerKind planner);
+const char* name(core::GuidanceMode condition);
 
 }  // namespace conav::io

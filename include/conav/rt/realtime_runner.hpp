@@ -46,8 +46,7 @@ struct RealtimeRunnerOptions {
   double planner_budget_s = 0.010;  ///< wall-clock budget of one replan
   double planner_period_s = 0.1;    ///< at least this long between replan starts
   std::uint64_t seed = 1;
-  core::GuidanceMode mode = core::GuidanceMode::Proposed;
-  std::string condition = "proposed";
+  core::GuidanceMode condition = core::GuidanceMode::Proposed;
   int rt_priority = 0;              ///< SCHED_FIFO priority of the force loop (0: leave the scheduler alone)
   std::size_t log_capacity = 1 << 15;  ///< records buffered between the loop and the writer thread
   bool verbose = true;              ///< print start, watchdog and end lines on stderr

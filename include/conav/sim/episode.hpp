@@ -111,8 +111,7 @@ class DeterministicPlanSchedule {
 
 struct EpisodeOptions {
   std::uint64_t seed = 1;  ///< seeds every plan of the deterministic schedule
-  core::GuidanceMode mode = core::GuidanceMode::Proposed;
-  std::string condition = "proposed";
+  core::GuidanceMode condition = core::GuidanceMode::Proposed;  ///< the guidance's forces (summary's "condition")
   /// DeterministicPlanSchedule's `skip_discarded`: the episode is the same
   /// either way; only `plans`, `plan_failures` and plans.csv's rows shrink.
   bool skip_discarded_plans = true;

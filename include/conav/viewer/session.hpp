@@ -32,6 +32,7 @@
 #include "conav/rt/pacer.hpp"
 #include "conav/sim/episode.hpp"
 #include "conav/sim/episode_step.hpp"
+#include "conav/io/episode_spec.hpp"
 #include "conav/io/scenario.hpp"
 #include "conav/viewer/live_input.hpp"
 #include "conav/viewer/recorder.hpp"
@@ -53,13 +54,11 @@ enum class Schedule { Realtime, Deterministic };
 const char* toString(Schedule schedule);
 Schedule parseSchedule(const std::string& name);
 
-const char* conditionName(core::GuidanceMode mode);
-
 struct SessionConfig {
   core::Params params;
-  std::string plant = "kinematic";   ///< kinematic | mujoco (sim::makePlant)
-  std::string planner = "nh-rrt";    ///< sim::makePlanner
-  core::GuidanceMode mode = core::GuidanceMode::Proposed;
+  io::PlantKind plant = io::PlantKind::Kinematic;   ///< sim::makePlant
+  io::PlannerKind planner = io::PlannerKind::NhRrt;  ///< sim::makePlanner
+  core::GuidanceMode condition = core::GuidanceMode::Proposed;  ///< at start (G cycles)
   InputKind input = InputKind::Mouse;
   Schedule schedule = Schedule::Realtime;
   double speed = 1.0;                ///< sim seconds per wall second; ≤ 0: as fast as possible (tests)

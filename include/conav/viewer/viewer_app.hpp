@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "conav/core/guidance.hpp"
+#include "conav/io/episode_spec.hpp"
+
 namespace conav::viewer {
 
 /// Exit codes of conav-view.
@@ -24,8 +27,10 @@ struct ViewerOptions {
   std::string config, scenario;
   std::vector<std::string> sets;  ///< --set KEY=VALUE, applied to the config in order
   std::int64_t seed = -1;
-  std::string plant = "kinematic", input = "mouse", planner = "nh-rrt", condition = "proposed",
-              schedule = "realtime";
+  io::PlantKind plant = io::PlantKind::Kinematic;
+  io::PlannerKind planner = io::PlannerKind::NhRrt;
+  core::GuidanceMode condition = core::GuidanceMode::Proposed;
+  std::string input = "mouse", schedule = "realtime";
   double speed = 1.0;
   double timeout = 0.0;          ///< episode time limit (sim s); 0: none
   std::string record;            ///< record the first episode into this folder
