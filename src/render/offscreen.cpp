@@ -88,12 +88,13 @@ struct OffscreenRenderer::Gl {
   }
 };
 
-OffscreenRenderer::OffscreenRenderer(const io::Scenario& scenario, const core::Params& params, int width, int height,
+OffscreenRenderer::OffscreenRenderer(const io::Scenario& scenario, const core::StylusParams& stylus,
+                                     const sim::PhysicsStep& physics, int width, int height,
                                      const std::string& models_dir)
-    : params_(params), width_(width), height_(height) {
+    : stylus_(stylus), width_(width), height_(height) {
   checkResolution(width, height);
   try {
-    scene_ = std::make_unique<sim::MujocoScene>(scenario, params, models_dir);
+    scene_ = std::make_unique<sim::MujocoScene>(scenario, physics, models_dir);
   } catch (const sim::MujocoError& e) {
     throw RenderError(e.what());
   }
@@ -169,7 +170,7 @@ int OffscreenRenderer::cameraId(Camera c) const {
 }
 
 void OffscreenRenderer::stylusTravel(const core::Twist& c, double& x, double& y) const {
-  const core::StylusParams& sp = params_.stylus;
+  const core::StylusParams& sp = stylus_;
   x = std::clamp(sp.v_at_limit != 0.0 ? c.v / sp.v_at_limit * range_x_ : 0.0, -range_x_, range_x_);
   y = std::clamp(sp.w_at_limit != 0.0 ? c.w / sp.w_at_limit * range_y_ : 0.0, -range_y_, range_y_);
   if (!std::isfinite(x)) x = 0.0;
@@ -212,7 +213,7 @@ void OffscreenRenderer::render(const OverlayState& state, Camera camera, const O
   overlays_.addGeoms(state, toggles, height_, &gl.scene);
   if (camera == Camera::Stylus && toggles.forces && stylus_tip_ >= 0 && gl.scene.ngeom < gl.scene.maxgeom) {
     // The force the device renders (stylus operator): F = force_scale · f / limit, drawn 2 cm per newton.
-    const core::StylusParams& sp = params_.stylus;
+    const core::StylusParams& sp = stylus_;
     const double fx = std::clamp(sp.force_scale * state.f.v / sp.v_at_limit, -3.3, 3.3);
     const double fy = std::clamp(sp.force_scale * state.f.w / sp.w_at_limit, -3.3, 3.3);
     if (std::hypot(fx, fy) > 0.05) {

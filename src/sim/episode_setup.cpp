@@ -19,7 +19,7 @@ std::unique_ptr<core::Plant> makePlant(const EpisodeSpec& spec) {
       return std::make_unique<core::KinematicPlant>(spec.params.robot.radius, spec.scenario.obstacles);
     case io::PlantKind::Mujoco:
 #ifdef CONAV_WITH_MUJOCO
-      return std::make_unique<MujocoPlant>(spec.scenario, spec.params);
+      return std::make_unique<MujocoPlant>(spec.scenario, spec.params.robot, physicsStep(spec.params.sim));
 #endif
       break;
   }
@@ -31,7 +31,7 @@ std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
     case io::OperatorKind::Pilot: return std::make_unique<core::ReasonableHumanOperator>(spec.params.pilot);
     case io::OperatorKind::Stylus:
 #ifdef CONAV_WITH_MUJOCO
-      return std::make_unique<StylusOperator>(spec.params, spec.seed);
+      return std::make_unique<StylusOperator>(spec.params.stylus, spec.params.pilot, spec.params.sim.dt, spec.seed);
 #endif
       break;
   }

@@ -16,8 +16,9 @@ void keepWarning(const char* text) { t_last_warning = text != nullptr ? text : "
 
 }  // namespace
 
-MujocoPlant::MujocoPlant(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir)
-    : params_(params), scene_(std::make_unique<MujocoScene>(scenario, params, models_dir)) {
+MujocoPlant::MujocoPlant(const io::Scenario& scenario, const core::RobotParams& robot, const PhysicsStep& physics,
+                         const std::string& models_dir)
+    : robot_(robot), scene_(std::make_unique<MujocoScene>(scenario, physics, models_dir)) {
   mju_user_warning = keepWarning;
   reset(scenario.start);
 }
@@ -33,7 +34,7 @@ void MujocoPlant::step(const core::Twist& command, double dt) {
   mjModel* m = scene_->model();
   mjData* d = scene_->data();
   const JetbotGeometry& j = scene_->jetbot();
-  const auto& r = params_.robot;
+  const auto& r = robot_;
 
   // Limits: |v| ≤ v_max, |ω| ≤ w_max, and each wheel's rim speed changes by
   // at most a_max per second (so straight braking is at a_max). A non-finite

@@ -101,7 +101,7 @@ ModelPtr loadModelText(const std::string& text, const std::vector<std::pair<std:
   return ModelPtr(m, mj_deleteModel);
 }
 
-std::string composeSceneXml(const io::Scenario& sc, const core::Params& params) {
+std::string composeSceneXml(const io::Scenario& sc, const PhysicsStep& physics) {
   const io::Arena a = sc.arena.value_or(io::Arena{-3.0, 3.0, -3.0, 3.0});
   const double cx = 0.5 * (a.xmin + a.xmax), cy = 0.5 * (a.ymin + a.ymax);
   const double hx = 0.5 * (a.xmax - a.xmin) + 1.0, hy = 0.5 * (a.ymax - a.ymin) + 1.0;
@@ -113,8 +113,8 @@ std::string composeSceneXml(const io::Scenario& sc, const core::Params& params) 
     << "  <compiler angle=\"radian\"/>\n"
     << "  <!-- physics step = the force-loop step (sim.dt); sim.integrator: implicit, or Euler (joint damping\n"
     << "       implicit), under which the wheel servos (dt kv / I = 0.58 < 2) and the stylus stay stable -->\n"
-    << "  <option timestep=\"" << num(params.sim.dt) << "\" integrator=\""
-    << (params.sim.integrator == core::MujocoIntegrator::Euler ? "Euler" : "implicit") << "\"/>\n"
+    << "  <option timestep=\"" << num(physics.dt) << "\" integrator=\""
+    << (physics.integrator == core::MujocoIntegrator::Euler ? "Euler" : "implicit") << "\"/>\n"
     << "  <statistic center=\"" << num(cx) << " " << num(cy) << " 0\" extent=\"" << num(2.0 * std::max(hx, hy))
     << "\"/>\n"
     << "  <visual>\n"
@@ -151,10 +151,10 @@ std::string composeSceneXml(const io::Scenario& sc, const core::Params& params) 
   return x.str();
 }
 
-MujocoScene::MujocoScene(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir)
+MujocoScene::MujocoScene(const io::Scenario& scenario, const PhysicsStep& physics, const std::string& models_dir)
     : obstacles_(scenario.obstacles) {
   const fs::path dir(models_dir);
-  auto m = loadModelText(composeSceneXml(scenario, params),
+  auto m = loadModelText(composeSceneXml(scenario, physics),
                          {{"jetbot_robot.xml", readFile(dir / "jetbot_robot.xml")},
                           {"stylus.xml", readFile(dir / "stylus.xml")}},
                          "conav scene for " + scenario.source + " (models from " + models_dir + ")");

@@ -16,11 +16,12 @@ int require(const mjModel* m, mjtObj type, const char* name) {
 
 }  // namespace
 
-StylusOperator::StylusOperator(const core::Params& params, std::uint64_t seed, const std::string& models_dir)
-    : params_(params), pilot_(params.pilot), seed_(seed), noise_rng_(seed) {
+StylusOperator::StylusOperator(const core::StylusParams& stylus, const core::PilotParams& pilot, double dt,
+                               std::uint64_t seed, const std::string& models_dir)
+    : params_(stylus), dt_(dt), pilot_(pilot), seed_(seed), noise_rng_(seed) {
   auto m = loadModelFile((std::filesystem::path(models_dir) / "stylus.xml").string());
   model_ = m.release();
-  model_->opt.timestep = params.sim.dt;  // one stylus step per force-loop tick
+  model_->opt.timestep = dt;  // one stylus step per force-loop tick
   model_->opt.integrator = mjINT_IMPLICIT;
   data_ = mj_makeData(model_);
   const int jx = require(model_, mjOBJ_JOINT, "stylus_x"), jy = require(model_, mjOBJ_JOINT, "stylus_y");
@@ -45,12 +46,12 @@ StylusOperator::~StylusOperator() {
 }
 
 core::Twist StylusOperator::commandOf(double x, double y) const {
-  return {params_.stylus.v_at_limit * x / range_x_, params_.stylus.w_at_limit * y / range_y_};
+  return {params_.v_at_limit * x / range_x_, params_.w_at_limit * y / range_y_};
 }
 
 void StylusOperator::travelOf(const core::Twist& c, double& x, double& y) const {
-  x = c.v / params_.stylus.v_at_limit * range_x_;
-  y = c.w / params_.stylus.w_at_limit * range_y_;
+  x = c.v / params_.v_at_limit * range_x_;
+  y = c.w / params_.w_at_limit * range_y_;
 }
 
 void StylusOperator::reset(const core::Pose2& /*start*/, const core::Pose2& goal) {
@@ -64,12 +65,12 @@ void StylusOperator::reset(const core::Pose2& /*start*/, const core::Pose2& goal
 }
 
 core::OperatorOutput StylusOperator::act(const core::OperatorInput& in) {
-  const auto& sp = params_.stylus;
+  const auto& sp = params_;
   core::OperatorOutput out;
   out.user = pilot_.intent(in.pose, in.dt);
   if (!pilot_.arrived() && (sp.intent_noise_v > 0.0 || sp.intent_noise_w > 0.0)) {
     // Ornstein-Uhlenbeck: x += (e^{-dt/tau} - 1) x + sigma sqrt(1 - e^{-2 dt/tau}) N(0, 1), stationary std sigma.
-    const double decay = std::exp(-params_.sim.dt / sp.intent_noise_tau);
+    const double decay = std::exp(-dt_ / sp.intent_noise_tau);
     const double spread = std::sqrt(1.0 - decay * decay);
     noise_v_ = decay * noise_v_ + sp.intent_noise_v * spread * noise_rng_.gaussian();
     noise_w_ = decay * noise_w_ + sp.intent_noise_w * spread * noise_rng_.gaussian();
@@ -85,7 +86,7 @@ core::OperatorOutput StylusOperator::act(const core::OperatorInput& in) {
 
   // 3. The hand acts on what it intended and felt reaction_delay ago.
   delay_line_.push_back({out.user, stylus_.device_fx, stylus_.device_fy});
-  const auto lag = static_cast<std::size_t>(std::lround(sp.reaction_delay / params_.sim.dt));
+  const auto lag = static_cast<std::size_t>(std::lround(sp.reaction_delay / dt_));
   while (delay_line_.size() > lag + 1) delay_line_.pop_front();
   const Felt& felt = delay_line_.front();
   double tx = 0.0, ty = 0.0;

@@ -32,7 +32,7 @@ InputKind parseInputKind(const std::string& name) {
 }
 
 StylusMapping StylusMapping::fromModel(const core::Params& params) {
-  const sim::StylusOperator stylus(params);
+  const sim::StylusOperator stylus(params.stylus, params.pilot, params.sim.dt);
   StylusMapping m;
   m.range_x = stylus.rangeX();
   m.range_y = stylus.rangeY();

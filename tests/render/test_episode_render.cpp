@@ -113,7 +113,7 @@ TEST(EpisodeRender, DecodedFramesShowRobotAndObstaclesWhereTheLogSays) {
   o.overlays = render::parseOverlayToggles("none");  // nothing drawn over the robot
   runLive(spec, dir, o);
   const std::vector<io::LogRow> rows = io::readLog(dir / "log.csv");
-  render::OffscreenRenderer projector(spec.scenario, spec.params, 640, 480);  // same scene, same top camera
+  render::OffscreenRenderer projector(spec.scenario, spec.params.stylus, sim::physicsStep(spec.params.sim), 640, 480);  // same scene, same top camera
   const std::int64_t frames = render::probeVideo(dir / "episode.mp4").frames;
   ASSERT_GT(frames, 10);
   for (std::int64_t k : {std::int64_t{0}, frames / 2, frames - 1}) {

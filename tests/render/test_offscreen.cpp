@@ -56,7 +56,7 @@ bool isFloor(const Rgb& p) { return p.r > 150 && std::abs(p.r - p.g) < 12 && std
 
 TEST(Offscreen, TopViewShowsRobotAndObstaclesWhereTheStateSays) {
   const auto& f = fixture();
-  render::OffscreenRenderer rr(f.scenario, f.params, 320, 240);
+  render::OffscreenRenderer rr(f.scenario, f.params.stylus, sim::physicsStep(f.params.sim), 320, 240);
   const render::OverlayToggles none = render::parseOverlayToggles("none");
   const core::Pose2 a{-1.2, 0.4, 0.7};
   rr.render(stateAt(a), Camera::Top, none);
@@ -91,7 +91,7 @@ TEST(Offscreen, TopViewShowsRobotAndObstaclesWhereTheStateSays) {
 
 TEST(Offscreen, MarkersAndForceArrowsAppearInTheirColours) {
   const auto& f = fixture();
-  render::OffscreenRenderer rr(f.scenario, f.params, 320, 240);
+  render::OffscreenRenderer rr(f.scenario, f.params.stylus, sim::physicsStep(f.params.sim), 320, 240);
   render::OverlayState s = stateAt({0.0, -1.6, 0.0});
   s.fc_world = {1.0, 0.0};  // f_c alone, pointing +x: force_scale (0.5 m) of arrow
   render::OverlayToggles t = render::parseOverlayToggles("none,markers,forces");
@@ -124,7 +124,7 @@ TEST(Offscreen, MarkersAndForceArrowsAppearInTheirColours) {
 
 TEST(Offscreen, ChaseAndStylusCamerasShowTheirSubjects) {
   const auto& f = fixture();
-  render::OffscreenRenderer rr(f.scenario, f.params, 320, 240);
+  render::OffscreenRenderer rr(f.scenario, f.params.stylus, sim::physicsStep(f.params.sim), 320, 240);
   const render::OverlayToggles none = render::parseOverlayToggles("none");
   render::OverlayState s = stateAt({-1.0, 0.0, 0.0});
 
@@ -179,15 +179,15 @@ TEST(Offscreen, ResolutionsOutsideTheLimitsAreRejectedByName) {
   }
   EXPECT_NO_THROW(render::checkResolution(640, 480));
   EXPECT_NO_THROW(render::checkResolution(3840, 2160));
-  EXPECT_THROW(render::OffscreenRenderer(fixture().scenario, fixture().params, 0, 480), render::RenderError);
+  EXPECT_THROW(render::OffscreenRenderer(fixture().scenario, fixture().params.stylus, sim::physicsStep(fixture().params.sim), 0, 480), render::RenderError);
   EXPECT_THROW(render::parseCamera("fisheye"), std::invalid_argument);
   EXPECT_EQ(render::parseCamera("stylus"), Camera::Stylus);
 }
 
 TEST(Offscreen, RenderingIsDeterministic) {
   const auto& f = fixture();
-  render::OffscreenRenderer a(f.scenario, f.params, 160, 120);
-  render::OffscreenRenderer b(f.scenario, f.params, 160, 120);
+  render::OffscreenRenderer a(f.scenario, f.params.stylus, sim::physicsStep(f.params.sim), 160, 120);
+  render::OffscreenRenderer b(f.scenario, f.params.stylus, sim::physicsStep(f.params.sim), 160, 120);
   render::OverlayState s = stateAt({0.3, 1.0, 1.0});
   s.f_world = {0.3, 0.2};
   s.plot_t = {0.0f, 0.5f, 1.0f};

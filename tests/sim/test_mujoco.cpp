@@ -67,7 +67,7 @@ TEST(MujocoScene, ComposesTheScenariosObstaclesWithoutFiles) {
   const fs::path old = fs::current_path();
   fs::current_path(dir);
   {
-    sim::MujocoScene scene(s, params);
+    sim::MujocoScene scene(s, sim::physicsStep(params.sim));
     const mjModel* m = scene.model();
     EXPECT_DOUBLE_EQ(m->opt.timestep, params.sim.dt);
     for (int i = 0; i < 2; ++i) {
@@ -91,7 +91,7 @@ TEST(MujocoScene, ComposesTheScenariosObstaclesWithoutFiles) {
 
 TEST(MujocoScene, MissingModelsFolderIsAClearError) {
   try {
-    sim::MujocoScene scene(test::emptyScenario(), core::Params{}, "/nonexistent/models");
+    sim::MujocoScene scene(test::emptyScenario(), sim::PhysicsStep{}, "/nonexistent/models");
     FAIL();
   } catch (const sim::MujocoError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/models/jetbot_robot.xml"), std::string::npos) << e.what();
@@ -102,7 +102,7 @@ TEST(MujocoScene, MissingModelsFolderIsAClearError) {
 TEST(MujocoPlant, WheelKinematicsGiveTheCommandedTwist) {
   core::Params params = paperParams();
   params.robot.a_max = 2.0;
-  sim::MujocoPlant plant(test::emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
   plant.reset({0.0, 0.0, 0.0});
   for (int i = 0; i < 1500; ++i) plant.step({0.5, 0.0}, params.sim.dt);
   EXPECT_NEAR(plant.state().twist.v, 0.5, 0.02);
@@ -120,7 +120,7 @@ TEST(MujocoPlant, WheelKinematicsGiveTheCommandedTwist) {
 // MuJoCo resets a state with a bad number and carries on; the plant makes that an error, never a result.
 TEST(MujocoPlant, AnUnstableSimulationIsAnErrorNotASilentReset) {
   const core::Params params = paperParams();
-  sim::MujocoPlant plant(test::emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
   plant.reset({0.0, 0.0, 0.0});
   for (int i = 0; i < 10; ++i) plant.step({0.5, 0.0}, params.sim.dt);
   plant.scene().data()->qvel[0] = std::numeric_limits<double>::quiet_NaN();
@@ -137,7 +137,7 @@ TEST(MujocoPlant, AnUnstableSimulationIsAnErrorNotASilentReset) {
 
 TEST(MujocoPlant, RespectsVmaxAndAmax) {
   const core::Params params = paperParams();  // v_max 1, a_max 2.5
-  sim::MujocoPlant plant(test::emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
   plant.reset({0.0, 0.0, 0.0});
   double v_at_200ms = 0.0, v_peak = 0.0;
   for (int i = 1; i <= 2500; ++i) {
@@ -161,7 +161,7 @@ TEST(MujocoPlant, RespectsVmaxAndAmax) {
 // 0.08 N·m never tip it onto its unsupported nose (it tips at ~3.9 m/s²).
 TEST(MujocoPlant, BrakesAtAmaxFromFullSpeedAndStaysUpright) {
   const core::Params params = paperParams();
-  sim::MujocoPlant plant(test::emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
   plant.reset({0.0, 0.0, 0.0});
   for (int i = 0; i < 1000; ++i) plant.step({params.robot.v_max, 0.0}, params.sim.dt);
   ASSERT_NEAR(plant.state().twist.v, params.robot.v_max, 0.03);
@@ -195,7 +195,7 @@ TEST(MujocoPlant, BrakesFirstWhenAskedToBrakeAndTurnAtOnce) {
   const double v0 = 0.6, w = 4.0;  // the wheels stay inside their top speed throughout
   for (const double sign : {1.0, -1.0}) {
     SCOPED_TRACE(sign > 0 ? "turning left" : "turning right");
-    sim::MujocoPlant plant(test::emptyScenario(), params);
+    sim::MujocoPlant plant(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
     plant.reset({0.0, 0.0, 0.0});
     for (int i = 0; i < 1000; ++i) plant.step({v0, 0.0}, params.sim.dt);
     ASSERT_NEAR(plant.state().twist.v, v0, 0.02);
@@ -215,7 +215,7 @@ TEST(MujocoPlant, BrakesFirstWhenAskedToBrakeAndTurnAtOnce) {
 
 TEST(MujocoPlant, ReportsItsBrakingLimitToTheGuidance) {
   const core::Params params = paperParams();
-  sim::MujocoPlant plant(test::emptyScenario(), params);
+  sim::MujocoPlant plant(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
   EXPECT_DOUBLE_EQ(plant.brakingDeceleration(), params.robot.a_max);
   core::KinematicPlant kin(params.robot.radius, {});
   EXPECT_FALSE(std::isfinite(kin.brakingDeceleration()));  // eq. 8 stops at once
@@ -224,7 +224,7 @@ TEST(MujocoPlant, ReportsItsBrakingLimitToTheGuidance) {
 TEST(MujocoPlant, AgreesWithTheKinematicModelWithoutObstacles) {
   // A drivable profile within the limits: speed ramps at 0.5 m/s² to 0.6 m/s, the turn rate swings.
   const core::Params params = paperParams();
-  sim::MujocoPlant mj(test::emptyScenario(), params);
+  sim::MujocoPlant mj(test::emptyScenario(), params.robot, sim::physicsStep(params.sim));
   core::KinematicPlant kin(params.robot.radius, {});
   const core::Pose2 start{-1.0, 0.5, 0.3};
   mj.reset(start);
@@ -246,7 +246,7 @@ TEST(MujocoPlant, ContactWithAnObstacleIsACollisionAndClearanceIsGeometric) {
   const core::Params params = paperParams();
   io::Scenario s = test::emptyScenario();
   s.obstacles = {{core::Vec2(1.0, 0.0), 0.3}};
-  sim::MujocoPlant plant(s, params);
+  sim::MujocoPlant plant(s, params.robot, sim::physicsStep(params.sim));
   plant.reset({0.0, 0.0, 0.0});
   // The chassis box reaches 3.5 cm ahead of the axle: at x = 0 its nose is 0.665 m from the edge.
   EXPECT_NEAR(plant.state().clearance, 0.7 - 0.035, 0.002);

@@ -64,7 +64,7 @@ double stoppingDistance(sim::MujocoPlant& plant, const core::Twist& brake, doubl
 double brakingDistanceFromTopSpeed() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params.robot, sim::physicsStep(params.sim));
   drive(plant, {params.robot.v_max, 0.0}, 1000, dt);
   return stoppingDistance(plant, {0.0, 0.0}, 0.01, dt);
 }
@@ -74,7 +74,7 @@ double brakingDistanceFromTopSpeed() {
 double topSpeed() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params.robot, sim::physicsStep(params.sim));
   drive(plant, {2.0 * params.robot.v_max, 0.0}, 2000, dt);
   double sum = 0.0;
   for (int i = 0; i < 500; ++i) {
@@ -90,7 +90,7 @@ double topSpeed() {
 double turnInPlaceRate() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params.robot, sim::physicsStep(params.sim));
   drive(plant, {0.0, params.robot.w_max}, 1500, dt);
   double sum = 0.0;
   for (int i = 0; i < 500; ++i) {
@@ -105,7 +105,7 @@ double turnInPlaceRate() {
 double brakeAndTurnStop() {
   const core::Params params = paperParams();
   const double dt = params.sim.dt;
-  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params);
+  sim::MujocoPlant plant(test::emptyScenario("fidelity test"), params.robot, sim::physicsStep(params.sim));
   drive(plant, {0.6, 0.0}, 1000, dt);
   return stoppingDistance(plant, {0.0, 4.0}, 0.02, dt);
 }

@@ -30,7 +30,7 @@ core::OperatorOutput hold(sim::StylusOperator& op, const core::Params& p, const 
 
 TEST(StylusOperator, ForwardDrivesForwardAndLeftTurnsLeft) {
   core::Params p;
-  sim::StylusOperator op(p);
+  sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt);
   op.reset(kStart, kGoalAhead);
   const auto ahead = hold(op, p, {}, 0.3);
   EXPECT_GT(op.stylus().x, 0.0) << "the pilot pushes the stylus forward";
@@ -47,7 +47,7 @@ TEST(StylusOperator, ForwardDrivesForwardAndLeftTurnsLeft) {
 
 TEST(StylusOperator, FeedbackForceMovesTheStylusAsTheContractSays) {
   core::Params p;
-  sim::StylusOperator op(p);
+  sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt);
   op.reset(kStart, kGoalAhead);
   hold(op, p, {}, 0.3);
   const double x0 = op.stylus().x, y0 = op.stylus().y;
@@ -64,7 +64,7 @@ TEST(StylusOperator, StiffDelayFreeHandReproducesEquation9) {
   core::Params p;
   p.stylus.hand_stiffness = 2000.0;
   p.stylus.reaction_delay = 0.0;
-  sim::StylusOperator op(p);
+  sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt);
   for (const core::ForceCommand f : {core::ForceCommand{0.3, 1.5}, core::ForceCommand{-0.6, -2.0},
                                      core::ForceCommand{0.0, 4.0}, core::ForceCommand{-1.2, 0.5}}) {
     op.reset(kStart, kGoalAhead);
@@ -78,7 +78,7 @@ TEST(StylusOperator, ASofterHandYieldsMoreToTheForce) {
   core::Params stiff, soft;
   soft.stylus.hand_stiffness = 100.0;
   soft.stylus.hand_damping = 4.0;
-  sim::StylusOperator a(stiff), b(soft);
+  sim::StylusOperator a(stiff.stylus, stiff.pilot, stiff.sim.dt), b(soft.stylus, soft.pilot, soft.sim.dt);
   a.reset(kStart, kGoalAhead);
   b.reset(kStart, kGoalAhead);
   const core::ForceCommand f{-0.5, 0.0};
@@ -90,7 +90,7 @@ TEST(StylusOperator, ASofterHandYieldsMoreToTheForce) {
 TEST(StylusOperator, ReactionDelayPostponesTheResponse) {
   core::Params p;
   p.stylus.reaction_delay = 0.15;
-  sim::StylusOperator op(p);
+  sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt);
   op.reset(kStart, kGoalAhead);
   hold(op, p, {}, 0.3);
   const double before = op.stylus().x;
@@ -103,7 +103,7 @@ TEST(StylusOperator, ReactionDelayPostponesTheResponse) {
 
 TEST(StylusOperator, MappingRoundTripsAndStopsAtTheGoal) {
   core::Params p;
-  sim::StylusOperator op(p);
+  sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt);
   double x = 0.0, y = 0.0;
   op.travelOf({0.7, -3.0}, x, y);
   const core::Twist back = op.commandOf(x, y);
@@ -124,7 +124,7 @@ TEST(StylusOperator, ForceGainScalesHowFarTheHandGoesAlong) {
   for (const double gain : {0.0, 0.5, 1.5}) {
     core::Params p;
     p.stylus.force_gain = gain;
-    sim::StylusOperator op(p);
+    sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt);
     op.reset(kStart, kGoalAhead);
     const auto out = hold(op, p, f, 0.3);
     EXPECT_NEAR(out.command.v, out.user.v + gain * f.v, 0.02 * p.stylus.v_at_limit) << gain;
@@ -138,7 +138,7 @@ TEST(StylusOperator, IntentNoiseIsSeededAndHasItsStandardDeviation) {
   p.stylus.intent_noise_w = 0.5;
   p.stylus.intent_noise_tau = 0.1;
   auto trace = [&p](std::uint64_t seed) {
-    sim::StylusOperator op(p, seed);
+    sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt, seed);
     op.reset(kStart, {100.0, 0.0, 0.0});  // far away: the pilot's own intent stays [1, 0]
     std::vector<double> v;
     for (int i = 0; i < 20000; ++i) v.push_back(op.act({i * p.sim.dt, p.sim.dt, kStart, {}, {}}).user.v);

@@ -83,7 +83,7 @@ struct TopCamera {
   double cx = 0, cy = 0, cz = 0, f = 0;
   int w = 0, h = 0;
   TopCamera(const io::Scenario& sc, const core::Params& p, int width, int height) : w(width), h(height) {
-    sim::MujocoScene scene(sc, p);
+    sim::MujocoScene scene(sc, sim::physicsStep(p.sim));
     const mjModel* m = scene.model();
     const int id = mj_name2id(m, mjOBJ_CAMERA, "top");
     cx = m->cam_pos[3 * id];

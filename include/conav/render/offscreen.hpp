@@ -52,8 +52,8 @@ class OffscreenRenderer {
  public:
   /// Builds the scene (sim::MujocoScene), an OSMesa context and MuJoCo's
   /// renderer for `width` × `height` frames. Throws RenderError.
-  OffscreenRenderer(const io::Scenario& scenario, const core::Params& params, int width, int height,
-                    const std::string& models_dir = sim::modelsDir());
+  OffscreenRenderer(const io::Scenario& scenario, const core::StylusParams& stylus, const sim::PhysicsStep& physics,
+                    int width, int height, const std::string& models_dir = sim::modelsDir());
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
@@ -88,7 +88,7 @@ class OffscreenRenderer {
   int cameraId(Camera camera) const;
   void addFloorGrid(mjvScene* scene) const;
 
-  core::Params params_;
+  core::StylusParams stylus_;
   int width_, height_;
   std::unique_ptr<sim::MujocoScene> scene_;
   std::unique_ptr<Gl> gl_;

@@ -15,7 +15,9 @@ namespace conav::sim {
 
 class MujocoPlant final : public core::Plant {
  public:
-  MujocoPlant(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
+  /// The Jetbot of `robot` (radius and the v_max, w_max, a_max limits) in `scenario`'s scene.
+  MujocoPlant(const io::Scenario& scenario, const core::RobotParams& robot, const PhysicsStep& physics,
+              const std::string& models_dir = modelsDir());
   void reset(const core::Pose2& start) override;
   /// Advances round(dt / timestep) physics steps (one at dt = sim.dt).
   void step(const core::Twist& command, double dt) override;
@@ -23,7 +25,7 @@ class MujocoPlant final : public core::Plant {
   const char* name() const override { return "mujoco"; }
 
   /// robot.a_max: the wheels' rate limit, which brakes at a_max in a straight line.
-  double brakingDeceleration() const override { return params_.robot.a_max; }
+  double brakingDeceleration() const override { return robot_.a_max; }
 
   MujocoScene& scene() { return *scene_; }
   /// The command after the v_max, a_max, w_max limits (what the wheels were asked for, before
@@ -32,7 +34,7 @@ class MujocoPlant final : public core::Plant {
 
  private:
   void readState();
-  core::Params params_;
+  core::RobotParams robot_;
   std::unique_ptr<MujocoScene> scene_;
   core::Twist limited_;
   core::PlantState state_;

@@ -43,8 +43,15 @@ std::unique_ptr<mjModel, void (*)(mjModel*)> loadModelText(
     const std::string& text, const std::vector<std::pair<std::string, std::string>>& files = {},
     const std::string& source = "<memory>");
 
+/// What a scene takes of the simulation's parameters: the physics step (sim.dt) and sim.integrator.
+struct PhysicsStep {
+  double dt = 0.001;
+  core::MujocoIntegrator integrator = core::MujocoIntegrator::Implicit;
+};
+inline PhysicsStep physicsStep(const core::SimParams& sim) { return {sim.dt, sim.integrator}; }
+
 /// The top-level MJCF of a scenario's scene (it includes jetbot_robot.xml and stylus.xml).
-std::string composeSceneXml(const io::Scenario& scenario, const core::Params& params);
+std::string composeSceneXml(const io::Scenario& scenario, const PhysicsStep& physics);
 
 /// The Jetbot's drive geometry, read from the loaded model.
 struct JetbotGeometry {
@@ -55,8 +62,8 @@ struct JetbotGeometry {
 
 class MujocoScene {
  public:
-  /// Composes and loads the scene. The physics step is params.sim.dt.
-  MujocoScene(const io::Scenario& scenario, const core::Params& params, const std::string& models_dir = modelsDir());
+  /// Composes and loads the scene with `physics`' step and integrator.
+  MujocoScene(const io::Scenario& scenario, const PhysicsStep& physics, const std::string& models_dir = modelsDir());
   ~MujocoScene();
   MujocoScene(const MujocoScene&) = delete;
   MujocoScene& operator=(const MujocoScene&) = delete;

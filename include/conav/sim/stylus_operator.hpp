@@ -38,8 +38,10 @@ struct StylusState {
 
 class StylusOperator final : public core::Operator {
  public:
-  /// `seed` draws the intent noise (the same seed, the same hand).
-  explicit StylusOperator(const core::Params& params, std::uint64_t seed = 1, const std::string& models_dir = modelsDir());
+  /// The hand of `stylus` around eq. 9's pilot of `pilot`, stepped every `dt` (sim.dt, one step per
+  /// force-loop tick). `seed` draws the intent noise (the same seed, the same hand).
+  StylusOperator(const core::StylusParams& stylus, const core::PilotParams& pilot, double dt, std::uint64_t seed = 1,
+                 const std::string& models_dir = modelsDir());
   ~StylusOperator() override;
   void reset(const core::Pose2& start, const core::Pose2& goal) override;
   core::OperatorOutput act(const core::OperatorInput& input) override;
@@ -58,7 +60,8 @@ class StylusOperator final : public core::Operator {
     core::Twist intent;
     double fx = 0.0, fy = 0.0;
   };
-  core::Params params_;
+  core::StylusParams params_;
+  double dt_;
   core::VirtualPilot pilot_;
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
