@@ -196,15 +196,8 @@ nlohmann::json pairedLength(const std::vector<Outcome>& runs, const std::vector<
           {"no_longer", shorter}};
 }
 
-int benchPlanner(const BenchPlannerArgs& a) {
-  const char* me = "conav bench planner";
-  core::Params params;
-  try {
-    params = config::loadParams(a.config);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", me, e.what());
-    return kExitBadInput;
-  }
+/// The options' rules (exit 2 naming the value); --t-ahead sets a_max by eq. 4. 0 when they hold.
+int checkBenchArgs(const BenchPlannerArgs& a, core::Params& params, const char* me) {
   if (a.problems < 1) {
     std::fprintf(stderr, "%s: --problems %d: must be at least 1\n", me, a.problems);
     return kExitBadInput;
@@ -226,18 +219,14 @@ int benchPlanner(const BenchPlannerArgs& a) {
     }
     params.robot.a_max = params.robot.v_max / a.t_ahead;  // eq. 4: t_ahead = v_max / a_max
   }
-  const auto seed = static_cast<std::uint64_t>(a.seed);
-  const std::vector<Problem> problems = makeProblems(seed, a.problems, params);
+  return 0;
+}
 
-  char rt_budget[32], it_budget[32], bl_budget[32];
-  std::snprintf(rt_budget, sizeof rt_budget, "%g ms", a.budget_ms);
-  std::snprintf(it_budget, sizeof it_budget, "%d it", params.planner.iterations);
-  std::snprintf(bl_budget, sizeof bl_budget, "%g ms", 1e3 * a.baseline_budget_s);
-  const std::vector<RunSpec> specs{{"nh_rrt_star_realtime", "nh-rrt*", "real time", rt_budget},
-                                   {"nh_rrt_star_iterations", "nh-rrt*", "deterministic", it_budget},
-                                   {"baseline", "rrt*-reeds-shepp", "real time", bl_budget},
-                                   {"baseline_equal_time", "rrt*-reeds-shepp", "real time", rt_budget},
-                                   {"nh_rrt_star_realtime_warm", "nh-rrt* warm", "real time", rt_budget}};
+/// Every run of `specs` on every problem, one thread, calls back to back; results[run][problem].
+std::vector<std::vector<Outcome>> runPlannerSpecs(const BenchPlannerArgs& a, const core::Params& params,
+                                                  const std::vector<Problem>& problems,
+                                                  const std::vector<RunSpec>& specs, const char* me) {
+  const auto seed = static_cast<std::uint64_t>(a.seed);
   core::NhRrtStarPlanner nh(params);
   core::Params warm_params = params;
   warm_params.planner.warm_start = core::Switch::On;
@@ -277,7 +266,12 @@ int benchPlanner(const BenchPlannerArgs& a) {
     }
   }
   std::fprintf(stderr, "\r%72s\r", "");
+  return results;
+}
 
+/// The bench's JSON: the set-up, each run's statistics and the comparisons with the baseline.
+nlohmann::json benchJson(const BenchPlannerArgs& a, const core::Params& params, const std::vector<Problem>& problems,
+                         const std::vector<RunSpec>& specs, const std::vector<std::vector<Outcome>>& results) {
   int direct_free = 0, with_previous = 0;
   for (const Problem& p : problems) {
     direct_free += p.direct_free ? 1 : 0;
@@ -306,13 +300,19 @@ int benchPlanner(const BenchPlannerArgs& a) {
   out["length_vs_baseline_equal_time"] = pairedLength(results[0], results[3]);
   out["length_vs_baseline"] = pairedLength(results[0], results[2]);
 
-  if (a.json) {
-    std::printf("%s\n", out.dump(2).c_str());
-    return 0;
-  }
+  return out;
+}
+
+/// The bench's table and comparison lines for a terminal.
+void printBench(const BenchPlannerArgs& a, const core::Params& params, const nlohmann::json& out,
+                const std::vector<RunSpec>& specs, const char* rt_budget, const char* it_budget,
+                const char* bl_budget) {
+  const int direct_free = out["problems_direct_rollout_free"].get<int>();
+  const int with_previous = out["problems_with_previous_path"].get<int>();
+  const std::size_t n_problems = out["problems"].get<std::size_t>();
   std::printf("%zu local problems (seed %lld; %d solved by the direct control-law rollout, %d with a previous "
               "path), config %s, t_ahead %.2f s\n",
-              problems.size(), static_cast<long long>(a.seed), direct_free, with_previous, a.config.c_str(),
+              n_problems, static_cast<long long>(a.seed), direct_free, with_previous, a.config.c_str(),
               params.tAhead());
   std::printf("%-16s %-13s %-9s %8s %8s %19s %19s %19s %9s %9s %8s\n", "planner", "schedule", "budget", "success",
               "blocked", "first ms med / p99", "final ms med / p99", "cpu ms med / p99", "length m", "p90 m",
@@ -348,6 +348,37 @@ int benchPlanner(const BenchPlannerArgs& a) {
               "first solution (found problems); final = wall time of the whole call; cpu = its thread CPU time; "
               "length = median (p90) over found paths; us/iter = CPU time per iteration of the plans that sampled; warm = planner.warm_start on, from the previous replan's path; "
               "one thread, calls back to back\n");
+}
+
+int benchPlanner(const BenchPlannerArgs& a) {
+  const char* me = "conav bench planner";
+  core::Params params;
+  try {
+    params = config::loadParams(a.config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", me, e.what());
+    return kExitBadInput;
+  }
+  if (const int rc = checkBenchArgs(a, params, me); rc != 0) return rc;
+  const auto seed = static_cast<std::uint64_t>(a.seed);
+  const std::vector<Problem> problems = makeProblems(seed, a.problems, params);
+
+  char rt_budget[32], it_budget[32], bl_budget[32];
+  std::snprintf(rt_budget, sizeof rt_budget, "%g ms", a.budget_ms);
+  std::snprintf(it_budget, sizeof it_budget, "%d it", params.planner.iterations);
+  std::snprintf(bl_budget, sizeof bl_budget, "%g ms", 1e3 * a.baseline_budget_s);
+  const std::vector<RunSpec> specs{{"nh_rrt_star_realtime", "nh-rrt*", "real time", rt_budget},
+                                   {"nh_rrt_star_iterations", "nh-rrt*", "deterministic", it_budget},
+                                   {"baseline", "rrt*-reeds-shepp", "real time", bl_budget},
+                                   {"baseline_equal_time", "rrt*-reeds-shepp", "real time", rt_budget},
+                                   {"nh_rrt_star_realtime_warm", "nh-rrt* warm", "real time", rt_budget}};
+  const std::vector<std::vector<Outcome>> results = runPlannerSpecs(a, params, problems, specs, me);
+  const nlohmann::json out = benchJson(a, params, problems, specs, results);
+  if (a.json) {
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  printBench(a, params, out, specs, rt_budget, it_budget, bl_budget);
   return 0;
 }
 
