@@ -21,12 +21,12 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" \
   ctest --test-dir build-asan -j"$JOBS" --output-on-failure -LE no-sanitizer
 
-# The real-time threads' hand-overs under ThreadSanitizer: the planner thread, the real-time runner
+# The real-time threads' hand-overs under ThreadSanitizer: the planner thread, the pacer on the manual clock, the real-time runner
 # (force loop, planner, log writer), and the viewer's session without a window (force loop, planner, UI).
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONAV_SANITIZE=thread \
   -DCONAV_BUILD_BENCH=OFF >/dev/null
-cmake --build build-tsan -j"$JOBS" --target test_core_realtime_planner test_rt_realtime_runner test_viewer_session
-for t in core/test_core_realtime_planner rt/test_rt_realtime_runner viewer/test_viewer_session; do
+cmake --build build-tsan -j"$JOBS" --target test_core_realtime_planner test_rt_pacer test_rt_realtime_runner test_viewer_session
+for t in core/test_core_realtime_planner rt/test_rt_pacer rt/test_rt_realtime_runner viewer/test_viewer_session; do
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 "build-tsan/tests/$t"
 done
 
