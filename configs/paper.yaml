@@ -52,6 +52,7 @@ guidance:
   fc_reference: stopping_point  # f_c from where the robot would stop (paper: nearest)
   fc_lead_time: 0.2       # ... if the person reacted 0.2 s late (paper: 0)
   fc_merge_gap: 0.4       # gaps the planner cannot use are closed for f_c too (paper: 0, off)
+  fc_merge_channel: 0.0   # 0.512: channels too narrow for the summed f_c closed unless the path leads through (docs/safety.md)
   fc_combine: sum         # every obstacle pushes, clipped to eq. 6's largest magnitude (paper: single)
   fc_point: lookahead     # f_c measured at the point l ahead of the axle (paper: centre)
   fc_tangential: 0.1      # a robot stalled in front of an obstacle is turned aside (paper: 0)

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""The table of docs/baselines.md from a `conav sweep` folder of docs/baselines.yaml (or -reduced.yaml).
+"""The tables of docs/baselines.md and docs/safety.md from a `conav sweep` folder of variants
+(docs/baselines.yaml, docs/robustness.yaml, docs/movers.yaml).
 
-Reads DIR/sweep.csv and each cell's trials.csv; writes one Markdown row per cell: outcome counts with Wilson
-95 % intervals, the closest approach, the trials' largest force (mean and peak of trials.csv's max_force, in
-command units), the share of steps whose command was replaced (supervised_steps / steps) and, where the
-trials.csv holds them (the per-trial metrics), RMS force (N), conflict fraction and override fraction.
+Reads DIR/sweep.csv and each cell's trials.csv; writes one Markdown row per cell: the variant axes, outcome
+counts with Wilson 95 % intervals, the closest approach, the trials' largest force (mean and peak of trials.csv's
+max_force, in command units), the share of steps whose command was replaced (supervised_steps / steps) and,
+where the trials.csv holds them (the per-trial metrics), RMS force (N), conflict fraction, override fraction and
+the mean intent latency (s, over the trials that have one), then the cell's wall time (s).
 
 Usage: baselines_table.py DIR > table.md
 """
@@ -35,6 +37,9 @@ def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
 
+METRICS = ("force_rms_n", "conflict_fraction", "override_fraction", "intent_latency_s")
+
+
 def cell_figures(path):
     rows = list(csv.DictReader(open(path)))
     f = lambda r, k: float(r[k]) if r.get(k, "") not in ("", None) else float("nan")
@@ -43,7 +48,7 @@ def cell_figures(path):
         "max_force_peak": max([f(r, "max_force") for r in rows] or [float("nan")]),
         "replaced": sum(f(r, "supervised_steps") for r in rows) / max(1.0, sum(f(r, "steps") for r in rows)),
     }
-    for key in ("force_rms_n", "conflict_fraction", "override_fraction"):
+    for key in METRICS:
         if rows and key in rows[0]:
             out[key] = mean([f(r, key) for r in rows])
     return out
@@ -51,8 +56,12 @@ def cell_figures(path):
 
 def main():
     d = sys.argv[1]
+    with open(os.path.join(d, "sweep.csv")) as f:
+        header = next(csv.reader(f))
     rows = list(csv.DictReader(open(os.path.join(d, "sweep.csv"))))
-    axes = [k for k in ("supervisor", "operator", "stylus.preset", "supervisor.mode") if rows and k in rows[0]]
+    # The variant axes stand between `dir` and the cell's own plant and condition columns; an axis named
+    # `plant` is the plant column itself.
+    axes = [k for k in header[2:header.index("condition")] if k != "plant"]
     extra = None
     lines = []
     for r in rows:
@@ -61,15 +70,19 @@ def main():
         n = int(r["trials"])
         fig = cell_figures(os.path.join(d, r["dir"], "trials.csv"))
         if extra is None:
-            extra = [k for k in ("force_rms_n", "conflict_fraction", "override_fraction") if k in fig]
+            extra = [k for k in METRICS if k in fig]
         cells = [r[a] for a in axes] + [r["plant"], r["condition"], str(n), rate(int(r["reached"]), n),
                                          rate(int(r["collisions"]), n), rate(int(r["timeouts"]), n),
                                          r["closest_approach_m"][:5], f"{fig['max_force_mean']:.2f}",
                                          f"{fig['max_force_peak']:.2f}", f"{100 * fig['replaced']:.1f}"]
         cells += [f"{fig[k]:.3f}" for k in extra]
+        cells.append(r.get("elapsed_s", ""))
         lines.append("| " + " | ".join(cells) + " |")
+    names = {"force_rms_n": "RMS force (N)", "conflict_fraction": "conflict (time share)",
+             "override_fraction": "overridden (time share)", "intent_latency_s": "intent latency (s)"}
     head = axes + ["plant", "condition", "trials", "reached", "collided", "timed out", "closest (m)",
-                   "max force, mean", "max force, peak", "steps replaced (%)"] + (extra or [])
+                   "max force, mean", "max force, peak", "steps replaced (%)"] + [names[k] for k in extra or []] + \
+        ["wall (s)"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     print("\n".join(lines))

@@ -33,6 +33,7 @@ paper_n=10000; wide_k=1000; wide_m=1000; late_n=1000
 if [[ $quick == 1 ]]; then paper_n=1000; wide_m=200; late_n=200; fi
 off="--set supervisor.mode=off"
 late="--operator stylus --set stylus.reaction_delay=0.2"
+chan="--set guidance.fc_merge_channel=0.512"  # narrow channels closed unless the path leads through (docs/safety.md)
 mkdir -p "$out" "$(dirname "$table")"
 
 # name | label | plant | trials | extra arguments
@@ -45,6 +46,10 @@ cells=(
   "wide-k-off|wide protocol, guidance alone|kinematic|$wide_k|--protocol wide $off"
   "wide-m-sup|wide protocol, guidance + supervisor|mujoco|$wide_m|--protocol wide"
   "wide-m-off|wide protocol, guidance alone|mujoco|$wide_m|--protocol wide $off"
+  "wide-k-chan|wide protocol, guidance alone, guidance.fc_merge_channel=0.512|kinematic|$wide_k|--protocol wide $off $chan"
+  "wide-m-chan|wide protocol, guidance alone, guidance.fc_merge_channel=0.512|mujoco|$wide_m|--protocol wide $off $chan"
+  "paper-k-chan|paper protocol, guidance alone, guidance.fc_merge_channel=0.512|kinematic|$paper_n|$off $chan"
+  "paper-m-chan|paper protocol, guidance alone, guidance.fc_merge_channel=0.512|mujoco|$paper_n|$off $chan"
   "late-k-none|stylus 0.2 s late, supervisor, feedback none|kinematic|$late_n|$late"
   "late-k-felt|stylus 0.2 s late, supervisor, feedback felt|kinematic|$late_n|$late --set supervisor.feedback=felt"
   "late-k-off|stylus 0.2 s late, guidance alone|kinematic|$late_n|$late $off"

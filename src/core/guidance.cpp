@@ -10,6 +10,21 @@ namespace conav::core {
 
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Whether the polyline `path` crosses the segment between the centres a and b (the way between two discs):
+/// two segments cross where each one's ends lie on opposite sides of the other's line (orientation tests).
+bool pathPassesBetween(const Path& path, const Vec2& a, const Vec2& b) {
+  const auto side = [](const Vec2& o, const Vec2& d, const Vec2& q) {
+    const Vec2 e = q - o;
+    return d.x() * e.y() - d.y() * e.x();
+  };
+  const Vec2 ab = b - a;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Vec2 p = path[k - 1].position(), q = path[k].position(), pq = q - p;
+    if (side(a, ab, p) * side(a, ab, q) <= 0.0 && side(p, pq, a) * side(p, pq, b) <= 0.0) return true;
+  }
+  return false;
+}
 }  // namespace
 
 bool usesPath(GuidanceMode mode) { return mode == GuidanceMode::Proposed || mode == GuidanceMode::Blend; }
@@ -44,7 +59,7 @@ Vec2 GuidanceController::collisionForceDirection(const Pose2& pose, const PoseRa
                                                  const NearestObstacle& nearest) {
   const GuidanceParams& g = params_.guidance;
   const bool stopping = g.fc_reference == FcReference::StoppingPoint;
-  const bool merge = g.fc_merge_gap > 0.0;
+  const bool merge = g.fc_merge_gap > 0.0 || g.fc_merge_channel > 0.0;
   const bool ahead = g.fc_point == FcPoint::Lookahead;
   const bool tangential = g.fc_tangential > 0.0;
   if (!stopping && !merge && !ahead && !tangential && g.fc_combine == FcCombine::Single) {
@@ -71,7 +86,10 @@ Vec2 GuidanceController::collisionForceDirection(const Pose2& pose, const PoseRa
   if (merge) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) {
-        if (!(edgeGap(active_[i], active_[j]) < g.fc_merge_gap)) continue;
+        const double gap = edgeGap(active_[i], active_[j]);
+        if (!(gap < g.fc_merge_gap) &&
+            !(gap < g.fc_merge_channel && !pathPassesBetween(path_, active_[i].center, active_[j].center)))
+          continue;
         const HullPoint h = hullNearest(p, active_[i], active_[j]);
         if (h.part == HullPoint::Bridge) {
           arc_[i] = arc_[j] = 0;

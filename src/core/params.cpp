@@ -52,6 +52,7 @@ std::vector<ParamInfo> methodParams() {
       CONAV_CHOICE(guidance, fc_reference, "what f_c's distance is measured from (eq. 6)", "nearest", "stopping_point"),
       CONAV_REAL(guidance, fc_lead_time, "s", "stopping_point: reaction allowance t_lead in lambda_c"),
       CONAV_REAL(guidance, fc_merge_gap, "m", "f_c treats obstacles closer than this as their convex hull"),
+      CONAV_REAL(guidance, fc_merge_channel, "m", "... and closer than this unless the path passes between them"),
       CONAV_CHOICE(guidance, fc_combine, "f_c from one obstacle (eq. 6) or the clipped sum over all", "single", "sum"),
       CONAV_CHOICE(guidance, fc_point, "where f_c measures from: the centre, or 1/angular_gain ahead", "centre",
                    "lookahead"),
@@ -451,7 +452,7 @@ void checkSigns(const Params& p, Checker& c) {
     c.positive(key);
   for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "planner.goal_connect_radius", "pilot.kp", "pilot.kd", "stylus.hand_damping",
                           "stylus.reaction_delay", "stylus.force_gain", "supervisor.feedback_gain", "stylus.intent_noise_v", "stylus.intent_noise_w",
-                          "guidance.fc_lead_time", "guidance.fc_merge_gap", "guidance.fc_tangential",
+                          "guidance.fc_lead_time", "guidance.fc_merge_gap", "guidance.fc_merge_channel", "guidance.fc_tangential",
                           "protocol.min_start_goal", "protocol.start_heading_spread", "protocol.goal_switch_probability",
                           "protocol.goal_switch_min_time", "protocol.goal_switch_min_distance", "protocol.mover_speed"})
     c.nonNegative(key);
@@ -464,6 +465,10 @@ void checkSigns(const Params& p, Checker& c) {
     }
   }
   if (p.stylus.reaction_delay > 1.0) c.fail("stylus.reaction_delay", "must be <= 1 s (a human reacts in 0.1-0.3 s)");
+  if (p.stylus.reaction_delay != 0.0 &&
+      (p.stylus.reaction == ReactionModel::ExGaussian || p.stylus.preset != OperatorPreset::None))
+    c.fail("stylus.reaction_delay", "must be 0 with stylus.reaction: ex_gaussian or a stylus.preset, which draw the "
+                                    "reaction time from stylus.reaction_mu, _sigma and _tau instead");
   if (p.stylus.force_gain > 5.0) c.fail("stylus.force_gain", "must be <= 5 (a hand that amplifies the force fivefold)");
 }
 
@@ -548,6 +553,15 @@ void checkProtocol(const Params& p, Checker& c) {
     c.fail("protocol.max_radius", "must be >= protocol.min_radius = " + num(pr.min_radius));
   if (pr.start_heading_spread > kPi) c.fail("protocol.start_heading_spread", "must lie in [0, pi]");
   if (pr.goal_switch_probability > 1.0) c.fail("protocol.goal_switch_probability", "must lie in [0, 1]");
+  // A mover crosses the start-goal line 0.3-0.7 of the way along (addMovers): it must not touch the robot at the
+  // start or at the goal while it crosses.
+  const double mover_room = (pr.mover_radius + p.robot.radius) / 0.3;
+  if (pr.movers > 0 && pr.min_start_goal <= mover_room)
+    c.fail("protocol.min_start_goal", "must be > (protocol.mover_radius + robot.radius) / 0.3 = " + num(mover_room) +
+                                          " m with protocol.movers: a mover crosses 0.3-0.7 of the way to the goal");
+  if (pr.goal_switch_probability > 0.0 && pr.goal_switch_min_time >= p.sim.timeout)
+    c.fail("protocol.goal_switch_min_time", "must be < sim.timeout = " + num(p.sim.timeout) +
+                                                " s, or no drawn switch fires before the episode ends");
   if (pr.goal_switch_max_time < pr.goal_switch_min_time)
     c.fail("protocol.goal_switch_max_time", "must be >= protocol.goal_switch_min_time = " + num(pr.goal_switch_min_time));
   const double diagonal = std::hypot(pr.arena_width, pr.arena_height) - 2.0 * std::sqrt(2.0) * p.robot.radius;

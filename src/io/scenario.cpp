@@ -175,7 +175,7 @@ ScenarioError::ScenarioError(const std::string& source, std::vector<std::string>
 namespace {
 
 /// The goal switches: each goal a finite pose within range, clear of the obstacles by more than the robot's
-/// radius and inside the arena; exactly one of `at` and `within`, each finite; `at` ≥ 0 and increasing along
+/// radius and inside the arena; exactly one of `at` and `within`, each finite; `at` in [0, sim.timeout) and increasing along
 /// the list; `within` ≥ pilot.stop_distance (the pilot stops there: a smaller one never fires). `first` is the
 /// index of switches[0] in the file's `goals:` list (1 when the list holds the goal from the start too).
 void checkSwitches(const Scenario& s, const core::Params& params, std::size_t first, std::vector<std::string>& problems) {
@@ -195,6 +195,9 @@ void checkSwitches(const Scenario& s, const core::Params& params, std::size_t fi
     if (has_at) {
       if (!std::isfinite(g.at) || g.at < 0.0)
         problems.push_back(name + ".at = " + num(g.at) + ": must be a finite time >= 0 s");
+      else if (g.at >= params.sim.timeout)
+        problems.push_back(name + ".at = " + num(g.at) + ": must be less than sim.timeout = " + num(params.sim.timeout) +
+                           " s (the episode ends first, and the switch would never fire)");
       else if (g.at <= last_at)
         problems.push_back(name + ".at = " + num(g.at) + ": must be greater than " + last_name + ".at = " +
                            num(last_at) + " (switch times increase along the list)");

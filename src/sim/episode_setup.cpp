@@ -37,7 +37,8 @@ std::unique_ptr<core::Operator> makeOperator(const EpisodeSpec& spec) {
     case io::OperatorKind::Stylus:
 #ifdef CONAV_WITH_MUJOCO
       return std::make_unique<StylusOperator>(spec.params.stylus, spec.params.pilot, spec.params.sim.dt, spec.seed,
-                                              modelsDir(), spec.scenario.obstacles);
+                                              modelsDir(), spec.scenario.obstacles,
+                                              spec.scenario.motions);
 #endif
       break;
   }

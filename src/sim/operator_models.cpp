@@ -53,16 +53,14 @@ bool AdversaryClock::tick(core::Random& rng) {
   return true;
 }
 
-bool nearestObstacle(const core::Vec2& p, const std::vector<core::Circle>& obstacles, core::Vec2& centre) {
+int nearestObstacle(const core::Vec2& p, const std::vector<core::Circle>& obstacles) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& o : obstacles) {
-    const double d = (o.center - p).norm() - o.radius;
-    if (d < best) {
-      best = d;
-      centre = o.center;
-    }
+  int index = -1;
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const double d = (obstacles[i].center - p).norm() - obstacles[i].radius;
+    if (d < best) best = d, index = static_cast<int>(i);
   }
-  return !obstacles.empty();
+  return index;
 }
 
 core::Twist headFor(const core::Pose2& pose, const core::Vec2& target, const core::PilotParams& pilot) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 namespace conav::sim {
 
@@ -16,8 +17,13 @@ int require(const mjModel* m, mjtObj type, const char* name) {
 
 }  // namespace
 
+core::Vec2 StylusOperator::obstacleCentre(std::size_t i, double t) const {
+  return motions_.empty() ? obstacles_[i].center : core::obstacleCentreAt(obstacles_[i].center, motions_[i], t);
+}
+
 StylusOperator::StylusOperator(const core::StylusParams& stylus, const core::PilotParams& pilot, double dt,
-                               std::uint64_t seed, const std::string& models_dir, std::vector<core::Circle> obstacles)
+                               std::uint64_t seed, const std::string& models_dir, std::vector<core::Circle> obstacles,
+                               std::vector<core::ObstacleMotion> motions)
     : params_(core::resolveOperatorPreset(stylus)),
       dt_(dt),
       pilot_(pilot),
@@ -27,7 +33,11 @@ StylusOperator::StylusOperator(const core::StylusParams& stylus, const core::Pil
       obstacles_(std::move(obstacles)),
       model_rng_(seed),
       clock_(params_.intermittent_min, params_.intermittent_max, dt),
-      adversary_(params_.adversary_rate, params_.adversary_duration, dt) {
+      adversary_(params_.adversary_rate, params_.adversary_duration, dt),
+      motions_(std::move(motions)) {
+  if (!motions_.empty() && motions_.size() != obstacles_.size())
+    throw std::invalid_argument("StylusOperator: " + std::to_string(motions_.size()) + " motions for " +
+                                std::to_string(obstacles_.size()) + " obstacles: give one per obstacle or none");
   auto m = loadModelFile((std::filesystem::path(models_dir) / "stylus.xml").string());
   model_ = m.release();
   model_->opt.timestep = dt;  // one stylus step per force-loop tick
@@ -77,6 +87,7 @@ void StylusOperator::reset(const core::Pose2& /*start*/, const core::Pose2& goal
   impedance_ = drawImpedance(model_rng_, params_);
   clock_.reset();
   adversary_.reset();
+  adversary_target_ = -1;
   aim_x_ = aim_y_ = 0.0;
 }
 
@@ -96,12 +107,19 @@ core::Twist StylusOperator::intentOf(const core::OperatorInput& in) {
     user.w += noise_w_;
   }
   if (sp.adversary_rate > 0.0 && !obstacles_.empty()) {
-    // An excursion is an event: the hand's reaction time is drawn anew, its target the obstacle nearest now.
+    // An excursion is an event: the hand's reaction time is drawn anew, its target the obstacle nearest now,
+    // followed where it moves.
     if (adversary_.tick(model_rng_)) {
       onEvent();
-      nearestObstacle(in.pose.position(), obstacles_, adversary_target_);
+      if (motions_.empty()) {
+        adversary_target_ = nearestObstacle(in.pose.position(), obstacles_);
+      } else {
+        core::obstaclesAt(obstacles_, motions_, in.t, obstacles_now_);
+        adversary_target_ = nearestObstacle(in.pose.position(), obstacles_now_);
+      }
     }
-    if (adversary_.active()) user = headFor(in.pose, adversary_target_, pilot_params_);
+    if (adversary_.active() && adversary_target_ >= 0)
+      user = headFor(in.pose, obstacleCentre(static_cast<std::size_t>(adversary_target_), in.t), pilot_params_);
   }
   return user;
 }

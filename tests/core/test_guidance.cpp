@@ -453,3 +453,33 @@ TEST(Guidance, TheSumFloorKeepsTheNearWallsPushInAChannel) {
   EXPECT_NEAR(floor.update({{0, 0, 0}, {0, 0, 0}, one, nullptr}).fc_world.y(),
               plain.update({{0, 0, 0}, {0, 0, 0}, one, nullptr}).fc_world.y(), 1e-15);
 }
+
+// fc_merge_channel: a 0.4 m channel between two 0.3 m discs, the robot 0.05 m right of its axis. With a path
+// through it (along y = 0, across the centres' segment) f_c is the plain sum across the channel, along y; with
+// no path, or one that passes elsewhere, the channel is closed: the hull's bridge (the line x = 0.3, equal
+// radii) is the one edge, and f_c pushes out along +x alone.
+TEST(Guidance, ANarrowChannelIsClosedUnlessThePathLeadsThroughIt) {
+  Params p;
+  p.guidance.fc_combine = FcCombine::Sum;
+  p.guidance.fc_merge_channel = 0.45;
+  const std::vector<Circle> channel{{Vec2(0.0, -0.4), 0.3}, {Vec2(0.0, 0.6), 0.3}};
+  const GuidanceInput at{{0.05, 0, 0}, {0, 0, 0}, channel, nullptr};
+  const Path through = straightPath(-1.0, 1.0, 0.0, 41), beside = straightPath(-1.0, 1.0, 1.5, 41);
+  GuidanceController open(p);
+  open.update({at.pose, at.velocity, channel, &through});
+  const GuidanceOutput& a = open.update(at);
+  const double d_low = std::hypot(0.05, 0.4) - 0.3, d_high = std::hypot(0.05, 0.6) - 0.3;
+  EXPECT_NEAR(a.fc_world.y(), p.guidance.k * ((std::exp(0.4 - d_low) - 1.0) * 0.4 / std::hypot(0.05, 0.4) -
+                                              (std::exp(0.4 - d_high) - 1.0) * 0.6 / std::hypot(0.05, 0.6)),
+              1e-12);
+  for (const Path* path : {static_cast<const Path*>(nullptr), &beside}) {
+    GuidanceController closed(p);
+    if (path != nullptr) closed.update({at.pose, at.velocity, channel, path});
+    const GuidanceOutput& b = closed.update(at);
+    EXPECT_GT(b.fc_world.x(), 0.0) << (path ? "a path beside it" : "no path");
+    EXPECT_NEAR(b.fc_world.y(), 0.0, 1e-12) << (path ? "a path beside it" : "no path");
+  }
+  p.guidance.fc_merge_channel = 0.35;  // narrower than the gap: open whatever the path
+  GuidanceController narrow(p);
+  EXPECT_NEAR(narrow.update(at).fc_world.y(), a.fc_world.y(), 1e-15);
+}

@@ -166,6 +166,14 @@ TEST(Params, DepartureRules) {
   EXPECT_TRUE(names(errorsAfter([](Params& p) { p.stylus.intent_noise_tau = 0; }), "stylus.intent_noise_tau", "> 0"));
 }
 
+TEST(Params, AFixedReactionDelayIsRefusedWhereTheReactionTimeIsDrawn) {
+  EXPECT_TRUE(errorsAfter([](Params& p) { p.stylus.reaction_delay = 0.2; }).empty());
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.stylus.reaction_delay = 0.2, p.stylus.reaction = ReactionModel::ExGaussian; }),
+                    "stylus.reaction_delay", "ex_gaussian"));
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.stylus.reaction_delay = 0.2, p.stylus.preset = OperatorPreset::Novice; }),
+                    "stylus.reaction_delay", "stylus.preset"));
+}
+
 TEST(Params, ProtocolRules) {
   EXPECT_TRUE(validate(Params{}).empty());
   EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.max_radius = 0.1; }), "protocol.max_radius",
@@ -177,6 +185,15 @@ TEST(Params, ProtocolRules) {
                     "room in the arena"));
   EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.start_heading_spread = 4; }),
                     "protocol.start_heading_spread", "[0, pi]"));
+  // (0.25 + 0.09) / 0.3 = 1.1333 m: a mover crossing 0.3 of the way along a shorter line touches the start.
+  EXPECT_TRUE(names(errorsAfter([](Params& p) { p.protocol.movers = 1, p.protocol.min_start_goal = 1.1; }),
+                    "protocol.min_start_goal", "1.13333"));
+  EXPECT_TRUE(errorsAfter([](Params& p) { p.protocol.movers = 1, p.protocol.min_start_goal = 1.2; }).empty());
+  EXPECT_TRUE(names(errorsAfter([](Params& p) {
+                      p.protocol.goal_switch_probability = 0.5, p.protocol.goal_switch_min_time = 60.0;
+                      p.protocol.goal_switch_max_time = 70.0;
+                    }),
+                    "protocol.goal_switch_min_time", "sim.timeout = 60"));
   EXPECT_EQ(protocolName(Params{}.protocol), "paper");
   EXPECT_EQ(protocolName(protocolPreset("wide")), "wide");
 }

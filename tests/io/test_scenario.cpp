@@ -209,6 +209,8 @@ TEST(ScenarioGoals, BadSwitchesAreNamedWithTheirRule) {
                        "goals[1].at = 3", "greater than"));
   EXPECT_TRUE(mentions(problemsOf(base + "  - {pose: [0, 2, 0], at: .nan}\n"), "goals[0].at = nan", "finite"));
   EXPECT_TRUE(mentions(problemsOf(base + "  - {pose: [0, 2, 0], at: -1}\n"), "goals[0].at = -1", ">= 0"));
+  // core::Params{}'s sim.timeout is 60 s: a switch at or after it never fires.
+  EXPECT_TRUE(mentions(problemsOf(base + "  - {pose: [0, 2, 0], at: 60}\n"), "goals[0].at = 60", "sim.timeout = 60"));
   EXPECT_TRUE(mentions(problemsOf(base + "  - {pose: [0, 2, 0], within: -0.5}\n"), "goals[0].within = -0.5",
                        "distance >= 0"));
   EXPECT_TRUE(mentions(problemsOf(base + "  - {pose: [0, 2, 0], within: .nan}\n"), "goals[0].within = nan", "finite"));

@@ -160,10 +160,8 @@ TEST(OperatorModels, AdversaryExcursionsComeAtTheirRate) {
 
 TEST(OperatorModels, NearestObstacleIsByEdgeDistance) {
   const std::vector<core::Circle> obstacles{{{2.0, 0.0}, 0.2}, {{0.0, 2.5}, 1.0}};
-  core::Vec2 c;
-  ASSERT_TRUE(sim::nearestObstacle({0.0, 0.0}, obstacles, c));
-  EXPECT_EQ(c, core::Vec2(0.0, 2.5)) << "edge 1.5 m away beats the smaller circle's 1.8 m";
-  EXPECT_FALSE(sim::nearestObstacle({0.0, 0.0}, {}, c));
+  EXPECT_EQ(sim::nearestObstacle({0.0, 0.0}, obstacles), 1) << "edge 1.5 m away beats the smaller circle's 1.8 m";
+  EXPECT_EQ(sim::nearestObstacle({0.0, 0.0}, {}), -1);
   const core::Twist t = sim::headFor({0.0, 0.0, 0.0}, {0.0, 2.5}, core::PilotParams{});
   EXPECT_GT(t.w, 0.0) << "an obstacle to the left: turn left";
 }
@@ -188,6 +186,8 @@ TEST(OperatorPresets, NoneLeavesTheKeysAndEachPresetSetsItsPerson) {
     core::Params p;
     p.stylus = r;
     p.stylus.preset = core::OperatorPreset::None;
+    EXPECT_FALSE(core::validate(p).empty()) << "a fixed reaction_delay beside the drawn reaction time is refused";
+    p.stylus.reaction_delay = 0.0;
     EXPECT_TRUE(core::validate(p).empty()) << "a preset's values are valid keys";
   }
   EXPECT_EQ(core::operatorPresetNames().size(), 5u);

@@ -242,3 +242,27 @@ TEST(StylusOperator, AdversaryHeadsForTheNearestObstacle) {
   }
   EXPECT_TRUE(seen) << "at 10 excursions per second one starts within 2 s";
 }
+
+// A mover is followed where it is: an obstacle that starts 1 m to the left and walks to the right at 1 m/s is
+// 1 m to the right after 2 s, so an excursion that starts then turns the hand right, not toward where it began.
+TEST(StylusOperator, AdversaryHeadsForWhereAMoverIsNow) {
+  core::Params p;
+  p.stylus.adversary_rate = 10.0;
+  p.stylus.adversary_duration = 0.5;
+  core::ObstacleMotion walk;
+  walk.velocity = core::Vec2(0.0, -1.0);  // kStart faces +x: +y is the left
+  sim::StylusOperator op(p.stylus, p.pilot, p.sim.dt, 5, sim::modelsDir(), {{{0.0, 1.0}, 0.2}}, {walk});
+  op.reset(kStart, kGoalAhead);
+  bool seen = false;
+  for (int i = 0; i < 6000 && !seen; ++i) {
+    const double t = i * p.sim.dt;
+    const auto out = op.act({t, p.sim.dt, kStart, {}, {0.0, 0.0}});
+    if (op.adversarial() && t > 2.2) {
+      seen = true;
+      EXPECT_LT(out.user.w, 0.0) << "at t = " << t << " s the mover is to the right";
+    }
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_THROW(sim::StylusOperator(p.stylus, p.pilot, p.sim.dt, 5, sim::modelsDir(), {{{0.0, 1.0}, 0.2}}, {walk, walk}),
+               std::invalid_argument);
+}

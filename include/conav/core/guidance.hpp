@@ -91,6 +91,13 @@ class GuidanceController {
   ///  - fc_merge_gap > 0: two active obstacles whose edges are closer than the
   ///    gap act as their convex hull (hullNearest): the bridge across the gap
   ///    is an edge of its own, and f_c pushes out of the gap along its normal.
+  ///  - fc_merge_channel > fc_merge_gap: a gap narrower than it is closed too
+  ///    unless P passes between the two discs (pathPassesBetween). With
+  ///    fc_combine: sum, a channel of width w balances the pilot (v_u = k/3)
+  ///    where e^{λ_a − λ} − e^{λ_a − (w − λ)} = v_u/k, which lies below
+  ///    Proposition 3's bound λ_a − ln(1 + v_u/k) for every w < λ_a + that
+  ///    bound; such a channel is kept open only where the planner leads
+  ///    through it.
   ///  - fc_combine: single takes the edge with the smallest λ_c; sum adds eq. 6
   ///    along every edge's own u_c (a concave corner pushes straight out) and
   ///    clips the total to e^{λ_a} − 1.

@@ -64,6 +64,7 @@ struct GuidanceParams {
   FcReference fc_reference = FcReference::Nearest;  ///< what f_c's distance is measured from (paper: nearest)
   double fc_lead_time = 0.0;       ///< stopping_point: the operator's reaction allowance t_lead (s); 0: braking only
   double fc_merge_gap = 0.0;       ///< f_c treats two obstacles closer than this as their convex hull (m); 0: off (paper)
+  double fc_merge_channel = 0.0;   ///< ... and closer than this too, unless the path being followed passes between them (m); 0: off (paper)
   FcCombine fc_combine = FcCombine::Single;  ///< one obstacle (paper) or the clipped sum over all of them
   FcPoint fc_point = FcPoint::Centre;         ///< where on the robot f_c measures from (paper: the centre)
   double fc_tangential = 0.0;      ///< at a standstill, f_c turned by atan(this) toward the side the robot heads past the obstacle (less with speed); 0: radial (paper)

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "conav/core/moving_obstacles.hpp"
 #include "conav/core/operator.hpp"
 #include "conav/core/pilot.hpp"
 #include "conav/core/random.hpp"
@@ -46,9 +47,11 @@ class StylusOperator final : public core::Operator {
  public:
   /// The hand of `stylus` around eq. 9's pilot of `pilot`, stepped every `dt` (sim.dt, one step per
   /// force-loop tick). `seed` draws the intent noise and the operator models (the same seed, the same hand);
-  /// `stylus.preset` is applied here. `obstacles` are what an adversarial hand heads for.
+  /// `stylus.preset` is applied here. `obstacles` (at t = 0, moving by `motions`, one per obstacle or none) are
+  /// what an adversarial hand heads for: the one nearest when an excursion starts, where it is at each tick.
   StylusOperator(const core::StylusParams& stylus, const core::PilotParams& pilot, double dt, std::uint64_t seed = 1,
-                 const std::string& models_dir = modelsDir(), std::vector<core::Circle> obstacles = {});
+                 const std::string& models_dir = modelsDir(), std::vector<core::Circle> obstacles = {},
+                 std::vector<core::ObstacleMotion> motions = {});
   ~StylusOperator() override;
   void reset(const core::Pose2& start, const core::Pose2& goal) override;
   /// The pilot re-aims; the hand acts on the new intent after its reaction time, through its delay line. A
@@ -107,7 +110,11 @@ class StylusOperator final : public core::Operator {
   HandImpedance impedance_;
   IntermittentClock clock_;
   AdversaryClock adversary_;
-  core::Vec2 adversary_target_ = core::Vec2::Zero();
+  std::vector<core::ObstacleMotion> motions_;
+  int adversary_target_ = -1;  ///< the obstacle of the excursion, an index into obstacles_
+  std::vector<core::Circle> obstacles_now_;  ///< scratch: the obstacles where they are now
+  /// Obstacle i's centre at episode time t.
+  core::Vec2 obstacleCentre(std::size_t i, double t) const;
   double aim_x_ = 0.0, aim_y_ = 0.0;  ///< the held aim (stylus travel)
 };
 
