@@ -41,6 +41,15 @@ function(conav_warnings target)
     -Wno-sign-conversion)
 endfunction()
 
+# conav_program(NAME SOURCES... LINKS LIBRARIES...): an executable of ours, built with our warnings, linking
+# LIBRARIES privately.
+function(conav_program name)
+  cmake_parse_arguments(PARSE_ARGV 1 CP "" "" "LINKS")
+  add_executable(${name} ${CP_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${CP_LINKS})
+  conav_warnings(${name})
+endfunction()
+
 # ---- dependencies (all from Debian packages) --------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ompl REQUIRED)            # OMPL 1.5 exports variables only

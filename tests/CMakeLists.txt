@@ -28,6 +28,14 @@ function(conav_sweep_test name)
   set_tests_properties(${name} PROPERTIES LABELS "no-sanitizer;sweep" TIMEOUT 600 RUN_SERIAL TRUE)
 endfunction()
 
+# 1 where MuJoCo is built, else 0: the loopback tests' hil-haptic case (conav-ros --plant mujoco) is skipped,
+# with a message, without it.
+if(CONAV_WITH_MUJOCO)
+  set(CONAV_MUJOCO_BUILT 1)
+else()
+  set(CONAV_MUJOCO_BUILT 0)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(io)

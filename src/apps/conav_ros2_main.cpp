@@ -72,46 +72,27 @@ void addRunOptions(CLI::App& app, Cli& c) {
   app.add_flag("--quiet", c.quiet, "no progress lines (watchdog trips are still reported)");
 }
 
+/// The ROS 2 message types --help names.
+const conav::app::WireNames kWire{"geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/Twist",
+                                  "geometry_msgs/msg/WrenchStamped", "omni_msgs/msg/OmniFeedback",
+                                  "visualization_msgs/msg/MarkerArray", "RViz2"};
+
+/// The robot's and the stylus' streams and their QoS profiles.
 void addStreamOptions(CLI::App& app, Cli& c) {
-  conav::dds::DdsPlantOptions& p = c.plant;
-  conav::dds::DdsHapticOptions& h = c.haptic;
-  conav::rt::HapticMapping& map = h.mapping;
-  app.add_option("--pose-topic", p.pose_topic, "robot pose (geometry_msgs/msg/PoseStamped, Z-up)")->capture_default_str();
-  app.add_option("--cmd-topic", p.cmd_topic, "robot command (geometry_msgs/msg/Twist)")->capture_default_str();
+  conav::app::addRobotStreamOptions(app, c.plant, c.arrival_times, kWire);
   app.add_option("--pose-qos", c.pose_qos, "QoS profile of the pose reader: sensor_data, default")->capture_default_str();
   app.add_option("--cmd-qos", c.cmd_qos, "QoS profile of the command writer")->capture_default_str();
-  app.add_option("--cmd-rate", p.cmd_rate_hz, "Twist rate (Hz, at most the loop rate)")->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--yaw-offset", p.calibration.yaw_offset, "robot heading = rigid-body yaw + this (rad)")->capture_default_str();
-  app.add_option("--axle-offset", p.calibration.axle_offset, "axle centre = body origin + this along the heading (m)")
-      ->capture_default_str();
-  app.add_option("--velocity-tau", p.velocity_tau_s, "low-pass time constant of the q_r rate estimate (s)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_flag("--arrival-times", c.arrival_times, "differentiate poses over their arrival times, not their stamps");
-  app.add_option("--stylus-topic", h.stylus_topic, "stylus tip pose (geometry_msgs/msg/PoseStamped, m)")->capture_default_str();
-  app.add_option("--force-topic", h.force_topic, "feedback force to the haptic driver")->capture_default_str();
+  conav::app::addStylusStreamOptions(app, c.haptic, c.force_msg, c.mapping, kWire);
   app.add_option("--stylus-qos", c.stylus_qos, "QoS profile of the stylus reader")->capture_default_str();
   app.add_option("--force-qos", c.force_qos, "QoS profile of the force writer")->capture_default_str();
-  app.add_option("--force-msg", c.force_msg, "wrench (geometry_msgs/msg/WrenchStamped) or omni (omni_msgs/msg/OmniFeedback)")
-      ->check(CLI::IsMember({"omni", "wrench"}))->capture_default_str();
-  app.add_option("--wrench-frame", h.wrench_frame, "WrenchStamped frame_id (default: the stylus pose's)");
-  conav::app::addMappingOptions(app, c.mapping, map);
 }
 
 void addLabOptions(CLI::App& app, Cli& c) {
-  conav::dds::DdsVisualizerOptions& vis = c.vis;
   app.add_option("--pose-publisher", c.plant.publisher,
                  "the only publisher whose poses drive the robot (its writer's entity name, or 'participant <GUID "
                  "prefix>' as conav-ros2 reports it); default: the first one seen");
   app.add_option("--stylus-publisher", c.haptic.publisher, "the only publisher whose stylus poses steer");
-  app.add_option("--sim-pose-topic", vis.sim_pose_topic, "a simulated plant's pose (PoseStamped); empty: none")
-      ->capture_default_str();
-  app.add_option("--sim-pose-rate", vis.sim_pose_rate_hz, "its rate (Hz)")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--markers-topic", vis.markers_topic, "RViz2 markers (visualization_msgs/msg/MarkerArray); empty: none")
-      ->capture_default_str();
-  app.add_option("--markers-rate", vis.rate_hz, "markers and TF rate (Hz)")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--frame-id", vis.frame_id, "the world (motion-capture) frame")->capture_default_str();
-  app.add_option("--robot-frame", vis.robot_frame, "the robot's TF frame (empty: no TF)")->capture_default_str();
+  conav::app::addVisualizerOptions(app, c.vis, kWire);
 }
 
 struct Setup {

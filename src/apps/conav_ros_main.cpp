@@ -81,44 +81,12 @@ void addRunOptions(CLI::App& app, Cli& c) {
   app.add_option("--script", c.script, "with --operator script: a t,v,w CSV; default: the built-in calibration drive");
 }
 
-/// The robot's streams: motion capture in, Twist out.
-void addRobotOptions(CLI::App& app, Cli& c) {
-  conav::ros::RosPlantOptions& p = c.plant_opts;
-  app.add_option("--pose-topic", p.pose_topic, "robot pose from motion capture (geometry_msgs/PoseStamped, Z-up)")
-      ->capture_default_str();
-  app.add_option("--cmd-topic", p.cmd_topic, "robot command (geometry_msgs/Twist)")->capture_default_str();
-  app.add_option("--cmd-rate", p.cmd_rate_hz, "Twist publish rate (Hz, at most the loop rate)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--yaw-offset", p.calibration.yaw_offset, "robot heading = rigid-body yaw + this (rad)")
-      ->capture_default_str();
-  app.add_option("--axle-offset", p.calibration.axle_offset,
-                 "wheel-axle centre = rigid-body origin + this along the heading (m)")
-      ->capture_default_str();
-  app.add_option("--velocity-tau", p.velocity_tau_s, "low-pass time constant of the q_r rate estimate (s)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_flag("--arrival-times", c.arrival_times,
-               "differentiate poses over their arrival times instead of their header stamps");
-}
-
-/// The haptic device's streams and the stylus mapping.
-void addStylusOptions(CLI::App& app, Cli& c) {
-  conav::ros::RosHapticOptions& h = c.haptic_opts;
-  conav::rt::HapticMapping& map = h.mapping;
-  app.add_option("--stylus-topic", h.stylus_topic, "stylus tip pose (geometry_msgs/PoseStamped, m)")
-      ->capture_default_str();
-  app.add_option("--force-topic", h.force_topic, "feedback force to the haptic driver")->capture_default_str();
-  app.add_option("--force-msg", c.force_msg, "omni (omni_msgs/OmniFeedback) or wrench (geometry_msgs/WrenchStamped)")
-      ->check(CLI::IsMember({"omni", "wrench"}))
-      ->capture_default_str();
-  app.add_option("--wrench-frame", h.wrench_frame, "WrenchStamped frame_id (default: the stylus pose's)");
-  conav::app::addMappingOptions(app, c.mapping, map);
-}
+/// The ROS 1 message types --help names.
+const conav::app::WireNames kWire{"geometry_msgs/PoseStamped", "geometry_msgs/Twist", "geometry_msgs/WrenchStamped",
+                                  "omni_msgs/OmniFeedback", "visualization_msgs/MarkerArray", "RViz"};
 
 /// Whose messages count, what the lab's tooling sees (sim pose, RViz markers, TF) and the obstacle topic.
 void addLabOptions(CLI::App& app, Cli& c) {
-  conav::ros::RosVisualizerOptions& vis = c.vis;
   app.add_option("--pose-publisher", c.plant_opts.publisher,
                  "the only node whose poses drive the robot (e.g. /vrpn_client_node); default: the first one seen. "
                  "Another publisher on the topic stops the robot until it is gone");
@@ -126,21 +94,7 @@ void addLabOptions(CLI::App& app, Cli& c) {
                  "the only node whose stylus poses steer (e.g. /omni_state); default: the first one seen");
   app.add_option("--obstacles-publisher", c.obstacles_publisher,
                  "the only node whose obstacle sets are used; default: the first one seen");
-  app.add_option("--sim-pose-topic", vis.sim_pose_topic,
-                 "a simulated plant's pose, published as PoseStamped for the lab's tooling (never the motion-capture "
-                 "topic unless given); empty: none")
-      ->capture_default_str();
-  app.add_option("--sim-pose-rate", vis.sim_pose_rate_hz, "its rate (Hz)")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--markers-topic", vis.markers_topic,
-                 "RViz markers (visualization_msgs/MarkerArray): obstacles, path, goals, forces, detection radius, "
-                 "robot; empty: none")
-      ->capture_default_str();
-  app.add_option("--markers-rate", vis.rate_hz, "markers and TF rate (Hz), off the force loop")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--frame-id", vis.frame_id, "the world (motion-capture) frame of the markers and the TF")
-      ->capture_default_str();
-  app.add_option("--robot-frame", vis.robot_frame, "the robot's TF frame (empty: no TF)")->capture_default_str();
+  conav::app::addVisualizerOptions(app, c.vis, kWire);
   app.add_option("--obstacles-topic", c.obstacles_topic,
                  "extra obstacles (geometry_msgs/PolygonStamped: x, y centre, z radius; each message replaces the "
                  "last); off by default");
@@ -376,8 +330,8 @@ int main(int argc, char** argv) {
                "--config configs/paper.yaml --scenario configs/scenarios/showcase_gap.yaml --out out/lab1"};
   Cli c;
   addRunOptions(app, c);
-  addRobotOptions(app, c);
-  addStylusOptions(app, c);
+  conav::app::addRobotStreamOptions(app, c.plant_opts, c.arrival_times, kWire);
+  conav::app::addStylusStreamOptions(app, c.haptic_opts, c.force_msg, c.mapping, kWire);
   addLabOptions(app, c);
   if (const int rc = conav::app::parseHardwareCli(app, argc, argv); rc >= 0) return rc;
   Setup s;

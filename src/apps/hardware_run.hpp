@@ -198,6 +198,69 @@ inline void addMappingOptions(CLI::App& app, MappingCli& m, rt::HapticMapping& m
   app.add_option("--force-max", map.force_max, "stylus force clamp (N)")->capture_default_str();
 }
 
+/// The names a transport's --help gives its messages: ROS 1's "geometry_msgs/PoseStamped" or ROS 2's
+/// "geometry_msgs/msg/PoseStamped", and the viewer of the markers.
+struct WireNames {
+  std::string pose, twist, wrench, omni, markers, viewer;
+};
+
+/// --pose-topic, --cmd-topic, --cmd-rate, --yaw-offset, --axle-offset, --velocity-tau, --arrival-times: the robot's
+/// streams, into either transport's plant options (a rt::MocapPlantOptions with the two topics).
+template <class PlantOptions>
+void addRobotStreamOptions(CLI::App& app, PlantOptions& p, bool& arrival_times, const WireNames& wire) {
+  app.add_option("--pose-topic", p.pose_topic, "robot pose from motion capture (" + wire.pose + ", Z-up)")
+      ->capture_default_str();
+  app.add_option("--cmd-topic", p.cmd_topic, "robot command (" + wire.twist + ")")->capture_default_str();
+  app.add_option("--cmd-rate", p.cmd_rate_hz, "Twist publish rate (Hz, at most the loop rate)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--yaw-offset", p.calibration.yaw_offset, "robot heading = rigid-body yaw + this (rad)")
+      ->capture_default_str();
+  app.add_option("--axle-offset", p.calibration.axle_offset,
+                 "wheel-axle centre = rigid-body origin + this along the heading (m)")
+      ->capture_default_str();
+  app.add_option("--velocity-tau", p.velocity_tau_s, "low-pass time constant of the q_r rate estimate (s)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--arrival-times", arrival_times,
+               "differentiate poses over their arrival times instead of their header stamps");
+}
+
+/// --stylus-topic, --force-topic, --force-msg, --wrench-frame and the stylus mapping: the haptic device's streams,
+/// into either transport's haptic options.
+template <class HapticOptions>
+void addStylusStreamOptions(CLI::App& app, HapticOptions& h, std::string& force_msg, MappingCli& mapping,
+                            const WireNames& wire) {
+  app.add_option("--stylus-topic", h.stylus_topic, "stylus tip pose (" + wire.pose + ", m)")->capture_default_str();
+  app.add_option("--force-topic", h.force_topic, "feedback force to the haptic driver")->capture_default_str();
+  app.add_option("--force-msg", force_msg, "omni (" + wire.omni + ") or wrench (" + wire.wrench + ")")
+      ->check(CLI::IsMember({"omni", "wrench"}))
+      ->capture_default_str();
+  app.add_option("--wrench-frame", h.wrench_frame, "WrenchStamped frame_id (default: the stylus pose's)");
+  addMappingOptions(app, mapping, h.mapping);
+}
+
+/// --sim-pose-topic, --sim-pose-rate, --markers-topic, --markers-rate, --frame-id, --robot-frame: what the lab's
+/// tools see, into either transport's visualizer options.
+template <class VisualizerOptions>
+void addVisualizerOptions(CLI::App& app, VisualizerOptions& vis, const WireNames& wire) {
+  app.add_option("--sim-pose-topic", vis.sim_pose_topic,
+                 "a simulated plant's pose, published as PoseStamped for the lab's tooling (never the motion-capture "
+                 "topic unless given); empty: none")
+      ->capture_default_str();
+  app.add_option("--sim-pose-rate", vis.sim_pose_rate_hz, "its rate (Hz)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--markers-topic", vis.markers_topic,
+                 wire.viewer + " markers (" + wire.markers +
+                     "): obstacles, path, goals, forces, detection radius, robot; empty: none")
+      ->capture_default_str();
+  app.add_option("--markers-rate", vis.rate_hz, "markers and TF rate (Hz), off the force loop")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--frame-id", vis.frame_id, "the world (motion-capture) frame of the markers and the TF")
+      ->capture_default_str();
+  app.add_option("--robot-frame", vis.robot_frame, "the robot's TF frame (empty: no TF)")->capture_default_str();
+}
+
 /// The centre and axes into `map` (`capture`: the centre is the first stylus pose), then the mapping's rules;
 /// throws std::invalid_argument naming the option or listing the broken rules.
 inline void parseMapping(const MappingCli& m, rt::HapticMapping& map, bool& capture) {

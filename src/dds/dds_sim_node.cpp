@@ -11,9 +11,9 @@ namespace fs = std::filesystem;
 
 namespace conav::dds {
 
-int runSimNode(int argc, char** argv, const char* node_name, const char* description, SimNodeBody& body) {
+int runSimNode(int argc, char** argv, const char* node_name, const std::string& what, SimNodeBody& body) {
   rt::installLabSignals();
-  CLI::App app{description};
+  CLI::App app{what + ", on ROS 2's wire (Cyclone DDS)"};
   std::string config, scenario_file;
   fs::path out;
   long domain_id = 0;

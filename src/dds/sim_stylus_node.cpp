@@ -85,7 +85,5 @@ class Hand final : public conav::dds::SimNodeBody {
 int main(int argc, char** argv) {
   Hand hand;
   return conav::dds::runSimNode(argc, argv, "/conav_sim_stylus",
-                                "conav_ros2_sim_stylus: the virtual pilot's hand on a simulated Geomagic Touch, on "
-                                "ROS 2's wire (Cyclone DDS)",
-                                hand);
+                                "conav_ros2_sim_stylus: the virtual pilot's hand on a simulated Geomagic Touch", hand);
 }

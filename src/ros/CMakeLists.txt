@@ -83,9 +83,8 @@ add_dependencies(conav_ros conav_ros_msgs_gen)
 target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp PRIVATE CLI11::CLI11)
 conav_warnings(conav_ros)
 
-add_executable(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp)
-target_link_libraries(conav-ros PRIVATE conav_ros conav_version CLI11::CLI11 nlohmann_json::nlohmann_json)
-conav_warnings(conav-ros)
+conav_program(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp
+  LINKS conav_ros conav_version CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS conav-ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # As a package of a ROS workspace: `rosrun conav conav-ros` and roslaunch look in PREFIX/lib/conav
 # (not the multiarch libdir).
@@ -95,10 +94,6 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/launch/ DESTINATION ${CMAKE_INSTALL_DATA
 
 # The simulated lab: a unicycle robot behind a motion-capture stream, and the virtual pilot's hand on a
 # Geomagic Touch driver's topics (launch/loopback.launch, the loopback tests, a lab without hardware).
-add_executable(conav_ros_sim_robot sim_robot_node.cpp)
-target_link_libraries(conav_ros_sim_robot PRIVATE conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
-conav_warnings(conav_ros_sim_robot)
-add_executable(conav_ros_sim_stylus sim_stylus_node.cpp)
-target_link_libraries(conav_ros_sim_stylus PRIVATE conav_ros CLI11::CLI11)
-conav_warnings(conav_ros_sim_stylus)
+conav_program(conav_ros_sim_robot sim_robot_node.cpp LINKS conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
+conav_program(conav_ros_sim_stylus sim_stylus_node.cpp LINKS conav_ros CLI11::CLI11)
 install(TARGETS conav_ros_sim_robot conav_ros_sim_stylus RUNTIME DESTINATION lib/conav)

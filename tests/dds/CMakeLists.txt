@@ -4,34 +4,22 @@
 # robot and stylus participants, Cyclone DDS on 127.0.0.1 only, a domain of its own).
 #   cmake --build build --target conav_dds_tests && ctest --test-dir build -L dds
 
-add_executable(test_dds_wire test_dds_wire.cpp)
-target_link_libraries(test_dds_wire PRIVATE conav_dds GTest::gtest_main)
-conav_warnings(test_dds_wire)
+conav_program(test_dds_wire test_dds_wire.cpp LINKS conav_dds GTest::gtest_main)
 gtest_discover_tests(test_dds_wire DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
 
 # A second publisher on a trusted topic.
-add_executable(conav_ros2_intruder intruder_node.cpp)
-target_link_libraries(conav_ros2_intruder PRIVATE conav_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
-conav_warnings(conav_ros2_intruder)
+conav_program(conav_ros2_intruder intruder_node.cpp LINKS conav_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # What RViz2 would see: the markers, the TF and the simulated pose.
-add_executable(conav_ros2_listen listen_node.cpp)
-target_link_libraries(conav_ros2_listen PRIVATE conav_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
-conav_warnings(conav_ros2_listen)
+conav_program(conav_ros2_listen listen_node.cpp LINKS conav_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_custom_target(conav_dds_tests DEPENDS conav-ros2 conav_ros2_sim_robot conav_ros2_sim_stylus conav_ros2_intruder
   conav_ros2_listen test_dds_wire)
 
 add_test(NAME dds.loopback_integration
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_dds_tests.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/dds-test-out)
-# The hil-haptic case runs conav-ros2 --plant mujoco: skipped, with a message, where MuJoCo is not built.
-if(CONAV_WITH_MUJOCO)
-  set(_conav_dds_mujoco 1)
-else()
-  set(_conav_dds_mujoco 0)
-endif()
 set_tests_properties(dds.loopback_integration PROPERTIES LABELS "dds;no-sanitizer" TIMEOUT 400 RUN_SERIAL TRUE
-  ENVIRONMENT "CONAV_WITH_MUJOCO=${_conav_dds_mujoco}")
+  ENVIRONMENT "CONAV_WITH_MUJOCO=${CONAV_MUJOCO_BUILT}")
 add_test(NAME dds.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.bad_input PROPERTIES LABELS "dds")

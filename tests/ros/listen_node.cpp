@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   j["tf_messages"] = tf_messages;
   j["tf"] = tf_pairs;
   j["sim_poses"] = poses;
-  j["sim_pose_rate_hz"] = poses > 1 && last_pose > first_pose ? (poses - 1) / (last_pose - first_pose) : 0.0;
+  j["sim_pose_rate_hz"] = poses > 1 && last_pose > first_pose ? static_cast<double>(poses - 1) / (last_pose - first_pose) : 0.0;
   std::ofstream(out) << j.dump(2) << "\n";
   return 0;
 }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "conav/core/params.hpp"
 #include "conav/dds/dds_entities.hpp"
@@ -35,8 +36,9 @@ class SimNodeBody {
   virtual void writeFiles(const std::filesystem::path& out) = 0;
 };
 
-/// Runs `body` as the DDS participant `node_name` ("/conav_sim_robot"); the exit code (2 on bad input).
-int runSimNode(int argc, char** argv, const char* node_name, const char* description, SimNodeBody& body);
+/// Runs `body` as the DDS participant `node_name` ("/conav_sim_robot"), its --help headed by `what` ("PROGRAM: what
+/// it simulates") and the wire it is on; the exit code (2 on bad input).
+int runSimNode(int argc, char** argv, const char* node_name, const std::string& what, SimNodeBody& body);
 
 /// Seconds on the steady clock (CLOCK_MONOTONIC), the time base of the nodes' records.
 inline double steadyNow() { return rt::clockSeconds(core::steadyClock()); }
