@@ -175,12 +175,10 @@ std::string trajectoriesCsv(const std::vector<TrialResult>& trials) {
   return s;
 }
 
-std::string batchSummaryJson(const BatchResult& b) {
-  const BatchAggregate a = aggregate(b);
-  const BatchMeta& m = b.meta;
-  const TrialRange range = shardTrials(m.trials, m.shard);
-  json j;
-  j["format_version"] = kBatchFormatVersion;
+namespace {
+
+/// summary.json's counts of outcomes and its figures of distances, forces and plans, into `j`.
+void outcomeFiguresJson(const BatchResult& b, const BatchAggregate& a, json& j) {
   j["trials"] = a.trials;
   j["reached_goal"] = a.reached_goal;
   j["collisions"] = a.collisions;
@@ -213,6 +211,10 @@ std::string batchSummaryJson(const BatchResult& b) {
                 {"lemma1_bound", a.lemma1_bound},
                 {"within_lemma1_bound", a.force_max <= a.lemma1_bound}};
   j["proposition3_bound"] = a.proposition3_bound;
+}
+
+/// summary.json's per-metric means and maxima, Wilson intervals and acceptance checks, into `j`.
+void rateFiguresJson(const BatchAggregate& a, json& j) {
   json metrics;
   const auto& fields = io::trialMetricFields();
   for (std::size_t k = 0; k < fields.size() && k < a.metrics.size(); ++k)
@@ -233,6 +235,11 @@ std::string batchSummaryJson(const BatchResult& b) {
   acc["passed"] = a.passed;
   j["acceptance"] = acc;
   j["acceptance_detail"] = detail;
+}
+
+/// The failed trials, each with the command that replays it, and the trials that threw, into `j`.
+void failuresJson(const BatchResult& b, const BatchAggregate& a, json& j) {
+  const BatchMeta& m = b.meta;
   json failures = json::array();
   for (const int i : a.failures) {
     const TrialResult& t = b.trials[static_cast<std::size_t>(i)];
@@ -249,20 +256,17 @@ std::string batchSummaryJson(const BatchResult& b) {
     if (t.summary.outcome == Outcome::Error)
       errors.push_back({{"trial", t.trial}, {"seed", t.summary.seed}, {"error", t.error}});
   j["errors"] = errors;
-  j["complete"] = b.complete;
-  j["resumed_trials"] = b.resumed;
-  j["run"] = {{"config", m.config_path},
+}
+
+/// summary.json's "run": what was run, enough to run it again or to merge it.
+json runJson(const BatchMeta& m) {
+  const TrialRange range = shardTrials(m.trials, m.shard);
+  json run = {{"config", m.config_path},
               {"config_copy", "config.yaml"},
               {"config_hash", m.config_hash},
               {"protocol", m.protocol},
               {"overrides", m.overrides},
-              {"plant", m.plant},
-              {"operator", m.op},
-              {"planner", m.planner},
-              {"condition", m.condition},
               {"seed", m.seed},
-              {"trials", m.trials},
-              {"shard", m.shard.str()},
               {"first_trial", range.begin},
               {"end_trial", range.end},
               {"trial_seed", "seed + trial"},
@@ -273,6 +277,31 @@ std::string batchSummaryJson(const BatchResult& b) {
               {"scenarios_hash", m.scenarios_hash},
               {"suite", m.suite},
               {"repeats", m.repeats}};
+  run.update(detail::cellJson(m));  // json's keys are sorted: the order of insertion is not written
+  return run;
+}
+
+}  // namespace
+
+namespace detail {
+
+json cellJson(const BatchMeta& m) {
+  return {{"plant", m.plant},         {"operator", m.op},   {"planner", m.planner},
+          {"condition", m.condition}, {"trials", m.trials}, {"shard", m.shard.str()}};
+}
+
+}  // namespace detail
+
+std::string batchSummaryJson(const BatchResult& b) {
+  const BatchAggregate a = aggregate(b);
+  json j;
+  j["format_version"] = kBatchFormatVersion;
+  outcomeFiguresJson(b, a, j);
+  rateFiguresJson(a, j);
+  failuresJson(b, a, j);
+  j["complete"] = b.complete;
+  j["resumed_trials"] = b.resumed;
+  j["run"] = runJson(b.meta);
   j["timing"] = {{"elapsed_s", b.elapsed_s >= 0 ? json(b.elapsed_s) : json()},
                  {"trial_wall_s_total", a.trial_wall_s},
                  {"trials_per_s", b.elapsed_s > 0 ? json(a.trials / b.elapsed_s) : json()}};
@@ -288,7 +317,6 @@ std::string batchSummaryJson(const BatchResult& b) {
   // Bad UTF-8 in a path or an error text is replaced, never a throw that would stop the batch.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
-
 Scenario trialScenario(const BatchResult& b, const TrialResult& t) {
   const auto it = b.scenes.find(t.summary.scenario);
   if (it != b.scenes.end()) return it->second;

@@ -7,6 +7,8 @@
 #include <map>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "conav/core/number_format.hpp"
 #include "conav/experiment/batch.hpp"
 
@@ -43,6 +45,10 @@ void readSummaryMeta(const std::filesystem::path& summary_path, BatchResult& bat
 /// The finished trials of an interrupted batch in `dir`: the rows of trials.csv (a write cut short leaves a
 /// partial last line, which is dropped), with their histogram and trajectory rows.
 std::map<int, TrialResult> finishedTrials(const std::filesystem::path& dir, const BatchMeta& meta);
+
+/// The names and size that make a batch one cell's shard: plant, operator, planner, condition, trials and shard,
+/// as summary.json's "run" and shard.json record them.
+nlohmann::json cellJson(const BatchMeta& meta);
 
 /// Why `found` is not the sweep `want` (empty: it is), by the merge rules.
 std::string differentSweep(const BatchMeta& found, const BatchMeta& want);

@@ -409,16 +409,11 @@ std::string shardIdentityJson(const BatchSpec& spec, const std::string& version)
   json j = {{"conav_version", version},
             {"config_hash", configHash(spec.params)},
             {"scenarios_hash", m.scenarios_hash},
-            {"plant", m.plant},
-            {"operator", m.op},
-            {"planner", m.planner},
-            {"condition", m.condition},
-            {"trials", m.trials},
-            {"shard", m.shard.str()},
             {"first_trial", r.begin},
             {"last_trial", r.end - 1},
             {"first_seed", trialSeed(m.seed, r.begin)},
             {"last_seed", trialSeed(m.seed, r.end - 1)}};
+  j.update(detail::cellJson(m));  // json's keys are sorted: the order of insertion is not written
   return j.dump(2) + "\n";
 }
 
