@@ -51,6 +51,120 @@ std::vector<double> ms(const std::vector<double>& s) {
   return out;
 }
 
+/// The replays' per-frame times (ms), frame rates and the last replay's statistics.
+struct ReplayTimes {
+  std::vector<double> render_ms, encode_ms, fps;
+  render::RenderStats last;
+};
+
+/// 1. Replay: simulate `spec` once into `work`, then render from the files `repetitions` times.
+ReplayTimes timeReplays(const io::EpisodeSpec& spec, const render::RenderOptions& options, const fs::path& work,
+                        int repetitions) {
+  {
+    io::CsvLogWriter log(work / "log.csv");
+    io::PathLogWriter paths(work);
+    io::writeFileAtomic(work / "scenario.yaml", io::dumpScenario(spec.scenario));
+    const io::EpisodeSummary s = sim::runEpisode(spec, {&log, &paths});
+    io::writeFileAtomic(work / "summary.json", io::summaryJson(s));
+  }
+  const render::EpisodeFiles files = render::readEpisodeFiles(work, std::nullopt);
+  ReplayTimes t;
+  for (int r = 0; r < repetitions; ++r) {
+    std::fprintf(stderr, "\rconav bench render: replay %d/%d", r + 1, repetitions);
+    t.last = render::renderEpisodeFiles(files, options, work / "replay.mp4", work / "replay.png");
+    for (double v : ms(t.last.frame_render_s)) t.render_ms.push_back(v);
+    for (double v : ms(t.last.frame_encode_s)) t.encode_ms.push_back(v);
+    t.fps.push_back(static_cast<double>(t.last.frames) / t.last.wall_s);
+  }
+  return t;
+}
+
+/// The long episode's summary, its video's statistics and its wall time (simulation included).
+struct EpisodeTimes {
+  io::EpisodeSummary summary;
+  render::RenderStats video;
+  double wall_s = 0.0;
+};
+
+/// 2. A ~20 s episode (the pilot slowed to --slow-pilot-speed) with the video, simulation included.
+EpisodeTimes timeLongEpisode(const io::EpisodeSpec& spec, const BenchRenderArgs& a,
+                             const render::RenderOptions& options, const fs::path& work) {
+  io::EpisodeSpec slow = spec;
+  slow.params.pilot.speed = a.slow_pilot_speed;
+  slow.params.sim.timeout = a.episode_seconds;
+  if (const auto problems = core::validate(slow.params); !problems.empty())
+    throw std::runtime_error("--slow-pilot-speed " + std::to_string(a.slow_pilot_speed) + ": " +
+                             problems.front().message());
+  std::fprintf(stderr, "\rconav bench render: long episode with --video      ");
+  const double t0 = wallNow();
+  EpisodeTimes t;
+  {
+    io::prepareOutputDir(work / "slow");
+    io::CsvLogWriter log(work / "slow" / "log.csv");
+    io::PathLogWriter paths(work / "slow");
+    render::VideoRecorder video(slow.scenario, slow.params, options, work / "slow.mp4", work / "slow.png");
+    t.summary = sim::runEpisode(slow, {&log, &paths, &video});
+    t.video = video.renderer().stats();
+  }
+  t.wall_s = wallNow() - t0;
+  return t;
+}
+
+/// The figures as JSON (--json) or as lines of text, on stdout.
+void printBenchRender(const BenchRenderArgs& a, const render::RenderOptions& options, const ReplayTimes& replays,
+                      const EpisodeTimes& et, const render::VideoInfo& info) {
+  const io::EpisodeSummary& es = et.summary;
+  const render::RenderStats& ev = et.video;
+  const render::RenderStats& last = replays.last;
+  const std::vector<double>& fps = replays.fps;
+  const std::vector<double>& render_ms = replays.render_ms;
+  const std::vector<double>& encode_ms = replays.encode_ms;
+  const double episode_wall = et.wall_s;
+  nlohmann::json out;
+  out["width"] = options.video.width;
+  out["height"] = options.video.height;
+  out["fps"] = options.video.fps;
+  out["camera"] = render::toString(options.camera);
+  out["encoder"] = last.encoder;
+  out["replay"] = {{"scenario", a.scenario},
+                   {"frames", last.frames},
+                   {"repetitions", a.repetitions},
+                   {"frames_per_second_median", io::percentile(fps, 50)},
+                   {"frames_per_second_min", io::percentile(fps, 0)},
+                   {"render_ms_median", io::percentile(render_ms, 50)},
+                   {"render_ms_p99", io::percentile(render_ms, 99)},
+                   {"encode_ms_median", io::percentile(encode_ms, 50)},
+                   {"encode_ms_p99", io::percentile(encode_ms, 99)},
+                   {"video", {{"codec", info.codec}, {"profile", info.profile}, {"pix_fmt", info.pix_fmt},
+                              {"frames", info.frames}, {"faststart", info.faststart}}}};
+  out["episode"] = {{"pilot_speed", a.slow_pilot_speed},
+                    {"simulated_s", es.duration_s},
+                    {"outcome", io::toString(es.outcome)},
+                    {"frames", ev.frames},
+                    {"wall_s", episode_wall},
+                    {"simulation_and_planning_s", es.wall_s - ev.render_s},
+                    {"render_s", ev.render_s},
+                    {"encode_s", ev.encode_s}};
+  if (a.json) {
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("render + encode, %dx%d at %g fps, %s camera, %s (%s %s %s, faststart %s):\n",
+                options.video.width, options.video.height, options.video.fps, render::toString(options.camera),
+                last.encoder.c_str(), info.codec.c_str(), info.profile.c_str(), info.pix_fmt.c_str(),
+                info.faststart ? "yes" : "no");
+    std::printf("  replay of %s, %lld frames x %d: %.1f frames/s median (slowest run %.1f)\n", a.scenario.c_str(),
+                static_cast<long long>(last.frames), a.repetitions, io::percentile(fps, 50),
+                io::percentile(fps, 0));
+    std::printf("  per frame: render %.2f ms median, %.2f ms p99; encode (own thread) %.2f ms median, %.2f ms p99\n",
+                io::percentile(render_ms, 50), io::percentile(render_ms, 99), io::percentile(encode_ms, 50),
+                io::percentile(encode_ms, 99));
+    std::printf("  %.1f s episode (pilot at %.2f m/s, %s) with --video: %lld frames, %.2f s wall including the "
+                "simulation\n",
+                es.duration_s, a.slow_pilot_speed, io::toString(es.outcome), static_cast<long long>(ev.frames),
+                episode_wall);
+  }
+}
+
 int benchRender(const BenchRenderArgs& a) {
   io::EpisodeSpec spec;
   render::RenderOptions options;
@@ -68,90 +182,10 @@ int benchRender(const BenchRenderArgs& a) {
   const fs::path work = a.work_dir.empty() ? fs::temp_directory_path() / "conav-bench-render" : fs::path(a.work_dir);
   return exitCodeOf<std::exception>("\nconav bench render", [&] {
     io::prepareOutputDir(work);
-    // 1. Replay: simulate once, render from the files R times.
-    {
-      io::CsvLogWriter log(work / "log.csv");
-      io::PathLogWriter paths(work);
-      io::writeFileAtomic(work / "scenario.yaml", io::dumpScenario(spec.scenario));
-      const io::EpisodeSummary s = sim::runEpisode(spec, {&log, &paths});
-      io::writeFileAtomic(work / "summary.json", io::summaryJson(s));
-    }
-    const render::EpisodeFiles files = render::readEpisodeFiles(work, std::nullopt);
-    std::vector<double> render_ms, encode_ms, fps;
-    render::RenderStats last;
-    for (int r = 0; r < a.repetitions; ++r) {
-      std::fprintf(stderr, "\rconav bench render: replay %d/%d", r + 1, a.repetitions);
-      last = render::renderEpisodeFiles(files, options, work / "replay.mp4", work / "replay.png");
-      for (double v : ms(last.frame_render_s)) render_ms.push_back(v);
-      for (double v : ms(last.frame_encode_s)) encode_ms.push_back(v);
-      fps.push_back(static_cast<double>(last.frames) / last.wall_s);
-    }
-    // 2. A ~20 s episode with the video, simulation included.
-    io::EpisodeSpec slow = spec;
-    slow.params.pilot.speed = a.slow_pilot_speed;
-    slow.params.sim.timeout = a.episode_seconds;
-    if (const auto problems = core::validate(slow.params); !problems.empty())
-      throw std::runtime_error("--slow-pilot-speed " + std::to_string(a.slow_pilot_speed) + ": " +
-                               problems.front().message());
-    std::fprintf(stderr, "\rconav bench render: long episode with --video      ");
-    const double t0 = wallNow();
-    io::EpisodeSummary es;
-    render::RenderStats ev;
-    {
-      io::prepareOutputDir(work / "slow");
-      io::CsvLogWriter log(work / "slow" / "log.csv");
-      io::PathLogWriter paths(work / "slow");
-      render::VideoRecorder video(slow.scenario, slow.params, options, work / "slow.mp4", work / "slow.png");
-      es = sim::runEpisode(slow, {&log, &paths, &video});
-      ev = video.renderer().stats();
-    }
-    const double episode_wall = wallNow() - t0;
+    const ReplayTimes replays = timeReplays(spec, options, work, a.repetitions);
+    const EpisodeTimes episode = timeLongEpisode(spec, a, options, work);
     std::fprintf(stderr, "\r%70s\r", "");
-
-    const render::VideoInfo info = render::probeVideo(work / "replay.mp4");
-    nlohmann::json out;
-    out["width"] = options.video.width;
-    out["height"] = options.video.height;
-    out["fps"] = options.video.fps;
-    out["camera"] = render::toString(options.camera);
-    out["encoder"] = last.encoder;
-    out["replay"] = {{"scenario", a.scenario},
-                     {"frames", last.frames},
-                     {"repetitions", a.repetitions},
-                     {"frames_per_second_median", io::percentile(fps, 50)},
-                     {"frames_per_second_min", io::percentile(fps, 0)},
-                     {"render_ms_median", io::percentile(render_ms, 50)},
-                     {"render_ms_p99", io::percentile(render_ms, 99)},
-                     {"encode_ms_median", io::percentile(encode_ms, 50)},
-                     {"encode_ms_p99", io::percentile(encode_ms, 99)},
-                     {"video", {{"codec", info.codec}, {"profile", info.profile}, {"pix_fmt", info.pix_fmt},
-                                {"frames", info.frames}, {"faststart", info.faststart}}}};
-    out["episode"] = {{"pilot_speed", a.slow_pilot_speed},
-                      {"simulated_s", es.duration_s},
-                      {"outcome", io::toString(es.outcome)},
-                      {"frames", ev.frames},
-                      {"wall_s", episode_wall},
-                      {"simulation_and_planning_s", es.wall_s - ev.render_s},
-                      {"render_s", ev.render_s},
-                      {"encode_s", ev.encode_s}};
-    if (a.json) {
-      std::printf("%s\n", out.dump(2).c_str());
-    } else {
-      std::printf("render + encode, %dx%d at %g fps, %s camera, %s (%s %s %s, faststart %s):\n",
-                  options.video.width, options.video.height, options.video.fps, render::toString(options.camera),
-                  last.encoder.c_str(), info.codec.c_str(), info.profile.c_str(), info.pix_fmt.c_str(),
-                  info.faststart ? "yes" : "no");
-      std::printf("  replay of %s, %lld frames x %d: %.1f frames/s median (slowest run %.1f)\n", a.scenario.c_str(),
-                  static_cast<long long>(last.frames), a.repetitions, io::percentile(fps, 50),
-                  io::percentile(fps, 0));
-      std::printf("  per frame: render %.2f ms median, %.2f ms p99; encode (own thread) %.2f ms median, %.2f ms p99\n",
-                  io::percentile(render_ms, 50), io::percentile(render_ms, 99), io::percentile(encode_ms, 50),
-                  io::percentile(encode_ms, 99));
-      std::printf("  %.1f s episode (pilot at %.2f m/s, %s) with --video: %lld frames, %.2f s wall including the "
-                  "simulation\n",
-                  es.duration_s, a.slow_pilot_speed, io::toString(es.outcome), static_cast<long long>(ev.frames),
-                  episode_wall);
-    }
+    printBenchRender(a, options, replays, episode, render::probeVideo(work / "replay.mp4"));
     return 0;
   });
 }

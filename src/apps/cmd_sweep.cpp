@@ -110,6 +110,43 @@ void record(experiment::SweepRow& row, const experiment::BatchResult& batch) {
 /// The lines `conav sweep` prints when every cell is done: the cells' outcomes and where the tables are.
 void printSweepSummary(const SweepArgs& a, std::size_t cells, int skipped, const std::vector<experiment::SweepRow>& rows);
 
+/// Cell `c`'s batch: the sweep's options with the cell's names, trials and --set values; throws BatchError naming
+/// the cell when its parameters break a rule.
+experiment::BatchSpec cellSpec(const SweepArgs& a, const experiment::SweepCell& c) {
+  experiment::BatchSpec spec;
+  spec.meta.config_path = a.config;
+  spec.meta.plant = c.plant;
+  spec.meta.op = c.op.empty() ? a.op : c.op;
+  spec.meta.planner = a.planner;
+  spec.meta.condition = c.condition;
+  spec.meta.seed = static_cast<std::uint64_t>(a.seed);
+  spec.meta.trials = c.trials > 0 ? c.trials : a.trials;
+  spec.meta.trajectory_period = a.trajectory_period;
+  spec.jobs = a.jobs;
+  std::vector<std::string> sets = a.sets;
+  sets.insert(sets.end(), c.sets.begin(), c.sets.end());
+  try {
+    experiment::checkBatchSpec(spec);
+    spec.params = loadEffectiveParams(a.config, a.protocol, sets);
+    checkOperatorPreset(spec.params, spec.meta.op);
+  } catch (const std::exception& e) {
+    throw experiment::BatchError("cell " + c.dir + ": " + e.what());
+  }
+  spec.meta.overrides = overridesText(a.protocol, sets);
+  spec.config_text = effectiveConfigText(a.config, a.protocol, sets, spec.params);
+  return spec;
+}
+
+/// --dry-run's lines: each cell's operator, trials and overrides, and the total.
+void printDryRun(const std::vector<experiment::SweepCell>& cells, const std::vector<experiment::BatchSpec>& specs) {
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    std::printf("%s: %s %d trials: %s\n", cells[i].dir.c_str(), specs[i].meta.op.c_str(), specs[i].meta.trials,
+                specs[i].meta.overrides.c_str());
+  int total = 0;
+  for (const auto& spec : specs) total += spec.meta.trials;
+  std::printf("conav sweep: %zu cells, %d trials in all (dry run: nothing run)\n", cells.size(), total);
+}
+
 int runSweepCmd(const SweepArgs& a) {
   std::vector<experiment::SweepAxis> axes;
   std::vector<experiment::SweepCell> cells;
@@ -122,39 +159,11 @@ int runSweepCmd(const SweepArgs& a) {
       for (auto& axis : experiment::readVariants(v)) axes.push_back(std::move(axis));
     cells = experiment::sweepCells(axes, names(a.plants, "--plants"), names(a.conditions, "--conditions"));
     // Every cell's parameters are checked before the first one runs: a typo fails now, not an hour in.
-    for (const experiment::SweepCell& c : cells) {
-      experiment::BatchSpec spec;
-      spec.meta.config_path = a.config;
-      spec.meta.plant = c.plant;
-      spec.meta.op = c.op.empty() ? a.op : c.op;
-      spec.meta.planner = a.planner;
-      spec.meta.condition = c.condition;
-      spec.meta.seed = static_cast<std::uint64_t>(a.seed);
-      spec.meta.trials = c.trials > 0 ? c.trials : a.trials;
-      spec.meta.trajectory_period = a.trajectory_period;
-      spec.jobs = a.jobs;
-      std::vector<std::string> sets = a.sets;
-      sets.insert(sets.end(), c.sets.begin(), c.sets.end());
-      try {
-        experiment::checkBatchSpec(spec);
-        spec.params = loadEffectiveParams(a.config, a.protocol, sets);
-        checkOperatorPreset(spec.params, spec.meta.op);
-      } catch (const std::exception& e) {
-        throw experiment::BatchError("cell " + c.dir + ": " + e.what());
-      }
-      spec.meta.overrides = overridesText(a.protocol, sets);
-      spec.config_text = effectiveConfigText(a.config, a.protocol, sets, spec.params);
-      specs.push_back(std::move(spec));
-    }
+    for (const experiment::SweepCell& c : cells) specs.push_back(cellSpec(a, c));
     experiment::checkClusterOptions(a.cluster);
     if (a.cluster.backend != "local") return submitSweep(a, axes, cells, specs);
     if (a.dry_run) {
-      for (std::size_t i = 0; i < cells.size(); ++i)
-        std::printf("%s: %s %d trials: %s\n", cells[i].dir.c_str(), specs[i].meta.op.c_str(), specs[i].meta.trials,
-                    specs[i].meta.overrides.c_str());
-      int total = 0;
-      for (const auto& spec : specs) total += spec.meta.trials;
-      std::printf("conav sweep: %zu cells, %d trials in all (dry run: nothing run)\n", cells.size(), total);
+      printDryRun(cells, specs);
       return 0;
     }
     io::prepareOutputDir(a.out);

@@ -130,20 +130,20 @@ struct HardwareEnds {
   /// An empty factory: that end is simulated as `conav run` builds it.
   HardwareEnds(const sim::EpisodeSpec& spec, const std::function<std::unique_ptr<rt::MocapPlant>()>& make_plant,
                const std::function<std::unique_ptr<rt::HapticDevice>()>& make_op) {
-    if (make_plant) {
-      real_plant = make_plant();
-      inputs.push_back(real_plant.get());
-      input_names.push_back("pose");
-    } else {
-      sim_plant = sim::makePlant(spec);
+    makeEnd(make_plant, real_plant, "pose", [&] { return sim::makePlant(spec); }, sim_plant);
+    makeEnd(make_op, real_op, "stylus", [&] { return sim::makeOperator(spec); }, sim_op);
+  }
+  /// One end: the transport's from `make`, its stream watched as `stream`, or without a factory `simulate()`'s.
+  template <class Real, class Simulate, class Simulated>
+  void makeEnd(const std::function<std::unique_ptr<Real>()>& make, std::unique_ptr<Real>& real, const char* stream,
+               Simulate simulate, std::unique_ptr<Simulated>& simulated) {
+    if (!make) {
+      simulated = simulate();
+      return;
     }
-    if (make_op) {
-      real_op = make_op();
-      inputs.push_back(real_op.get());
-      input_names.push_back("stylus");
-    } else {
-      sim_op = sim::makeOperator(spec);
-    }
+    real = make();
+    inputs.push_back(real.get());
+    input_names.push_back(stream);
   }
   core::Plant& plant() { return real_plant ? static_cast<core::Plant&>(*real_plant) : *sim_plant; }
   core::Operator& op() { return real_op ? static_cast<core::Operator&>(*real_op) : *sim_op; }
