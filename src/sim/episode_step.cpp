@@ -119,6 +119,30 @@ void EpisodeStep::notify(double t) const {
   for (auto* o : observers_) o->onStep(record_, *guidance_);
 }
 
+namespace {
+
+/// A held step's record: the person's intent and the robot's pose, no force, no command, nothing supervised.
+void recordHeld(StepRecord& r, std::int64_t step, double t, const core::PlantState& s, const core::OperatorOutput& u,
+                double lambda_all, const core::Pose2& sensed) {
+  r.step = step;
+  r.t = t;
+  r.pose = s.pose;
+  r.user = u.user;
+  r.command = {};
+  r.fc = r.fo = r.f = {};
+  r.lambda_o = lambda_all;
+  r.clearance = s.clearance;
+  r.lambda_c = kInfinity;  // no f_c acts
+  r.supervised = false;
+  r.force_updated = true;
+  r.sensed = sensed;
+  r.op_command = u.command;
+  r.exec = {};
+  r.correction = r.felt = {};
+}
+
+}  // namespace
+
 bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
   plan_ = nullptr;
   if (ended_) return false;
@@ -158,21 +182,7 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
   if (in.hold) {
     // The watchdog holds the robot: zero force to the hand, zero velocity to the plant.
     const core::OperatorOutput u = op_->act({in.t, in.dt, s.pose, s.velocity, {}});
-    record_.step = step_;
-    record_.t = in.t;
-    record_.pose = s.pose;
-    record_.user = u.user;
-    record_.command = {};
-    record_.fc = record_.fo = record_.f = {};
-    record_.lambda_o = lambda_all;
-    record_.clearance = s.clearance;
-    record_.lambda_c = kInfinity;  // no f_c acts
-    record_.supervised = false;
-    record_.force_updated = true;
-    record_.sensed = g.pose;
-    record_.op_command = u.command;
-    record_.exec = {};
-    record_.correction = record_.felt = {};
+    recordHeld(record_, step_, in.t, s, u, lambda_all, g.pose);
     correction_ = {};
     metrics_.add(record_);
     if (link_) link_->deliver(step_, {});
