@@ -1,28 +1,38 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# conav_test(NAME SOURCES... [LINKS LIBRARIES...]): a GoogleTest executable on conav_core and conav_config
+# conav_test(NAME SOURCES... [LINKS LIBRARIES...] [CLI]): a GoogleTest executable on conav_core and conav_config
 # and the LIBRARIES it tests (default: conav_sim). A test of a library that must not pull the simulation
 # in (conav_io, conav_plot, conav_suite_files) names it alone, so its link line shows what it needs.
+# CLI: the test runs the `conav` program, CONAV_EXE, which is built first.
 function(conav_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 CT "" "" "LINKS")
+  cmake_parse_arguments(PARSE_ARGV 1 CT "CLI" "" "LINKS")
   if(NOT CT_LINKS)
     set(CT_LINKS conav_sim)
   endif()
-  add_executable(${name} ${CT_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE conav_core conav_config ${CT_LINKS} GTest::gtest_main)
+  conav_test_target(${name} ${CT_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${CT_LINKS})
+  if(CT_CLI)
+    target_compile_definitions(${name} PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
+    add_dependencies(${name} conav)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# conav_test_target(NAME SOURCES...): the executable of a test on conav_core, conav_config and GoogleTest's main,
+# with tests/support/*.hpp and the source and build trees' paths (CONAV_SOURCE_DIR, CONAV_BINARY_DIR).
+function(conav_test_target name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE conav_core conav_config GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CONAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # A GoogleTest executable run as one ctest (for sweeps: one label, one timeout, all cores to itself).
 function(conav_sweep_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE conav_core conav_config conav_experiment GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/*.hpp
-  target_compile_definitions(${name} PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  conav_test_target(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE conav_experiment)
   add_test(NAME ${name} COMMAND ${name})
   # The sanitizer builds skip them (-LE no-sanitizer); `ctest -L sweep` runs them alone.
   set_tests_properties(${name} PROPERTIES LABELS "no-sanitizer;sweep" TIMEOUT 600 RUN_SERIAL TRUE)

@@ -8,6 +8,4 @@ set_tests_properties(cluster.slurm_array_resume_merge PROPERTIES
   LABELS "cluster;no-sanitizer" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # The plan, its scripts and shard identities without a scheduler (every build, the sanitizers included).
-conav_test(test_cluster_plan test_cluster.cpp LINKS conav_experiment)
-target_compile_definitions(test_cluster_plan PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
-add_dependencies(test_cluster_plan conav)
+conav_test(test_cluster_plan test_cluster.cpp LINKS conav_experiment CLI)

@@ -17,6 +17,8 @@
 #include "conav/dds/dds_entities.hpp"
 #include "conav/dds/dds_sim_node.hpp"
 
+#include "../support/listen_record.hpp"
+
 namespace {
 /// Waits up to `seconds` for SIGINT or SIGTERM (blocked in every thread, so none is lost to a DDS thread).
 void waitForStop(const sigset_t& stops, double seconds) {
@@ -43,9 +45,7 @@ int main(int argc, char** argv) {
   sigaddset(&stops, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stops, nullptr);  // before the participant starts its threads
   std::mutex mutex;  // the readers' callbacks and the end
-  std::set<std::string> namespaces, marker_frames, tf_pairs;
-  std::size_t marker_messages = 0, tf_messages = 0, poses = 0;
-  double first_pose = -1.0, last_pose = -1.0;
+  conav::test::ListenRecord r;
   {
     using conav::dds::QosProfile;
     conav::dds::Participant p(static_cast<std::uint32_t>(domain_id), "/conav_listen");
@@ -53,39 +53,29 @@ int main(int argc, char** argv) {
                                [&](const void* m, const std::string&) {
                                  const auto* a = static_cast<const visualization_msgs_msg_dds__MarkerArray_*>(m);
                                  std::lock_guard<std::mutex> lock(mutex);
-                                 ++marker_messages;
+                                 ++r.marker_messages;
                                  for (std::uint32_t i = 0; i < a->markers._length; ++i) {
-                                   namespaces.insert(a->markers._buffer[i].ns);
-                                   marker_frames.insert(a->markers._buffer[i].header.frame_id);
+                                   r.namespaces.insert(a->markers._buffer[i].ns);
+                                   r.marker_frames.insert(a->markers._buffer[i].header.frame_id);
                                  }
                                });
     conav::dds::Reader tf(p, &tf2_msgs_msg_dds__TFMessage__desc, "/tf", QosProfile::Tf,
                           [&](const void* m, const std::string&) {
                             const auto* t = static_cast<const tf2_msgs_msg_dds__TFMessage_*>(m);
                             std::lock_guard<std::mutex> lock(mutex);
-                            ++tf_messages;
+                            ++r.tf_messages;
                             for (std::uint32_t i = 0; i < t->transforms._length; ++i)
-                              tf_pairs.insert(std::string(t->transforms._buffer[i].header.frame_id) + " -> " +
-                                              t->transforms._buffer[i].child_frame_id);
+                              r.tf_pairs.insert(std::string(t->transforms._buffer[i].header.frame_id) + " -> " +
+                                                t->transforms._buffer[i].child_frame_id);
                           });
     conav::dds::Reader pose(p, &geometry_msgs_msg_dds__PoseStamped__desc, "conav/sim_pose", QosProfile::SensorData,
                             [&](const void*, const std::string&) {
                               const double now = conav::dds::steadyNow();
                               std::lock_guard<std::mutex> lock(mutex);
-                              if (first_pose < 0) first_pose = now;
-                              last_pose = now;
-                              ++poses;
+                              r.addPose(now);
                             });
     waitForStop(stops, seconds);
   }
-  nlohmann::json j;
-  j["marker_messages"] = marker_messages;
-  j["namespaces"] = namespaces;
-  j["marker_frames"] = marker_frames;
-  j["tf_messages"] = tf_messages;
-  j["tf"] = tf_pairs;
-  j["sim_poses"] = poses;
-  j["sim_pose_rate_hz"] = poses > 1 && last_pose > first_pose ? static_cast<double>(poses - 1) / (last_pose - first_pose) : 0.0;
-  std::ofstream(out) << j.dump(2) << "\n";
+  r.write(out);
   return 0;
 }

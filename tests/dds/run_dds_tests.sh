@@ -23,26 +23,15 @@ BUILD=$(cd "${1:?usage: run_dds_tests.sh BUILD_DIR [OUT_DIR]}" && pwd)
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 OUT=${2:-$BUILD/dds-test-out}
 CONAV=$BUILD/src/dds/conav-ros2
-ROBOT=$BUILD/src/dds/conav_ros2_sim_robot
-STYLUS=$BUILD/src/dds/conav_ros2_sim_stylus
-INTRUDER=$BUILD/tests/dds/conav_ros2_intruder
-LISTEN=$BUILD/tests/dds/conav_ros2_listen
-CONFIG=$SRC/configs/paper.yaml
 SCENARIO=$SRC/configs/scenarios/showcase_gap.yaml
-FAULT_SCENARIO=$SRC/tests/ros/scenarios/watchdog_straight.yaml
-RT=${CONAV_ROS_RT_PRIORITY:-80}
-PY=/usr/bin/python3
-[ -x "$PY" ] || PY=python3
-for exe in "$CONAV" "$ROBOT" "$STYLUS" "$INTRUDER" "$LISTEN"; do
-  [ -x "$exe" ] || { echo "run_dds_tests: $exe missing (cmake --build $BUILD --target conav_dds_tests)" >&2; exit 2; }
-done
+LOOPBACK_NAME=run_dds_tests
+. "$SRC/tests/support/loopback.sh"
+lab_programs dds conav_ros2 conav_dds_tests
 
 DOMAIN=$((1 + $$ % 99))
 export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>"
 echo "run_dds_tests: Cyclone DDS on 127.0.0.1, unicast discovery, domain $DOMAIN"
 
-LOOPBACK_NAME=run_dds_tests
-. "$SRC/tests/support/loopback.sh"
 start_robot() {  # DIR SCENARIO; sets ROBOT_PID
   "$ROBOT" --config "$CONFIG" --scenario "$2" --out "$1/robot" --domain-id "$DOMAIN" --rt-priority "$RT" >"$1/robot.log" 2>&1 &
   ROBOT_PID=$!

@@ -1,9 +1,7 @@
 # The calibration drive, the import of recorded runs, `conav replay` and `conav identify`.
 conav_test(test_replay_io test_replay_io.cpp)
-conav_test(test_replay_cli test_replay_cli.cpp)
+conav_test(test_replay_cli test_replay_cli.cpp CLI)
 target_link_libraries(test_replay_cli PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(test_replay_cli PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
-add_dependencies(test_replay_cli conav)
 # The hidden robots (10-15 minutes each on the loaded 2-core machine: label identification, run by hand, outside CI and the sanitizer builds).
 add_executable(test_replay_hidden_robot test_hidden_robot.cpp)
 target_link_libraries(test_replay_hidden_robot PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -18,15 +18,9 @@ import yaml
 import roslaunch.config
 import roslaunch.xmlloader
 
-failures = []
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_ros_run import documented_namespaces  # noqa: E402  (the namespaces docs/ros.md lists)
-
-
-def check(ok, what):
-    print(("  ok    " if ok else "  FAIL  ") + what)
-    if not ok:
-        failures.append(what)
+# The checks' printing and tally, and the namespaces docs/ros.md lists.
+from check_ros_run import check, documented_namespaces, exit_status  # noqa: E402
 
 
 def main():
@@ -95,10 +89,7 @@ def main():
           % ", ".join(sorted(namespaces)))
     check("rviz/TF" in displays and rviz["Visualization Manager"]["Global Options"]["Fixed Frame"] == "world",
           "conav.rviz shows the TF in the world frame")
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        return 1
-    return 0
+    return exit_status()
 
 
 if __name__ == "__main__":

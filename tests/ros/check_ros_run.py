@@ -31,6 +31,14 @@ def check(ok, what):
         failures.append(what)
 
 
+def exit_status():
+    """The script's exit status: 1, with the number of failed checks printed, or 0 when every check passed."""
+    if failures:
+        print("%d check(s) failed" % len(failures))
+        return 1
+    return 0
+
+
 def load_json(path):
     with open(path) as f:
         return json.load(f)
@@ -355,10 +363,7 @@ def main():
     kind, d, rc = sys.argv[1], sys.argv[2], int(sys.argv[3])
     {"nominal": nominal, "faults": faults, "hil-haptic": hil_haptic, "hil-robot": hil_robot,
      "intruder": intruder}[kind](d, rc)
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        return 1
-    return 0
+    return exit_status()
 
 
 if __name__ == "__main__":

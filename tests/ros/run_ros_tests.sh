@@ -30,32 +30,21 @@ set -euo pipefail
 BUILD=$(cd "${1:?usage: run_ros_tests.sh BUILD_DIR [OUT_DIR]}" && pwd)
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 OUT=${2:-$BUILD/ros-test-out}
-CONAV_ROS=$BUILD/src/ros/conav-ros
-ROBOT=$BUILD/src/ros/conav_ros_sim_robot
-STYLUS=$BUILD/src/ros/conav_ros_sim_stylus
-INTRUDER=$BUILD/tests/ros/conav_ros_intruder
-LISTEN=$BUILD/tests/ros/conav_ros_listen
-CONFIG=$SRC/configs/paper.yaml
+CONAV=$BUILD/src/ros/conav-ros
 SCENARIO=${CONAV_ROS_SCENARIO:-$SRC/configs/scenarios/showcase_gap.yaml}
-FAULT_SCENARIO=$SRC/tests/ros/scenarios/watchdog_straight.yaml
-RT=${CONAV_ROS_RT_PRIORITY:-80}
-PY=/usr/bin/python3
-[ -x "$PY" ] || PY=python3
-for exe in "$CONAV_ROS" "$ROBOT" "$STYLUS" "$INTRUDER" "$LISTEN"; do
-  [ -x "$exe" ] || { echo "run_ros_tests: $exe missing (cmake --build $BUILD --target conav_ros_tests)" >&2; exit 2; }
-done
+LOOPBACK_NAME=run_ros_tests
+. "$SRC/tests/support/loopback.sh"
+lab_programs ros conav_ros conav_ros_tests
 command -v rosmaster >/dev/null || { echo "run_ros_tests: rosmaster missing (scripts/install-deps.sh)" >&2; exit 2; }
 
 # Everything ROS writes stays in a temporary folder; the master and the nodes
 # speak over loopback only, on a free port (no clash with a lab master on 11311).
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/conav-ros-test.XXXXXX")
+LOOPBACK_TMP=$TMP
 export ROS_HOME=$TMP/ros_home ROS_LOG_DIR=$TMP/ros_log ROS_IP=127.0.0.1
 unset ROS_HOSTNAME ROS_NAMESPACE
 PORT=$("$PY" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI=http://127.0.0.1:$PORT/
-
-LOOPBACK_NAME=run_ros_tests LOOPBACK_TMP=$TMP
-. "$SRC/tests/support/loopback.sh"
 
 rosmaster --core -p "$PORT" >"$TMP/master.log" 2>&1 &
 PIDS+=($!)
@@ -89,7 +78,7 @@ start_conav() {  # DIR FORCE_MSG SCENARIO [SEED [OPTIONS...]]: conav-ros in the 
   # $EPISODE_TIMEOUT s, default 30); sets CONAV_PID
   local dir=$1 force_msg=$2 scenario=$3 seed=${4:-1}
   shift $(($# < 4 ? $# : 4))
-  "$CONAV_ROS" --config "$CONFIG" --scenario "$scenario" --out "$dir/conav" --wait-timeout 20 --timeout "${EPISODE_TIMEOUT:-30}" \
+  "$CONAV" --config "$CONFIG" --scenario "$scenario" --out "$dir/conav" --wait-timeout 20 --timeout "${EPISODE_TIMEOUT:-30}" \
     --rt-priority "$RT" --force-msg "$force_msg" --seed "$seed" "$@" >"$dir/conav.out" 2>"$dir/conav.err" &
   CONAV_PID=$!
   PIDS+=("$CONAV_PID")

@@ -1,9 +1,7 @@
 # conav::suite's files: suite files, suite.json and the comparison's rules, linked without the simulation.
 conav_test(test_suite_files test_suite_files.cpp LINKS conav_suite_files)
 # `conav suite run | compare | accept` end to end (side-by-side videos read back with libavformat).
-conav_test(test_suite_cli test_suite_cli.cpp LINKS conav_suite conav_render)
-target_compile_definitions(test_suite_cli PRIVATE CONAV_EXE="$<TARGET_FILE:conav>")
-add_dependencies(test_suite_cli conav)
+conav_test(test_suite_cli test_suite_cli.cpp LINKS conav_suite conav_render CLI)
 
 # configs/suites/regression.yaml against configs/suites/regression.baseline.json, as a lab's CI would gate on it.
 # Exit 1 (a regression) prints the changed cases; compare.html under the build tree shows them side by side.

@@ -1,7 +1,27 @@
 # What the two loopback integration tests (tests/ros/run_ros_tests.sh, tests/dds/run_dds_tests.sh) share:
 # the children they started and how they stop them, signals, waiting for a log line, and the faults case's
-# timeline. Source it after setting LOOPBACK_NAME (the script's name in messages) and, where the run has one,
-# LOOPBACK_TMP (a folder removed at exit).
+# timeline, the programs and files they run. Source it after setting SRC, BUILD and LOOPBACK_NAME (the script's
+# name in messages); LOOPBACK_TMP, where the run has one, is a folder removed at exit.
+
+PY=/usr/bin/python3  # Debian's, with numpy
+[ -x "$PY" ] || PY=python3
+CONFIG=$SRC/configs/paper.yaml
+FAULT_SCENARIO=$SRC/tests/ros/scenarios/watchdog_straight.yaml
+RT=${CONAV_ROS_RT_PRIORITY:-80}
+
+# lab_programs DIR PREFIX TARGET: the simulated lab's programs of one backend (ROBOT and STYLUS in
+# BUILD/src/DIR, INTRUDER and LISTEN in BUILD/tests/DIR, named PREFIX_...) and CONAV; exits 2 naming the first
+# one missing and TARGET, which builds them all.
+lab_programs() {
+  ROBOT=$BUILD/src/$1/$2_sim_robot
+  STYLUS=$BUILD/src/$1/$2_sim_stylus
+  INTRUDER=$BUILD/tests/$1/$2_intruder
+  LISTEN=$BUILD/tests/$1/$2_listen
+  local exe
+  for exe in "$CONAV" "$ROBOT" "$STYLUS" "$INTRUDER" "$LISTEN"; do
+    [ -x "$exe" ] || { echo "$LOOPBACK_NAME: $exe missing (cmake --build $BUILD --target $3)" >&2; exit 2; }
+  done
+}
 
 PIDS=()  # our live children: only these are ever signalled
 forget() {
