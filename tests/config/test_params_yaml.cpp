@@ -7,6 +7,7 @@
 #include "conav/config/params_yaml.hpp"
 
 #include "support/errors.hpp"
+#include "support/paper_values.hpp"
 
 using namespace conav;
 
@@ -24,9 +25,7 @@ TEST(ParamsYaml, PaperConfigLoadsWithPaperValues) {
   // The paper's own values (Sections III, V, VI).
   EXPECT_DOUBLE_EQ(p.control_law.k_phi, 6.0);
   EXPECT_DOUBLE_EQ(p.control_law.k_delta, 3.0);
-  EXPECT_DOUBLE_EQ(p.guidance.lambda_a, 0.4);
-  EXPECT_DOUBLE_EQ(p.guidance.k, 3.0);
-  EXPECT_DOUBLE_EQ(p.pilot.stop_distance, 0.25);
+  test::expectPaperGuidance(p);
   EXPECT_DOUBLE_EQ(p.pilot.speed, 1.0);
 }
 
@@ -108,38 +107,26 @@ TEST(ParamsYaml, ChoicesByName) {
 }
 
 TEST(ParamsYaml, PaperDepartureSwitchesByName) {
-  const core::Params defaults;
-  EXPECT_EQ(defaults.planner.edge_cost, core::EdgeCost::ArcLength);
-  EXPECT_EQ(defaults.planner.direct_first, core::Switch::On);
-  EXPECT_EQ(defaults.planner.start_relaxation, core::Switch::On);
-  EXPECT_EQ(defaults.planner.goal_extension_test, core::GoalExtensionTest::Inflated);
-  EXPECT_EQ(defaults.guidance.path_comparison, core::PathComparison::Remaining);
-  EXPECT_EQ(defaults.guidance.new_path_offer, core::NewPathOffer::Once);
+  EXPECT_EQ(test::departureSwitches(core::Params{}),
+            std::make_tuple(core::EdgeCost::ArcLength, core::Switch::On, core::Switch::On,
+                            core::GoalExtensionTest::Inflated, core::PathComparison::Remaining, core::NewPathOffer::Once));
   const core::Params p = config::parseParams(
       "planner:\n  edge_cost: eq5\n  direct_first: off\n  start_relaxation: off\n  goal_extension_test: obstacle\n"
       "guidance:\n  path_comparison: total\n  new_path_offer: until_taken\n");
-  EXPECT_EQ(p.planner.edge_cost, core::EdgeCost::Eq5);
-  EXPECT_EQ(p.planner.direct_first, core::Switch::Off);
-  EXPECT_EQ(p.planner.start_relaxation, core::Switch::Off);
-  EXPECT_EQ(p.planner.goal_extension_test, core::GoalExtensionTest::Obstacle);
-  EXPECT_EQ(p.guidance.path_comparison, core::PathComparison::Total);
-  EXPECT_EQ(p.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
-  const core::Params back = config::parseParams(config::dumpParams(p));
-  EXPECT_EQ(back.planner.edge_cost, core::EdgeCost::Eq5);
-  EXPECT_EQ(back.planner.direct_first, core::Switch::Off);
-  EXPECT_EQ(back.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
-  EXPECT_TRUE(mentions(problemsOf("planner:\n  edge_cost: euclid\n"), "planner.edge_cost",
-                       "expected one of arc_length, eq5, got 'euclid'"));
-  EXPECT_TRUE(mentions(problemsOf("planner:\n  direct_first: yes\n"), "planner.direct_first",
-                       "expected one of off, on"));
-  EXPECT_TRUE(mentions(problemsOf("planner:\n  start_relaxation: 2\n"), "planner.start_relaxation",
-                       "expected one of off, on"));
-  EXPECT_TRUE(mentions(problemsOf("planner:\n  goal_extension_test: inside\n"), "planner.goal_extension_test",
-                       "expected one of inflated, obstacle"));
-  EXPECT_TRUE(mentions(problemsOf("guidance:\n  path_comparison: shorter\n"), "guidance.path_comparison",
-                       "expected one of remaining, total"));
-  EXPECT_TRUE(mentions(problemsOf("guidance:\n  new_path_offer: always\n"), "guidance.new_path_offer",
-                       "expected one of once, until_taken"));
+  test::expectPaperSwitches(p);
+  test::expectPaperSwitches(config::parseParams(config::dumpParams(p)));  // and back through the YAML
+  // A bad value names the key and the accepted names.
+  const struct {
+    const char *yaml, *key, *message;
+  } bad[] = {
+      {"planner:\n  edge_cost: euclid\n", "planner.edge_cost", "expected one of arc_length, eq5, got 'euclid'"},
+      {"planner:\n  direct_first: yes\n", "planner.direct_first", "expected one of off, on"},
+      {"planner:\n  start_relaxation: 2\n", "planner.start_relaxation", "expected one of off, on"},
+      {"planner:\n  goal_extension_test: inside\n", "planner.goal_extension_test", "expected one of inflated, obstacle"},
+      {"guidance:\n  path_comparison: shorter\n", "guidance.path_comparison", "expected one of remaining, total"},
+      {"guidance:\n  new_path_offer: always\n", "guidance.new_path_offer", "expected one of once, until_taken"},
+  };
+  for (const auto& b : bad) EXPECT_TRUE(mentions(problemsOf(b.yaml), b.key, b.message)) << b.yaml;
 }
 
 // sim.replan: event checks its triggers once per sim.replan_period, so its maximum period may not be shorter;

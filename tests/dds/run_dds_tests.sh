@@ -60,12 +60,7 @@ check() {  # CASE DIR
   "$PY" "$SRC/tests/ros/check_ros_run.py" "$1" "$2" "$CONAV_RC" || { status=1; cat "$2/conav.err"; }
 }
 
-CASES=${CONAV_DDS_CASES:-nominal faults hil-haptic hil-robot intruder}
-if [ "${CONAV_WITH_MUJOCO:-1}" = 0 ] && [[ " $CASES " == *" hil-haptic "* ]]; then
-  echo "run_dds_tests: SKIPPED hil-haptic: it runs conav-ros2 --plant mujoco, and this build has no MuJoCo (-DCONAV_WITH_MUJOCO=OFF)"
-  CASES=" $CASES "
-  CASES=${CASES/ hil-haptic / }
-fi
+select_cases "${CONAV_DDS_CASES:-nominal faults hil-haptic hil-robot intruder}" conav-ros2
 rm -rf "$OUT"
 status=0
 

@@ -17,6 +17,7 @@
 #include "conav/experiment/sweep.hpp"
 #include "support/conav_cli.hpp"
 #include "support/files.hpp"
+#include "support/paper_values.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
@@ -259,18 +260,11 @@ TEST(Sweep, AblationVariantsLeadFromPaperExactToPaperYamlAndLab) {
   }
   // The paper's stated values in paper-exact.
   EXPECT_EQ(exact.guidance.fc_reference, core::FcReference::Nearest);
-  EXPECT_EQ(exact.guidance.path_comparison, core::PathComparison::Total);
-  EXPECT_EQ(exact.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
-  EXPECT_EQ(exact.planner.edge_cost, core::EdgeCost::Eq5);
-  EXPECT_EQ(exact.planner.direct_first, core::Switch::Off);
-  EXPECT_EQ(exact.planner.start_relaxation, core::Switch::Off);
-  EXPECT_EQ(exact.planner.goal_extension_test, core::GoalExtensionTest::Obstacle);
+  test::expectPaperSwitches(exact);
   EXPECT_EQ(exact.planner.search_area, core::SearchAreaMode::Box);
   EXPECT_EQ(exact.supervisor.mode, core::SupervisorMode::Off);
-  EXPECT_DOUBLE_EQ(exact.guidance.k, 3.0);
-  EXPECT_DOUBLE_EQ(exact.guidance.lambda_a, 0.4);
+  test::expectPaperGuidance(exact);
   EXPECT_DOUBLE_EQ(exact.guidance.angular_gain, 1.0);
   EXPECT_DOUBLE_EQ(exact.planner.optimality_gap, 0.0);
-  EXPECT_DOUBLE_EQ(exact.pilot.stop_distance, 0.25);
   EXPECT_EQ(exact.protocol.obstacles, 5);
 }

@@ -19,6 +19,7 @@
 #include "conav/io/recorded_run.hpp"
 #include "conav/replay/bag_import.hpp"
 #include "support/conav_cli.hpp"
+#include "support/errors.hpp"
 
 namespace fs = std::filesystem;
 using namespace conav;
@@ -156,25 +157,19 @@ TEST(BagImport, MissingTopicIsNamedAndNothingIsWritten) {
   writeBag(kDir / "nostylus.bag", recording(), false);
   replay::BagTopics t;
   t.pose = "/mocap/robot/pose";
-  try {
-    replay::importBag(kDir / "nostylus.bag", t, params());
-    FAIL() << "no error";
-  } catch (const io::RunInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'/mocap/robot/pose'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--pose-topic"), std::string::npos) << e.what();
-  }
+  const std::string missing =
+      test::errorOf<io::RunInputError>([&] { replay::importBag(kDir / "nostylus.bag", t, params()); });
+  EXPECT_NE(missing.find("'/mocap/robot/pose'"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("--pose-topic"), std::string::npos) << missing;
   // A stylus topic asked for by name is required; a command topic of another type is refused.
   replay::BagTopics s;
   s.stylus_required = true;
   EXPECT_THROW(replay::importBag(kDir / "nostylus.bag", s, params()), io::RunInputError);
   replay::BagTopics c;
   c.command = "/vrpn_client_node/jetbot/pose";
-  try {
-    replay::importBag(kDir / "nostylus.bag", c, params());
-    FAIL() << "no error";
-  } catch (const io::RunInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("not geometry_msgs/Twist"), std::string::npos) << e.what();
-  }
+  const std::string wrong_type =
+      test::errorOf<io::RunInputError>([&] { replay::importBag(kDir / "nostylus.bag", c, params()); });
+  EXPECT_NE(wrong_type.find("not geometry_msgs/Twist"), std::string::npos) << wrong_type;
   // Through the command line: exit 2, the topic named, no folder.
   const fs::path out = kDir / "refused";
   fs::remove_all(out);

@@ -89,12 +89,7 @@ wait_conav() {  # sets CONAV_RC
   forget "$CONAV_PID"
 }
 
-CASES=${CONAV_ROS_CASES:-nominal faults hil-haptic hil-robot intruder}
-if [ "${CONAV_WITH_MUJOCO:-1}" = 0 ] && [[ " $CASES " == *" hil-haptic "* ]]; then
-  echo "run_ros_tests: SKIPPED hil-haptic: it runs conav-ros --plant mujoco, and this build has no MuJoCo (-DCONAV_WITH_MUJOCO=OFF)"
-  CASES=" $CASES "
-  CASES=${CASES/ hil-haptic / }
-fi
+select_cases "${CONAV_ROS_CASES:-nominal faults hil-haptic hil-robot intruder}" conav-ros
 rm -rf "$OUT"
 mkdir -p "$OUT/nominal" "$OUT/faults" "$OUT/hil-haptic" "$OUT/hil-robot" "$OUT/intruder"
 status=0

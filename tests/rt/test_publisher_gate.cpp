@@ -7,29 +7,40 @@
 using namespace conav::rt;
 using std::chrono::milliseconds;
 
-TEST(PublisherGate, TheFirstPublisherIsTrustedAndASecondOneIsRefused) {
-  PublisherGate gate("", 0.1);
+namespace {
+
+/// A gate trusting `trusted` (empty: the first publisher heard) with a 0.1 s hold, asked `ms` after t0.
+struct Gate {
+  explicit Gate(const char* trusted) : gate(trusted, 0.1) {}
+  PublisherGate::Verdict admit(const char* who, int ms) {
+    return gate.admit(who, t0 + milliseconds(ms), why, sizeof why);
+  }
+  PublisherGate gate;
   char why[200] = {};
   const Clock::time_point t0 = Clock::now();
-  EXPECT_EQ(gate.admit("/vrpn_client_node", t0, why, sizeof why), PublisherGate::Verdict::Admit);
-  EXPECT_EQ(gate.trusted(), "/vrpn_client_node");
-  EXPECT_EQ(gate.admit("/sim_robot", t0 + milliseconds(5), why, sizeof why), PublisherGate::Verdict::Intruder);
-  const std::string text = why;
+};
+
+}  // namespace
+
+TEST(PublisherGate, TheFirstPublisherIsTrustedAndASecondOneIsRefused) {
+  Gate g("");
+  EXPECT_EQ(g.admit("/vrpn_client_node", 0), PublisherGate::Verdict::Admit);
+  EXPECT_EQ(g.gate.trusted(), "/vrpn_client_node");
+  EXPECT_EQ(g.admit("/sim_robot", 5), PublisherGate::Verdict::Intruder);
+  const std::string text = g.why;
   EXPECT_NE(text.find("/sim_robot"), std::string::npos) << text;
   EXPECT_NE(text.find("/vrpn_client_node"), std::string::npos) << text;
   // The trusted publisher's messages stay refused while the intruder spoke within the hold time ...
-  EXPECT_EQ(gate.admit("/vrpn_client_node", t0 + milliseconds(50), why, sizeof why), PublisherGate::Verdict::Held);
-  EXPECT_NE(std::string(why).find("/sim_robot"), std::string::npos);
+  EXPECT_EQ(g.admit("/vrpn_client_node", 50), PublisherGate::Verdict::Held);
+  EXPECT_NE(std::string(g.why).find("/sim_robot"), std::string::npos);
   // ... and are admitted once it has been silent that long.
-  EXPECT_EQ(gate.admit("/vrpn_client_node", t0 + milliseconds(106), why, sizeof why), PublisherGate::Verdict::Admit);
-  EXPECT_EQ(gate.intruder(), "/sim_robot");
+  EXPECT_EQ(g.admit("/vrpn_client_node", 106), PublisherGate::Verdict::Admit);
+  EXPECT_EQ(g.gate.intruder(), "/sim_robot");
 }
 
 TEST(PublisherGate, ANamedPublisherIsTheOnlyOneAdmitted) {
-  PublisherGate gate("/vrpn_client_node", 0.1);
-  char why[200] = {};
-  const Clock::time_point t0 = Clock::now();
-  EXPECT_EQ(gate.admit("/someone_else", t0, why, sizeof why), PublisherGate::Verdict::Intruder);
-  EXPECT_EQ(gate.trusted(), "/vrpn_client_node");
-  EXPECT_EQ(gate.admit("/vrpn_client_node", t0 + milliseconds(200), why, sizeof why), PublisherGate::Verdict::Admit);
+  Gate g("/vrpn_client_node");
+  EXPECT_EQ(g.admit("/someone_else", 0), PublisherGate::Verdict::Intruder);
+  EXPECT_EQ(g.gate.trusted(), "/vrpn_client_node");
+  EXPECT_EQ(g.admit("/vrpn_client_node", 200), PublisherGate::Verdict::Admit);
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <utility>
 #include <unistd.h>
 
 #include "conav/suite/suite.hpp"
@@ -77,23 +78,21 @@ TEST(SuiteFile, CasesExpandPerPlantAndTakeTheirOwnOverrides) {
 
 TEST(SuiteFile, BadInputNamesTheCaseAndTheRule) {
   const std::string gap = CONAV_SOURCE_DIR "/configs/scenarios/showcase_gap.yaml";
-  EXPECT_NE(problem("cases: []\n").find("non-empty list"), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1, scenario: " + gap + "}\n").find("one of `scenario: FILE`"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1}\n  - {name: a, random: 2}\n").find("a second case named 'a'"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1, plant: wheelchair}\n").find("plant: 'wheelchair'"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: 'a b', random: 1}\n").find("it names a folder"), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: -3}\n").find("not a whole number"), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, random: 1, set: {guidance.kk: 3}}\n").find("case a: "), std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, scenario: " + gap + ", protocol: wide}\n").find("needs `random: SEED`"),
-            std::string::npos);
-  EXPECT_NE(problem("video: sometimes\ncases:\n  - {name: a, random: 1}\n").find("expected changed, all or none"),
-            std::string::npos);
-  EXPECT_NE(problem("tolerances: {closest: 1}\ncases:\n  - {name: a, random: 1}\n").find("unknown key 'closest'"),
-            std::string::npos);
-  EXPECT_NE(problem("cases:\n  - {name: a, scenario: nowhere.yaml}\n").find("nowhere.yaml"), std::string::npos);
+  // Each suite file and a piece of the message that refuses it.
+  const std::pair<std::string, const char*> bad[] = {
+      {"cases: []\n", "non-empty list"},
+      {"cases:\n  - {name: a, random: 1, scenario: " + gap + "}\n", "one of `scenario: FILE`"},
+      {"cases:\n  - {name: a, random: 1}\n  - {name: a, random: 2}\n", "a second case named 'a'"},
+      {"cases:\n  - {name: a, random: 1, plant: wheelchair}\n", "plant: 'wheelchair'"},
+      {"cases:\n  - {name: 'a b', random: 1}\n", "it names a folder"},
+      {"cases:\n  - {name: a, random: -3}\n", "not a whole number"},
+      {"cases:\n  - {name: a, random: 1, set: {guidance.kk: 3}}\n", "case a: "},
+      {"cases:\n  - {name: a, scenario: " + gap + ", protocol: wide}\n", "needs `random: SEED`"},
+      {"video: sometimes\ncases:\n  - {name: a, random: 1}\n", "expected changed, all or none"},
+      {"tolerances: {closest: 1}\ncases:\n  - {name: a, random: 1}\n", "unknown key 'closest'"},
+      {"cases:\n  - {name: a, scenario: nowhere.yaml}\n", "nowhere.yaml"},
+  };
+  for (const auto& [yaml, message] : bad) EXPECT_NE(problem(yaml).find(message), std::string::npos) << yaml;
 }
 
 TEST(SuiteCompare, ToleranceOutcomeAndDirection) {

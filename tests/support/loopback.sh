@@ -23,6 +23,17 @@ lab_programs() {
   done
 }
 
+# select_cases LIST PROGRAM: CASES, the cases of LIST to run: all of them, but hil-haptic (PROGRAM --plant mujoco)
+# is skipped with a message where the build has no MuJoCo (CONAV_WITH_MUJOCO=0).
+select_cases() {
+  CASES=$1
+  if [ "${CONAV_WITH_MUJOCO:-1}" = 0 ] && [[ " $CASES " == *" hil-haptic "* ]]; then
+    echo "$LOOPBACK_NAME: SKIPPED hil-haptic: it runs $2 --plant mujoco, and this build has no MuJoCo (-DCONAV_WITH_MUJOCO=OFF)"
+    CASES=" $CASES "
+    CASES=${CASES/ hil-haptic / }
+  fi
+}
+
 PIDS=()  # our live children: only these are ever signalled
 forget() {
   local keep=() p

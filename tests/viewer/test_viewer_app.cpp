@@ -182,16 +182,27 @@ TEST(Window, DrawsTheOverlaysOnTopWhenTheyAreOn) {
 
 // ---- scripted input drives the robot --------------------------------------------------------
 
+namespace {
+
+/// conav-view on the open field, guidance off, the `input` device driven by the input script `script`, recorded
+/// to DIR/rec until `seconds`.
+auto runScripted(const fs::path& dir, const char* input, const char* script, const char* seconds) {
+  const fs::path field = writeFile(dir / "open_field.yaml", kOpenField);
+  const fs::path script_file = writeFile(dir / "script.txt", script);
+  return runProcess(view({"--scenario", field.string(), "--input", input, "--condition", "none", "--input-script",
+                          script_file.string(), "--record", (dir / "rec").string(), "--exit-after", seconds}));
+}
+
+}  // namespace
+
 TEST(Input, ScriptedKeysDriveForwardThenTurnLeft) {
   const fs::path dir = tempDir("keys");
-  const fs::path field = writeFile(dir / "open_field.yaml", kOpenField);
-  const fs::path script = writeFile(dir / "script.txt",
-                                    "0.2 key_down UP\n"
-                                    "1.2 key_down LEFT\n"
-                                    "1.7 key_up LEFT\n"
-                                    "2.0 key_up UP\n");
-  const auto r = runProcess(view({"--scenario", field.string(), "--input", "keyboard", "--condition", "none", "--input-script",
-                                  script.string(), "--record", (dir / "rec").string(), "--exit-after", "2.8"}));
+  const auto r = runScripted(dir, "keyboard",
+                             "0.2 key_down UP\n"
+                             "1.2 key_down LEFT\n"
+                             "1.7 key_up LEFT\n"
+                             "2.0 key_up UP\n",
+                             "2.8");
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const auto rows = io::readLog(dir / "rec" / "log.csv");
   ASSERT_GT(rows.size(), 2500u);
@@ -216,15 +227,13 @@ TEST(Input, ScriptedKeysDriveForwardThenTurnLeft) {
 
 TEST(Input, ScriptedMouseDragIsTheStylus) {
   const fs::path dir = tempDir("mouse");
-  const fs::path field = writeFile(dir / "open_field.yaml", kOpenField);
   // 75 px up = half the forward travel → v = v_at_limit / 2; 30 px left = 1/5 of the left travel.
-  const fs::path script = writeFile(dir / "script.txt",
-                                    "0.2 mouse_down 320 240\n"
-                                    "0.25 mouse_move 320 165\n"
-                                    "1.2 mouse_move 290 165\n"
-                                    "1.8 mouse_up\n");
-  const auto r = runProcess(view({"--scenario", field.string(), "--input", "mouse", "--condition", "none", "--input-script",
-                                  script.string(), "--record", (dir / "rec").string(), "--exit-after", "2.6"}));
+  const auto r = runScripted(dir, "mouse",
+                             "0.2 mouse_down 320 240\n"
+                             "0.25 mouse_move 320 165\n"
+                             "1.2 mouse_move 290 165\n"
+                             "1.8 mouse_up\n",
+                             "2.6");
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const auto rows = io::readLog(dir / "rec" / "log.csv");
   const core::Params p = config::loadParams(kConfig);
