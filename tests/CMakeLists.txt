@@ -46,6 +46,21 @@ else()
   set(CONAV_MUJOCO_BUILT 0)
 endif()
 
+# conav_lab_tests(BACKEND LIBRARY PREFIX PROGRAM TIMEOUT [TARGETS...]): a transport's loopback lab test: the
+# intruder and listener nodes (PREFIX_intruder, PREFIX_listen, on LIBRARY), the target conav_BACKEND_tests that
+# builds them with PROGRAM, the simulated robot and stylus (PREFIX_sim_*) and TARGETS, and the test
+# BACKEND.loopback_integration (run_BACKEND_tests.sh; labelled BACKEND, serial, TIMEOUT seconds).
+function(conav_lab_tests backend library prefix program timeout)
+  conav_program(${prefix}_intruder intruder_node.cpp LINKS ${library} CLI11::CLI11 nlohmann_json::nlohmann_json)
+  conav_program(${prefix}_listen listen_node.cpp LINKS ${library} CLI11::CLI11 nlohmann_json::nlohmann_json)
+  add_custom_target(conav_${backend}_tests DEPENDS ${program} ${prefix}_sim_robot ${prefix}_sim_stylus
+    ${prefix}_intruder ${prefix}_listen ${ARGN})
+  add_test(NAME ${backend}.loopback_integration COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_${backend}_tests.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/${backend}-test-out)
+  set_tests_properties(${backend}.loopback_integration PROPERTIES LABELS "${backend};no-sanitizer" TIMEOUT ${timeout}
+    RUN_SERIAL TRUE ENVIRONMENT "CONAV_WITH_MUJOCO=${CONAV_MUJOCO_BUILT}")
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(io)

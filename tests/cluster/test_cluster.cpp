@@ -142,16 +142,13 @@ TEST(ClusterCli, BadSlurmOptionsExit2AndWriteNothing) {
   const std::string base = std::string(CONAV_EXE) + " sweep --config " + kConfig +
                            " --grid guidance.k=3,4 --trials 4 --backend slurm --out " + out.string();
   auto r = conav::test::runConav(base, "--slurm-throttle 0");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--slurm-throttle 0: must be >= 1"), std::string::npos) << r.output;
+  conav::test::expectRefused(r, "--slurm-throttle 0: must be >= 1");
   r = conav::test::runConav(base, "--slurm-time 90min");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--slurm-time 90min"), std::string::npos) << r.output;
+  conav::test::expectRefused(r, "--slurm-time 90min");
   r = conav::test::runConav(base, "--slurm-shards 5");  // more shards than the 4 trials
   EXPECT_EQ(r.code, 2);
   EXPECT_FALSE(fs::exists(out)) << "bad input wrote " << out;
   // No sbatch on PATH: a clear error, nothing submitted.
   r = conav::test::runConav("PATH=/nonexistent " + base, "");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("sbatch not found on PATH"), std::string::npos) << r.output;
+  conav::test::expectRefused(r, "sbatch not found on PATH");
 }

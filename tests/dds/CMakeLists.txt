@@ -7,19 +7,9 @@
 conav_program(test_dds_wire test_dds_wire.cpp LINKS conav_dds GTest::gtest_main)
 gtest_discover_tests(test_dds_wire DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds)
 
-# A second publisher on a trusted topic.
-conav_program(conav_ros2_intruder intruder_node.cpp LINKS conav_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-# What RViz2 would see: the markers, the TF and the simulated pose.
-conav_program(conav_ros2_listen listen_node.cpp LINKS conav_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-add_custom_target(conav_dds_tests DEPENDS conav-ros2 conav_ros2_sim_robot conav_ros2_sim_stylus conav_ros2_intruder
-  conav_ros2_listen test_dds_wire)
-
-add_test(NAME dds.loopback_integration
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_dds_tests.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/dds-test-out)
-set_tests_properties(dds.loopback_integration PROPERTIES LABELS "dds;no-sanitizer" TIMEOUT 400 RUN_SERIAL TRUE
-  ENVIRONMENT "CONAV_WITH_MUJOCO=${CONAV_MUJOCO_BUILT}")
+# The loopback lab, with a second publisher on a trusted topic (conav_ros2_intruder) and what RViz2 would see:
+# the markers, the TF and the simulated pose (conav_ros2_listen).
+conav_lab_tests(dds conav_dds conav_ros2 conav-ros2 400 test_dds_wire)
 add_test(NAME dds.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.bad_input PROPERTIES LABELS "dds")

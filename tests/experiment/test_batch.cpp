@@ -414,30 +414,23 @@ static void checkMergeRefusesOverlapsGapsAndOtherSweeps() {
   const std::string out = " --out " + tmp("bad_merge").string();
   Result r = run("merge " + tmp("s0").string() + " " + tmp("s1").string() + " " + tmp("s2").string() + " " +
                  tmp("s1").string() + out);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("overlapping"), std::string::npos) << r.output;
+  test::expectRefused(r, "overlapping");
 
   r = run("merge " + tmp("j2").string() + " " + tmp("s0").string() + out);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("overlapping"), std::string::npos) << r.output;
+  test::expectRefused(r, "overlapping");
 
   r = run("merge " + tmp("s0").string() + " " + tmp("s2").string() + out);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("missing trial 1 "), std::string::npos) << r.output;
+  test::expectRefused(r, "missing trial 1 ");
 
   r = run("merge " + tmp("s0").string() + " " + tmp("none").string() + " " + tmp("s2").string() + out);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("condition"), std::string::npos) << r.output;
+  test::expectRefused(r, "condition");
 
   r = run("merge " + tmp("s0").string() + " " + tmp("s1").string() + " " + tmp("s2").string() + " --out " +
           tmp("s1").string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("one of the inputs"), std::string::npos) << r.output;
+  test::expectRefused(r, "one of the inputs");
 
   r = run("merge " + testing::TempDir() + out);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(tmp("bad_merge") / "summary.json"));
+  test::expectRefused(r, "summary.json", tmp("bad_merge") / "summary.json");
 }
 
 static void checkARowReplaysWithConavRun() {
@@ -492,8 +485,7 @@ static void checkReportWritesMarkdownAndPlots() {
   EXPECT_EQ(pngs, 6);  // outcome bars, 2 histograms, 2 montages, 1 side-by-side comparison
 
   const Result several = run("report " + tmp("j2").string() + " " + tmp("none").string());
-  EXPECT_EQ(several.code, 2);
-  EXPECT_NE(several.output.find("--out"), std::string::npos) << several.output;
+  test::expectRefused(several, "--out");
 }
 
 // One test, so that the sweeps run once however ctest schedules the tests.
@@ -620,8 +612,7 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
   edited.start.x += 0.01;
   std::ofstream(files[0]) << io::dumpScenario(edited);
   r = run(resume);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("scenario contents"), std::string::npos) << r.output;
+  test::expectRefused(r, "scenario contents");
 
   fs::remove_all(scenes);  // the report needs nothing but the batch
   r = run("report " + out.string());
@@ -631,12 +622,10 @@ TEST(BatchCli, ScenarioFilesWithRepeatsAndAReportFromTheBatchAlone) {
 
   r = run("batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " + scenes.string() + " -q --out " +
           tmp("gone").string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("no such file or folder"), std::string::npos) << r.output;
+  test::expectRefused(r, "no such file or folder");
   r = run("batch --config " CONAV_SOURCE_DIR "/configs/paper.yaml --scenarios " CONAV_SOURCE_DIR
           "/tests/sim/scenarios --trials 5 -q --out " + tmp("both").string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--trials with --scenarios"), std::string::npos) << r.output;
+  test::expectRefused(r, "--trials with --scenarios");
 }
 
 // docs/outputs.md documents every column of every CSV conav writes, and the folders carry their format

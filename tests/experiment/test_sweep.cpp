@@ -196,20 +196,15 @@ TEST(Sweep, TableMatchesThePerCellBatches) {
 TEST(Sweep, BadCellFailsBeforeAnythingRuns) {
   const fs::path out = tmp("bad");
   auto r = run("sweep --config " + kConfig + " --grid guidance.k=3,1 --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("guidance.k = 1"), std::string::npos) << r.output;
+  test::expectRefused(r, "guidance.k = 1");
   EXPECT_NE(r.output.find("Proposition 3"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
   r = run("sweep --config " + kConfig + " --grid guidance.kk=3 --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("did you mean 'guidance.k'"), std::string::npos) << r.output;
+  test::expectRefused(r, "did you mean 'guidance.k'");
   r = run("sweep --config " + kConfig + " --plants kinematic,,mujoco --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--plants"), std::string::npos) << r.output;
+  test::expectRefused(r, "--plants");
   r = run("sweep --config " + kConfig + " --plants wheelchair --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("wheelchair"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  test::expectRefused(r, "wheelchair", out);
 }
 
 // docs/ablation.yaml's `all` on configs/paper-exact.yaml is configs/paper.yaml, and its `lab` latencies on

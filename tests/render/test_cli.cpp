@@ -89,12 +89,9 @@ TEST(RenderCli, BadResolutionsAndFrameRatesExit2BeforeAnythingIsWritten) {
     EXPECT_FALSE(fs::exists(out)) << bad << ": nothing is written for bad options";
   }
   const Result cam = run(kRun + " --video --camera fisheye --out " + out.string());
-  EXPECT_EQ(cam.code, 2) << cam.output;
-  EXPECT_NE(cam.output.find("fisheye"), std::string::npos) << cam.output;
+  test::expectRefused(cam, "fisheye");
   const Result ov = run(kRun + " --video --overlays path,sparkles --out " + out.string());
-  EXPECT_EQ(ov.code, 2) << ov.output;
-  EXPECT_NE(ov.output.find("'sparkles'"), std::string::npos) << ov.output;
-  EXPECT_FALSE(fs::exists(out));
+  test::expectRefused(ov, "'sparkles'", out);
 }
 
 TEST(RenderCli, UnwritableOutputsExit2AndLeaveNoVideo) {
@@ -103,8 +100,7 @@ TEST(RenderCli, UnwritableOutputsExit2AndLeaveNoVideo) {
   std::ofstream(base / "a_file") << "x";
   // --out names a file, not a folder.
   const Result r = run(kRun + " --video" + kSmall + " --out " + (base / "a_file").string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("a_file"), std::string::npos) << r.output;
+  test::expectRefused(r, "a_file");
   EXPECT_FALSE(anyVideoFile(base));
 
   // A finished episode, re-rendered into a folder that does not exist.
@@ -112,28 +108,23 @@ TEST(RenderCli, UnwritableOutputsExit2AndLeaveNoVideo) {
   ASSERT_EQ(run(kRun + " --out " + ep.string()).code, 0);
   const fs::path nowhere = base / "missing" / "dir" / "x.mp4";
   const Result r2 = run("render --log " + ep.string() + kSmall + " --out " + nowhere.string());
-  EXPECT_EQ(r2.code, 2) << r2.output;
-  EXPECT_NE(r2.output.find(nowhere.string()), std::string::npos) << r2.output;
-  EXPECT_FALSE(fs::exists(base / "missing"));
+  test::expectRefused(r2, nowhere.string(), base / "missing");
   EXPECT_FALSE(anyVideoFile(ep));
 }
 
 TEST(RenderCli, MissingLogsExit2WithWhatToDo) {
   const fs::path base = tempDir("missing");
   const Result none = run("render --log " + (base / "nope").string());
-  EXPECT_EQ(none.code, 2) << none.output;
-  EXPECT_NE(none.output.find("no such episode folder"), std::string::npos) << none.output;
+  test::expectRefused(none, "no such episode folder");
   fs::create_directories(base / "empty");
   const Result empty = run("render --log " + (base / "empty").string());
-  EXPECT_EQ(empty.code, 2) << empty.output;
-  EXPECT_NE(empty.output.find("no log.csv"), std::string::npos) << empty.output;
+  test::expectRefused(empty, "no log.csv");
   EXPECT_FALSE(anyVideoFile(base / "empty"));
   // A log cut short (a crashed run leaves only log.csv.partial).
   fs::create_directories(base / "partial");
   std::ofstream(base / "partial" / "log.csv.partial") << "t,x\n";
   const Result partial = run("render --log " + (base / "partial").string());
-  EXPECT_EQ(partial.code, 2) << partial.output;
-  EXPECT_NE(partial.output.find("log.csv.partial"), std::string::npos) << partial.output;
+  test::expectRefused(partial, "log.csv.partial");
   // A corrupt log: named with its line, and no video left behind.
   const fs::path ep = base / "corrupt";
   ASSERT_EQ(run(kRun + " --out " + ep.string()).code, 0);
@@ -141,8 +132,7 @@ TEST(RenderCli, MissingLogsExit2WithWhatToDo) {
     std::ofstream(ep / "log.csv", std::ios::app) << "0.5,oops\n";
   }
   const Result corrupt = run("render --log " + ep.string() + kSmall);
-  EXPECT_EQ(corrupt.code, 2) << corrupt.output;
-  EXPECT_NE(corrupt.output.find("log.csv:"), std::string::npos) << corrupt.output;
+  test::expectRefused(corrupt, "log.csv:");
   EXPECT_FALSE(anyVideoFile(ep)) << "a half-rendered video was left behind";
   EXPECT_FALSE(fs::exists(ep / "summary.png"));
   const Result neither = run("render");

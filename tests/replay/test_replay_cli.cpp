@@ -219,17 +219,13 @@ TEST(ClosedLoop, ReproducesTheRunAndFeelsTodaysSupervisor) {
     // A bad video option: exit 2 naming it, nothing written.
     const fs::path badv = scratch("stylus_video_bad");
     const auto b = runConav(kExe, "replay " + run.string() + " --plant kinematic --video --width 15 --out " + badv.string());
-    EXPECT_EQ(b.code, 2) << b.output;
-    EXPECT_NE(b.output.find("15"), std::string::npos) << b.output;
-    EXPECT_FALSE(fs::exists(badv));
+    conav::test::expectRefused(b, "15", badv);
   }
 
   // An unknown condition: exit 2 naming it, nothing written.
   const fs::path bad = scratch("stylus_bad");
   const auto b = runConav(kExe, "replay " + run.string() + " --plant kinematic --condition gentle --out " + bad.string());
-  EXPECT_EQ(b.code, 2);
-  EXPECT_NE(b.output.find("'gentle'"), std::string::npos) << b.output;
-  EXPECT_FALSE(fs::exists(bad));
+  conav::test::expectRefused(b, "'gentle'", bad);
 }
 
 TEST(BadInput, ExitTwoAndNothingWritten) {
@@ -241,9 +237,7 @@ TEST(BadInput, ExitTwoAndNothingWritten) {
   auto r = runConav(kExe, "import --poses " + (dir / "poses.csv").string() + " --commands " +
                               (dir / "commands.csv").string() + " --config " + kSrc + "/configs/paper.yaml --out " +
                               out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("t = 0.01"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  conav::test::expectRefused(r, "t = 0.01", out);
 
   // A run folder of another format version.
   const fs::path old = dir / "old";
@@ -251,22 +245,17 @@ TEST(BadInput, ExitTwoAndNothingWritten) {
   std::ofstream(old / "summary.json") << "{\"format_version\": 1}\n";
   std::ofstream(old / "log.csv") << "t,x\n";
   r = runConav(kExe, "replay " + old.string() + " --plant kinematic --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("format_version 1"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  conav::test::expectRefused(r, "format_version 1", out);
 
   // A key identify does not fit.
   r = runConav(kExe, "identify " + old.string() + " --fit guidance.k --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("'guidance.k' is not a profile or latency key"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  conav::test::expectRefused(r, "'guidance.k' is not a profile or latency key", out);
 
   // A script that does not end at rest, and --script without --operator script.
   std::ofstream(dir / "script.csv") << "t,v,w\n0,0.5,0\n2,0.5,0\n";
   r = runConav(kExe, "run --config " + kSrc + "/configs/paper.yaml --seed 1 --operator script --script " +
                          (dir / "script.csv").string() + " --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("ends at rest"), std::string::npos) << r.output;
+  conav::test::expectRefused(r, "ends at rest");
   r = runConav(kExe, "run --config " + kSrc + "/configs/paper.yaml --seed 1 --script " + (dir / "script.csv").string() +
                          " --out " + out.string());
   EXPECT_EQ(r.code, 2);

@@ -15,17 +15,9 @@ endfunction()
 
 conav_ros_test(test_ros_obstacles test_ros_obstacles.cpp)
 
-# A second publisher on a trusted topic, and a listener of the markers, the TF and the simulated pose.
-conav_program(conav_ros_intruder intruder_node.cpp LINKS conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
-conav_program(conav_ros_listen listen_node.cpp LINKS conav_ros CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-add_custom_target(conav_ros_tests DEPENDS conav-ros conav_ros_sim_robot conav_ros_sim_stylus conav_ros_intruder
-  conav_ros_listen test_ros_obstacles)
-
-add_test(NAME ros.loopback_integration
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_ros_tests.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/ros-test-out)
-set_tests_properties(ros.loopback_integration PROPERTIES LABELS "ros;no-sanitizer" TIMEOUT 300 RUN_SERIAL TRUE
-  ENVIRONMENT "CONAV_WITH_MUJOCO=${CONAV_MUJOCO_BUILT}")
+# The loopback lab, with a second publisher on a trusted topic and a listener of the markers, the TF and the
+# simulated pose.
+conav_lab_tests(ros conav_ros conav_ros conav-ros 300 test_ros_obstacles)
 
 # package.xml (catkin_pkg), the launch files (roslaunch's parser, against the programs' --help) and conav.rviz.
 add_test(NAME ros.package_and_launch_files

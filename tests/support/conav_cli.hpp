@@ -4,8 +4,11 @@
 
 #include <sys/wait.h>
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace conav::test {
@@ -25,6 +28,13 @@ inline CliResult runConav(const std::string& exe, const std::string& args) {
   while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+/// A refusal of bad input as a user sees it: exit 2 and a message naming `named`; given `out`, nothing there.
+inline void expectRefused(const CliResult& r, const std::string& named, const std::filesystem::path& out = {}) {
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(named), std::string::npos) << "no '" << named << "' in: " << r.output;
+  if (!out.empty()) EXPECT_FALSE(std::filesystem::exists(out)) << out << ": nothing is written for bad input";
 }
 
 }  // namespace conav::test
