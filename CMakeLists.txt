@@ -41,6 +41,17 @@ function(conav_warnings target)
     -Wno-sign-conversion)
 endfunction()
 
+# conav_library(NAME SOURCES... [PUBLIC LIBRARIES...] [PRIVATE LIBRARIES...]): a static library of ours,
+# conav::NAME-without-prefix as its alias, built with our warnings.
+function(conav_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 CL "" "" "PUBLIC;PRIVATE")
+  add_library(${name} STATIC ${CL_UNPARSED_ARGUMENTS})
+  string(REGEX REPLACE "^conav_" "" short ${name})
+  add_library(conav::${short} ALIAS ${name})
+  target_link_libraries(${name} PUBLIC ${CL_PUBLIC} PRIVATE ${CL_PRIVATE})
+  conav_warnings(${name})
+endfunction()
+
 # conav_program(NAME SOURCES... LINKS LIBRARIES...): an executable of ours, built with our warnings, linking
 # LIBRARIES privately.
 function(conav_program name)

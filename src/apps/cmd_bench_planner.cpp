@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_figures.hpp"
 #include "commands.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/core/local_planner.hpp"
@@ -153,21 +154,19 @@ nlohmann::json stats(const std::vector<Outcome>& runs, const std::vector<Problem
     length.push_back(o.length);
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, runs.size()));
-  return {{"problems", runs.size()},
-          {"found", found},
-          {"success_rate", found / n},
-          {"first_solution_ms_median", io::percentile(first_ms, 50)},
-          {"first_solution_ms_p99", io::percentile(first_ms, 99)},
-          {"final_path_ms_median", io::percentile(total_ms, 50)},
-          {"final_path_ms_p99", io::percentile(total_ms, 99)},
-          {"cpu_ms_median", io::percentile(cpu_ms, 50)},
-          {"cpu_ms_p99", io::percentile(cpu_ms, 99)},
-          {"iterations_median", io::percentile(iterations, 50)},
-          {"path_length_m_median", io::percentile(length, 50)},
-          {"path_length_m_p90", io::percentile(length, 90)},
-          {"iteration_us_mean", sampled_iterations > 0.0 ? 1e6 * sampled_cpu_s / sampled_iterations : 0.0},
-          {"direct_rollout_blocked", hard},
-          {"direct_rollout_blocked_found", hard_found}};
+  nlohmann::json j = {{"problems", runs.size()},
+                      {"found", found},
+                      {"success_rate", found / n},
+                      {"iterations_median", io::percentile(iterations, 50)},
+                      {"path_length_m_median", io::percentile(length, 50)},
+                      {"path_length_m_p90", io::percentile(length, 90)},
+                      {"iteration_us_mean", sampled_iterations > 0.0 ? 1e6 * sampled_cpu_s / sampled_iterations : 0.0},
+                      {"direct_rollout_blocked", hard},
+                      {"direct_rollout_blocked_found", hard_found}};
+  addMedianAndP99(j, "first_solution_ms", first_ms);
+  addMedianAndP99(j, "final_path_ms", total_ms);
+  addMedianAndP99(j, "cpu_ms", cpu_ms);
+  return j;
 }
 
 /// Success of `runs` on the problems where `reference` found a path.

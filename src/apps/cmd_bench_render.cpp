@@ -6,6 +6,7 @@
 //   2. episode: a 20 s episode (the showcase with the pilot slowed down so
 //      that it is still under way when sim.timeout = 20 s ends it) run with
 //      --video, simulation included: wall time against simulated time.
+#include "bench_figures.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 
@@ -131,12 +132,10 @@ void printBenchRender(const BenchRenderArgs& a, const render::RenderOptions& opt
                    {"repetitions", a.repetitions},
                    {"frames_per_second_median", io::percentile(fps, 50)},
                    {"frames_per_second_min", io::percentile(fps, 0)},
-                   {"render_ms_median", io::percentile(render_ms, 50)},
-                   {"render_ms_p99", io::percentile(render_ms, 99)},
-                   {"encode_ms_median", io::percentile(encode_ms, 50)},
-                   {"encode_ms_p99", io::percentile(encode_ms, 99)},
                    {"video", {{"codec", info.codec}, {"profile", info.profile}, {"pix_fmt", info.pix_fmt},
                               {"frames", info.frames}, {"faststart", info.faststart}}}};
+  addMedianAndP99(out["replay"], "render_ms", render_ms);
+  addMedianAndP99(out["replay"], "encode_ms", encode_ms);
   out["episode"] = {{"pilot_speed", a.slow_pilot_speed},
                     {"simulated_s", es.duration_s},
                     {"outcome", io::toString(es.outcome)},

@@ -12,16 +12,9 @@ add_library(conav_ros2_msgs STATIC)
 target_link_libraries(conav_ros2_msgs PRIVATE conav_ros2_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(conav_ros2_msgs SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
-add_library(conav_dds STATIC
-  dds_entities.cpp
-  dds_plant.cpp
-  dds_haptic_operator.cpp
-  dds_visualizer.cpp
-  dds_sim_node.cpp  # what the simulated lab's participants share (runSimNode)
-)
-add_library(conav::dds ALIAS conav_dds)
-target_link_libraries(conav_dds PUBLIC conav_rt conav_ros2_msgs PRIVATE CLI11::CLI11)
-conav_warnings(conav_dds)
+# dds_sim_node.cpp: what the simulated lab's participants share (runSimNode).
+conav_library(conav_dds dds_entities.cpp dds_plant.cpp dds_haptic_operator.cpp dds_visualizer.cpp dds_sim_node.cpp
+  PUBLIC conav_rt conav_ros2_msgs PRIVATE CLI11::CLI11)
 
 conav_program(conav-ros2 ${PROJECT_SOURCE_DIR}/src/apps/conav_ros2_main.cpp
   LINKS conav_dds conav_version CLI11::CLI11 nlohmann_json::nlohmann_json)

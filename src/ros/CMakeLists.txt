@@ -70,18 +70,11 @@ target_include_directories(conav_roscpp SYSTEM INTERFACE ${roscpp_INCLUDE_DIRS}
   ${CONAV_OMNI_MSGS_INCLUDE})
 target_link_libraries(conav_roscpp INTERFACE ${roscpp_LIBRARIES})
 
-add_library(conav_ros STATIC
-  ros_plant.cpp
-  ros_haptic_operator.cpp
-  ros_obstacles.cpp
-  ros_visualizer.cpp
-  sim_node.cpp  # what the simulated lab's nodes share (runSimNode)
-)
-add_library(conav::ros ALIAS conav_ros)
+# sim_node.cpp: what the simulated lab's nodes share (runSimNode).
+conav_library(conav_ros ros_plant.cpp ros_haptic_operator.cpp ros_obstacles.cpp ros_visualizer.cpp sim_node.cpp
+  PUBLIC conav_rt conav_roscpp PRIVATE CLI11::CLI11)
 # Everything that links conav_ros is ordered after the header generation.
 add_dependencies(conav_ros conav_ros_msgs_gen)
-target_link_libraries(conav_ros PUBLIC conav_rt conav_roscpp PRIVATE CLI11::CLI11)
-conav_warnings(conav_ros)
 
 conav_program(conav-ros ${PROJECT_SOURCE_DIR}/src/apps/conav_ros_main.cpp
   LINKS conav_ros conav_version CLI11::CLI11 nlohmann_json::nlohmann_json)
