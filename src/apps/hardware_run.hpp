@@ -248,7 +248,9 @@ void addVisualizerOptions(CLI::App& app, VisualizerOptions& vis, const WireNames
                  "a simulated plant's pose, published as PoseStamped for the lab's tooling (never the motion-capture "
                  "topic unless given); empty: none")
       ->capture_default_str();
-  app.add_option("--sim-pose-rate", vis.sim_pose_rate_hz, "its rate (Hz)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--sim-pose-rate", vis.sim_pose_rate_hz, "its rate (Hz)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--markers-topic", vis.markers_topic,
                  wire.viewer + " markers (" + wire.markers +
                      "): obstacles, path, goals, forces, detection radius, robot; empty: none")

@@ -70,5 +70,6 @@ class SimRobot final : public conav::dds::SimNodeBody {
 int main(int argc, char** argv) {
   SimRobot robot;
   return conav::dds::runSimNode(argc, argv, "/conav_sim_robot",
-                                "conav_ros2_sim_robot: a unicycle robot behind a simulated motion-capture stream", robot);
+                                "conav_ros2_sim_robot: a unicycle robot behind a simulated motion-capture stream",
+                                robot);
 }

@@ -108,8 +108,8 @@ TEST(ParamsYaml, ChoicesByName) {
 
 TEST(ParamsYaml, PaperDepartureSwitchesByName) {
   EXPECT_EQ(test::departureSwitches(core::Params{}),
-            std::make_tuple(core::EdgeCost::ArcLength, core::Switch::On, core::Switch::On,
-                            core::GoalExtensionTest::Inflated, core::PathComparison::Remaining, core::NewPathOffer::Once));
+            std::make_tuple(core::EdgeCost::ArcLength, core::Switch::On, core::Switch::On, core::GoalExtensionTest::Inflated,
+                            core::PathComparison::Remaining, core::NewPathOffer::Once));
   const core::Params p = config::parseParams(
       "planner:\n  edge_cost: eq5\n  direct_first: off\n  start_relaxation: off\n  goal_extension_test: obstacle\n"
       "guidance:\n  path_comparison: total\n  new_path_offer: until_taken\n");
@@ -122,7 +122,8 @@ TEST(ParamsYaml, PaperDepartureSwitchesByName) {
       {"planner:\n  edge_cost: euclid\n", "planner.edge_cost", "expected one of arc_length, eq5, got 'euclid'"},
       {"planner:\n  direct_first: yes\n", "planner.direct_first", "expected one of off, on"},
       {"planner:\n  start_relaxation: 2\n", "planner.start_relaxation", "expected one of off, on"},
-      {"planner:\n  goal_extension_test: inside\n", "planner.goal_extension_test", "expected one of inflated, obstacle"},
+      {"planner:\n  goal_extension_test: inside\n", "planner.goal_extension_test",
+       "expected one of inflated, obstacle"},
       {"guidance:\n  path_comparison: shorter\n", "guidance.path_comparison", "expected one of remaining, total"},
       {"guidance:\n  new_path_offer: always\n", "guidance.new_path_offer", "expected one of once, until_taken"},
   };
