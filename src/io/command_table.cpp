@@ -18,13 +18,6 @@ namespace {
                           what);
 }
 
-bool parseReal(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
-}
-
 }  // namespace
 
 int TimedTable::column(const std::string& name) const {

@@ -72,6 +72,13 @@ bool parseInteger(const std::string& s, long long& out) {
   return r.ec == std::errc() && r.ptr == end;
 }
 
+bool parseReal(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
 CsvTable::CsvTable(const fs::path& path, const std::string& expected_header, Fail fail, bool drop_partial_tail,
                    const std::string& optional_column)
     : path_(path), fail_(fail) {

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <utility>
 
+#include "conav/io/csv.hpp"
+
 namespace conav::viewer {
 
 namespace {
@@ -17,13 +19,6 @@ namespace {
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
-}
-
-bool number(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
 }
 
 }  // namespace
@@ -34,7 +29,7 @@ int keyFromName(const std::string& raw) {
   if (n.size() == 1 && n[0] >= '0' && n[0] <= '9') return GLFW_KEY_0 + (n[0] - '0');
   if (n.size() >= 2 && n[0] == 'F') {
     double f = 0;
-    if (number(n.substr(1), f) && f >= 1 && f <= 12) return GLFW_KEY_F1 + static_cast<int>(f) - 1;
+    if (io::parseReal(n.substr(1), f) && f >= 1 && f <= 12) return GLFW_KEY_F1 + static_cast<int>(f) - 1;
   }
   static const std::pair<const char*, int> table[] = {
       {"UP", GLFW_KEY_UP}, {"DOWN", GLFW_KEY_DOWN}, {"LEFT", GLFW_KEY_LEFT}, {"RIGHT", GLFW_KEY_RIGHT},
@@ -75,7 +70,7 @@ std::vector<ScriptEvent> parseInputScript(const std::string& text, const std::st
       e.clock = ScriptEvent::Clock::Wall;
       t.erase(0, 1);
     }
-    if (!number(t, e.at) || !(e.at >= 0.0) || e.at > 1e9)
+    if (!io::parseReal(t, e.at) || !(e.at >= 0.0) || e.at > 1e9)
       throw fail("time '" + w[0] + "' is not a non-negative number (seconds; f<N> frames; w<S> wall seconds)");
     const std::string ev = w[1];
     const std::size_t nargs = w.size() - 2;
@@ -84,7 +79,7 @@ std::vector<ScriptEvent> parseInputScript(const std::string& text, const std::st
     };
     auto coord = [&](const std::string& s) {
       double v = 0;
-      if (!number(s, v) || !std::isfinite(v)) throw fail("'" + s + "' is not a pixel coordinate");
+      if (!io::parseReal(s, v) || !std::isfinite(v)) throw fail("'" + s + "' is not a pixel coordinate");
       return v;
     };
     auto button = [&](const std::string& s) {

@@ -54,4 +54,8 @@ class CsvTable {
 /// A whole decimal integer (std::from_chars): false for an empty text, trailing characters or overflow.
 bool parseInteger(const std::string& s, long long& out);
 
+/// A whole real number (std::strtod: decimal or scientific, inf, nan): false for an empty text or trailing
+/// characters.
+bool parseReal(const std::string& s, double& out);
+
 }  // namespace conav::io
