@@ -290,6 +290,15 @@ json cellJson(const BatchMeta& m) {
           {"condition", m.condition}, {"trials", m.trials}, {"shard", m.shard.str()}};
 }
 
+void readCellJson(const json& j, BatchMeta& m) {
+  m.plant = j.at("plant").get<std::string>();
+  m.op = j.at("operator").get<std::string>();
+  m.planner = j.at("planner").get<std::string>();
+  m.condition = j.at("condition").get<std::string>();
+  m.trials = j.at("trials").get<int>();
+  m.shard = parseShard(j.at("shard").get<std::string>());
+}
+
 }  // namespace detail
 
 std::string batchSummaryJson(const BatchResult& b) {
@@ -432,13 +441,8 @@ void readSummaryMeta(const fs::path& summary_path, BatchResult& b) {
     m.config_hash = r.at("config_hash").get<std::string>();
     m.protocol = r.at("protocol").get<std::string>();
     m.overrides = r.at("overrides").get<std::string>();
-    m.plant = r.at("plant").get<std::string>();
-    m.op = r.at("operator").get<std::string>();
-    m.planner = r.at("planner").get<std::string>();
-    m.condition = r.at("condition").get<std::string>();
+    readCellJson(r, m);
     m.seed = r.at("seed").get<std::uint64_t>();
-    m.trials = r.at("trials").get<int>();
-    m.shard = parseShard(r.at("shard").get<std::string>());
     m.trajectory_period = r.at("trajectory_period_s").get<double>();
     m.jobs = r.at("jobs").get<int>();
     m.merged_from = r.at("merged_from").get<std::vector<std::string>>();

@@ -49,6 +49,9 @@ std::map<int, TrialResult> finishedTrials(const std::filesystem::path& dir, cons
 /// The names and size that make a batch one cell's shard: plant, operator, planner, condition, trials and shard,
 /// as summary.json's "run" and shard.json record them.
 nlohmann::json cellJson(const BatchMeta& meta);
+/// The same names read back into `meta`; throws nlohmann::json's errors for a missing key or a wrong type,
+/// BatchError for a bad shard.
+void readCellJson(const nlohmann::json& j, BatchMeta& meta);
 
 /// Why `found` is not the sweep `want` (empty: it is), by the merge rules.
 std::string differentSweep(const BatchMeta& found, const BatchMeta& want);
