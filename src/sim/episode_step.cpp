@@ -141,6 +141,19 @@ void recordHeld(StepRecord& r, std::int64_t step, double t, const core::PlantSta
   r.correction = r.felt = {};
 }
 
+/// A plan handed over on this step (none: nullptr) counted in the summary, found or not, with its time; its
+/// path when it found one.
+const core::Path* countPlan(const core::PlanResult* plan, EpisodeSummary& summary) {
+  if (plan == nullptr) return nullptr;
+  ++summary.plans;
+  summary.plan_times_s.push_back(plan->total_s);
+  if (!plan->found()) {
+    ++summary.plan_failures;
+    return nullptr;
+  }
+  return &plan->path;
+}
+
 }  // namespace
 
 bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
@@ -200,12 +213,7 @@ bool EpisodeStep::tick(const StepInput& in, PlanSource* plans) {
   const core::Path* new_path = nullptr;
   if (update && core::usesPath(mode_) && plans != nullptr) {
     plan_ = plans->take(step_, g, seen, *guidance_);
-    if (plan_ != nullptr) {
-      ++summary_.plans;
-      summary_.plan_times_s.push_back(plan_->total_s);
-      if (!plan_->found()) ++summary_.plan_failures;
-      else new_path = &plan_->path;
-    }
+    new_path = countPlan(plan_, summary_);
   }
 
   // Algorithm 2, the operator (eq. 9), the supervisory speed limit (off unless configured), the plant.
