@@ -198,12 +198,6 @@ int runBatchCmd(const BatchArgs& args) {
   return 0;
 }
 
-/// `conav merge`'s arguments.
-struct MergeArgs {
-  std::vector<std::string> dirs;
-  std::string out;
-};
-
 int runMergeCmd(const std::vector<std::string>& dirs, const std::string& out) {
   experiment::BatchResult merged;
   const int rc = exitCodeOf<experiment::BatchError, io::OutputError>("conav merge", [&] {
@@ -227,12 +221,12 @@ int runMergeCmd(const std::vector<std::string>& dirs, const std::string& out) {
 }  // namespace
 
 void addBatchCommands(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<BatchArgs>(
-      app, registry, "batch",
+  auto a = std::make_shared<BatchArgs>();
+  auto* sub = app.add_subcommand(
+      "batch",
       "Run N random trials of the paper's protocol (Section VI-A) on all cores and aggregate them.\n"
       "Trial i uses seed S + i: `conav run --config F --seed S+i` (same plant, operator, planner, condition) "
-      "replays it.\nExample: conav batch --config configs/paper.yaml --trials 100 --out out/paper-kinematic",
-      runBatchCmd);
+      "replays it.\nExample: conav batch --config configs/paper.yaml --trials 100 --out out/paper-kinematic");
   sub->add_option("--config", a->config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
   auto* trials = sub->add_option("--trials", a->trials, "N: trials in the whole sweep (all shards); paper: 100")
                      ->capture_default_str();
@@ -243,7 +237,7 @@ void addBatchCommands(CLI::App& app, Registry& registry) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_option("--repeats", a->repeats, "K: planner seeds per scenario file (with --scenarios)")
       ->capture_default_str();
-  sub->final_callback([args = a, trials]() { args->trials_given = trials->count() > 0; });
+  sub->final_callback([a, trials]() { a->trials_given = trials->count() > 0; });
   sub->add_option("--plant", a->plant, "kinematic (eq. 8, the paper's model) | mujoco (Jetbot physics)")
       ->capture_default_str();
   sub->add_option("--operator", a->op, "pilot (eq. 9 virtual pilot) | stylus (the pilot's hand on the MuJoCo stylus) | script (the built-in "
@@ -283,14 +277,17 @@ void addBatchCommands(CLI::App& app, Registry& registry) {
                 "record the shard's identity (config hash, scenarios hash, names, seed range, conav version) in "
                 "--out/shard.json and refuse a folder that records another (what each cluster task runs)");
   addClusterOptions(sub, a->cluster, false, true);
+  registry.add(sub, [a]() { return runBatchCmd(*a); });
 
-  const auto [merge, m] = addCommand<MergeArgs>(
-      app, registry, "merge",
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto* merge = app.add_subcommand(
+      "merge",
       "Combine the outputs of `conav batch --shard I/K` (all K of them) into the files one run gives.\n"
-      "Example: conav merge out/shard-* --out out/paper-kinematic",
-      [](const MergeArgs& args) { return runMergeCmd(args.dirs, args.out); });
-  merge->add_option("dirs", m->dirs, "shard output directories")->required();
-  merge->add_option("--out", m->out, "output directory (created if missing)")->required();
+      "Example: conav merge out/shard-* --out out/paper-kinematic");
+  merge->add_option("dirs", *dirs, "shard output directories")->required();
+  merge->add_option("--out", *out, "output directory (created if missing)")->required();
+  registry.add(merge, [dirs, out]() { return runMergeCmd(*dirs, *out); });
 }
 
 }  // namespace conav::app

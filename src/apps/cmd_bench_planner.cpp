@@ -384,11 +384,10 @@ int benchPlanner(const BenchPlannerArgs& a) {
 }  // namespace
 
 void addBenchPlannerCommand(CLI::App& bench, Registry& registry) {
-  const auto [sub, a] = addCommand<BenchPlannerArgs>(
-      bench, registry, "planner",
-      "NH-RRT* (real-time and deterministic budgets) against OMPL RRT* on Reeds-Shepp, on seeded local "
-      "problems from paper-protocol scenes",
-      benchPlanner);
+  auto a = std::make_shared<BenchPlannerArgs>();
+  auto* sub = bench.add_subcommand(
+      "planner", "NH-RRT* (real-time and deterministic budgets) against OMPL RRT* on Reeds-Shepp, on seeded local "
+                 "problems from paper-protocol scenes");
   sub->add_option("--config", a->config, "parameter file")->capture_default_str();
   sub->add_option("--problems", a->problems, "number of local planning problems")->capture_default_str();
   sub->add_option("--seed", a->seed, "seeds the problem set and the plans")
@@ -402,6 +401,7 @@ void addBenchPlannerCommand(CLI::App& bench, Registry& registry) {
                   "Longer look-aheads put q_g behind more obstacles: harder problems")
       ->capture_default_str();
   sub->add_flag("--json", a->json, "print JSON instead of a table");
+  registry.add(sub, [a]() { return benchPlanner(*a); });
 }
 
 }  // namespace conav::app

@@ -192,10 +192,8 @@ int benchRender(const BenchRenderArgs& a) {
 }  // namespace
 
 void addBenchRenderCommand(CLI::App& bench, Registry& registry) {
-  const auto [sub, a] = addCommand<BenchRenderArgs>(
-      bench, registry, "render",
-      "Off-screen render + H.264 encode speed, and a ~20 s episode video",
-      benchRender);
+  auto a = std::make_shared<BenchRenderArgs>();
+  auto* sub = bench.add_subcommand("render", "Off-screen render + H.264 encode speed, and a ~20 s episode video");
   sub->add_option("--config", a->config, "parameter file")->capture_default_str();
   sub->add_option("--scenario", a->scenario, "episode to replay")->capture_default_str();
   addVideoOptions(sub, a->video);
@@ -207,6 +205,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& registry) {
       ->capture_default_str();
   sub->add_option("--work-dir", a->work_dir, "scratch folder (default: $TMPDIR/conav-bench-render)");
   sub->add_flag("--json", a->json, "print the figures as JSON");
+  registry.add(sub, [a]() { return benchRender(*a); });
 }
 
 }  // namespace conav::app

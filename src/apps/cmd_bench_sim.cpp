@@ -92,14 +92,13 @@ int benchSim(const BenchSimArgs& a) {
 }  // namespace
 
 void addBenchSimCommand(CLI::App& bench, Registry& registry) {
-  const auto [sub, a] = addCommand<BenchSimArgs>(
-      bench, registry, "sim",
-      "Real-time factor of a showcase episode per plant, guidance on",
-      benchSim);
+  auto a = std::make_shared<BenchSimArgs>();
+  auto* sub = bench.add_subcommand("sim", "Real-time factor of a showcase episode per plant, guidance on");
   sub->add_option("--config", a->config, "parameter file")->capture_default_str();
   sub->add_option("--scenario", a->scenario, "scenario file")->capture_default_str();
   sub->add_option("--repetitions", a->repetitions, "episodes per plant")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_flag("--json", a->json, "print JSON instead of a table");
+  registry.add(sub, [a]() { return benchSim(*a); });
 }
 
 }  // namespace conav::app

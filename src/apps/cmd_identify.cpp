@@ -8,7 +8,6 @@
 
 #include "choice_option.hpp"
 #include "commands.hpp"
-#include "exit_codes.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/io/logs.hpp"
 #include "conav/replay/identify.hpp"
@@ -28,11 +27,12 @@ struct IdentifyArgs {
 int runIdentify(IdentifyArgs& a) {
   std::vector<io::RecordedRun> runs;
   core::Params base;
-  const int rc = exitCodeOf<std::exception>("conav identify", [&] {
+  try {
     replay::checkFitKeys(a.fit);
     a.options.keys = a.fit;
     for (const auto& r : a.runs) runs.push_back(io::readRunFolder(r));
-    base = modelParams(a.config, a.sets, runs.front().params);
+    base = a.config.empty() ? runs.front().params : loadEffectiveParams(a.config, "", a.sets);
+    if (a.config.empty() && !a.sets.empty()) config::applyOverrides(base, a.sets);
     for (const auto& r : runs)
       if (r.params.sim.dt != base.sim.dt)
         throw std::invalid_argument(r.source + ": sim.dt = " + std::to_string(r.params.sim.dt) + " differs from the " +
@@ -44,10 +44,11 @@ int runIdentify(IdentifyArgs& a) {
                                     " (fit runs of one kind: their delays mean different things)");
     if (!(a.options.max_delay_s > 0.0 && a.options.max_delay_s <= 2.0))
       throw std::invalid_argument("--max-delay " + std::to_string(a.options.max_delay_s) + " must lie in (0, 2] s");
-    return 0;
-  });
-  if (rc != 0) return rc;
-  return exitCodeOf<io::OutputError>("conav identify", [&] {
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav identify: %s\n", e.what());
+    return kExitBadInput;
+  }
+  try {
     io::prepareOutputDir(a.out);
     const replay::FitResult r = replay::identify(runs, base, a.options);
     std::string head = "# conav identify --fit";
@@ -59,17 +60,19 @@ int runIdentify(IdentifyArgs& a) {
                 "%s/{fitted.yaml,identify.json}\n",
                 r.rms_before_m, r.rms_after_m, r.total_delay_s, a.out.c_str());
     return 0;
-  });
+  } catch (const io::OutputError& e) {
+    std::fprintf(stderr, "conav identify: %s\n", e.what());
+    return kExitBadInput;
+  }
 }
 
 }  // namespace
 
 void addIdentifyCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<IdentifyArgs>(
-      app, registry, "identify",
-      "Fit the plant's parameters to recorded runs (the open-loop replay's divergence, minimised): "
-      "writes fitted.yaml, a config every command takes, and identify.json (docs/physics.md)",
-      runIdentify);
+  auto a = std::make_shared<IdentifyArgs>();
+  auto* sub = app.add_subcommand(
+      "identify", "Fit the plant's parameters to recorded runs (the open-loop replay's divergence, minimised): "
+                  "writes fitted.yaml, a config every command takes, and identify.json (docs/physics.md)");
   sub->add_option("runs", a->runs, "run folders (conav run, conav-ros, conav import)")->required();
   sub->add_option("--fit", a->fit, "KEY,KEY,...: the keys to fit (" + io::joinNames(replay::fitKeys()) + ")")
       ->delimiter(',')
@@ -82,6 +85,7 @@ void addIdentifyCommand(CLI::App& app, Registry& registry) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--out", a->out, "output directory (created if missing)")->required();
+  registry.add(sub, [a]() { return runIdentify(*a); });
 }
 
 }  // namespace conav::app

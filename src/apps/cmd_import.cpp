@@ -8,7 +8,6 @@
 #include <string>
 
 #include "commands.hpp"
-#include "exit_codes.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/io/logs.hpp"
 #include "conav/io/recorded_run.hpp"
@@ -63,7 +62,7 @@ int runImport(const ImportArgs& a) {
                  a.max_gap_factor);
     return kExitBadInput;
   }
-  return exitCodeOf<std::exception>("conav import", [&] {
+  try {
     if (folder) {
       importFolder(a);
       return 0;
@@ -85,17 +84,19 @@ int runImport(const ImportArgs& a) {
                 run.source.c_str(), run.t.size(), params.sim.dt, run.valid(), run.t.size() - run.valid(),
                 run.hand.empty() ? "" : ", with the stylus", a.out.c_str());
     return 0;
-  });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav import: %s\n", e.what());
+    return kExitBadInput;
+  }
 }
 
 }  // namespace
 
 void addImportCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<ImportArgs>(
-      app, registry, "import",
-      "Turn a recorded run into a run folder for conav replay and conav identify: a conav-ros folder, a ROS 1 bag "
-      "(--bag), or a CSV pair (poses t,x,y,theta; commands t,v,w; docs/outputs.md)",
-      runImport);
+  auto a = std::make_shared<ImportArgs>();
+  auto* sub = app.add_subcommand(
+      "import", "Turn a recorded run into a run folder for conav replay and conav identify: a conav-ros folder, a ROS 1 bag "
+                "(--bag), or a CSV pair (poses t,x,y,theta; commands t,v,w; docs/outputs.md)");
   sub->add_option("--run", a->run, "a conav-ros (or conav run) run folder: checked and copied");
   sub->add_option("--poses", a->poses,
                   "CSV t,x,y,theta (s, m, m, rad) at the motion capture's rate; a row of NaN is a lost measurement");
@@ -110,7 +111,7 @@ void addImportCommand(CLI::App& app, Registry& registry) {
   sub->add_option("--stylus-topic", a->topics.stylus,
                   "the bag's stylus tip (geometry_msgs/PoseStamped); given: required, else used where recorded")
       ->capture_default_str()
-      ->each([args = a](const std::string&) { args->topics.stylus_required = true; });
+      ->each([a](const std::string&) { a->topics.stylus_required = true; });
   sub->add_option("--scenario", a->scenario,
                   "with --bag or a CSV pair: the scene driven in (obstacles, goal; its start becomes the first pose)");
   sub->add_option("--config", a->config,
@@ -120,6 +121,7 @@ void addImportCommand(CLI::App& app, Registry& registry) {
                   "pose samples farther apart than this many median spacings leave a gap (no pose) between them")
       ->capture_default_str();
   sub->add_option("--out", a->out, "the run folder to write (created if missing)")->required();
+  registry.add(sub, [a]() { return runImport(*a); });
 }
 
 }  // namespace conav::app

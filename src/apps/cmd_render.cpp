@@ -120,14 +120,10 @@ int renderLog(const RenderArgs& a) {
 }  // namespace
 
 void addRenderCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<RenderArgs>(
-      app, registry, "render",
-      "Re-render a finished episode (DIR/log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml) to DIR/episode.mp4 and "
-      "DIR/summary.png without re-simulating, or rewrite the golden keyframes (--update-goldens)",
-      [](const RenderArgs& args) {
-        return exitCodeOf<render::RenderError>(
-            "conav render", [&] { return args.update_goldens ? updateGoldens(args) : renderLog(args); });
-      });
+  auto a = std::make_shared<RenderArgs>();
+  auto* sub = app.add_subcommand(
+      "render", "Re-render a finished episode (DIR/log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml) to DIR/episode.mp4 and "
+                "DIR/summary.png without re-simulating, or rewrite the golden keyframes (--update-goldens)");
   auto* log = sub->add_option("--log", a->log, "episode folder written by `conav run --out DIR`");
   sub->add_option("--config", a->config,
                   "parameters to render with (default: the ones recorded in DIR/config.yaml)");
@@ -141,6 +137,11 @@ void addRenderCommand(CLI::App& app, Registry& registry) {
   sub->add_option("--goldens-dir", a->goldens_dir, "where --update-goldens writes (default renders)");
   sub->add_option("--source-dir", a->source_dir, "repository root for --update-goldens (default .)");
   log->excludes(update);
+  registry.add(sub, [a]() {
+    return exitCodeOf<render::RenderError>("conav render", [&] {
+      return a->update_goldens ? updateGoldens(*a) : renderLog(*a);
+    });
+  });
 }
 
 }  // namespace conav::app

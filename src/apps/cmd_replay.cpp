@@ -12,7 +12,6 @@
 
 #include "choice_option.hpp"
 #include "commands.hpp"
-#include "exit_codes.hpp"
 #include "conav/config/params_yaml.hpp"
 #include "conav/io/command_table.hpp"
 #include "conav/io/log_reader.hpp"
@@ -139,9 +138,10 @@ int runReplay(const ReplayArgs& a) {
   io::RecordedRun run;
   core::Params params;
   replay::ClosedLoopOptions closed;
-  const int rc = exitCodeOf<std::exception>("conav replay", [&] {
+  try {
     run = io::readRunFolder(a.run);
-    params = modelParams(a.config, a.sets, run.params);
+    params = a.config.empty() ? run.params : loadEffectiveParams(a.config, "", a.sets);
+    if (a.config.empty() && !a.sets.empty()) config::applyOverrides(params, a.sets);
     closed.condition = io::parseCondition(a.condition.empty() ? run.condition : a.condition);
     closed.planner = plannerOfRun(run, params);
     closed.seed = run.seed;
@@ -151,11 +151,11 @@ int runReplay(const ReplayArgs& a) {
     if (params.sim.dt != run.params.sim.dt)
       throw std::invalid_argument("sim.dt = " + std::to_string(params.sim.dt) + " differs from the run's clock (" +
                                   std::to_string(run.params.sim.dt) + " s): the replay steps on the run's clock");
-    return 0;
-  });
-  if (rc != 0) return rc;
-  // An unwritable output or a video that cannot be made is bad input too.
-  return exitCodeOf<std::exception>("conav replay", [&] {
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav replay: %s\n", e.what());
+    return kExitBadInput;
+  }
+  try {
     io::prepareOutputDir(a.out);
     const std::int64_t shift = replay::poseShift(run, params);
     const replay::Divergence d = replay::divergence(run, replay::simulate(run, params, a.plant), shift);
@@ -188,19 +188,21 @@ int runReplay(const ReplayArgs& a) {
                 d.compared, a.out.c_str(), a.figure ? ",replay.png,replay.pdf" : "",
                 run.hand.empty() ? "" : ",closed_loop/", a.video ? ",simulated/,replay_video.mp4,replay_video.png" : "");
     return 0;
-  });
+  } catch (const std::exception& e) {  // an unwritable output, a video that cannot be made
+    std::fprintf(stderr, "conav replay: %s\n", e.what());
+    return kExitBadInput;
+  }
 }
 
 }  // namespace
 
 void addReplayCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<ReplayArgs>(
-      app, registry, "replay",
-      "Drive a simulated plant with a run's recorded commands (open loop, from its start pose, on its "
-      "clock) and, where the run has the person's stylus, with the recorded hand through today's guidance "
-      "(closed loop); write divergence.csv, replay.json, replay.png/.pdf and closed_loop/ "
-      "(docs/outputs.md)",
-      runReplay);
+  auto a = std::make_shared<ReplayArgs>();
+  auto* sub = app.add_subcommand(
+      "replay", "Drive a simulated plant with a run's recorded commands (open loop, from its start pose, on its "
+                "clock) and, where the run has the person's stylus, with the recorded hand through today's guidance "
+                "(closed loop); write divergence.csv, replay.json, replay.png/.pdf and closed_loop/ "
+                "(docs/outputs.md)");
   sub->add_option("run", a->run, "run folder (conav run, conav-ros, conav import)")->required();
   addChoiceOption(sub, "--plant", a->plant, io::parsePlant, io::plantNames(), "the simulated plant");
   sub->add_option("--config", a->config,
@@ -217,6 +219,7 @@ void addReplayCommand(CLI::App& app, Registry& registry) {
   addVideoOptions(sub, a->video_args);
 #endif
   sub->add_option("--out", a->out, "output directory (created if missing)")->required();
+  registry.add(sub, [a]() { return runReplay(*a); });
 }
 
 }  // namespace conav::app

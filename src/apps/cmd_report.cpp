@@ -477,25 +477,21 @@ int runReport(const std::vector<std::string>& dirs, std::string out) {
   return 0;
 }
 
-/// `conav report`'s arguments.
-struct ReportArgs {
-  std::vector<std::string> dirs;
-  std::string out;
-};
-
 }  // namespace
 
 void addReportCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<ReportArgs>(
-      app, registry, "report",
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto* sub = app.add_subcommand(
+      "report",
       "Write report.md and its figures as PNG and PDF (outcome table and bars, closest-approach histograms, "
       "trajectory montages) from "
       "`conav batch` outputs or `conav sweep` folders (every cell); give several to put conditions and plants side by "
       "side.\n"
-      "Example: conav report out/kin-proposed out/kin-collision-only out/kin-none --out out/report",
-      [](const ReportArgs& args) { return runReport(args.dirs, args.out); });
-  sub->add_option("dirs", a->dirs, "batch output directories, or sweep folders")->required();
-  sub->add_option("--out", a->out, "report directory (default: the batch directory, when there is one)");
+      "Example: conav report out/kin-proposed out/kin-collision-only out/kin-none --out out/report");
+  sub->add_option("dirs", *dirs, "batch output directories, or sweep folders")->required();
+  sub->add_option("--out", *out, "report directory (default: the batch directory, when there is one)");
+  registry.add(sub, [dirs, out]() { return runReport(*dirs, *out); });
 }
 
 }  // namespace conav::app

@@ -101,14 +101,6 @@ core::Params loadEffectiveParams(const std::string& config_path, const std::stri
   return params;
 }
 
-core::Params modelParams(const std::string& config, const std::vector<std::string>& sets,
-                         const core::Params& recorded) {
-  if (!config.empty()) return loadEffectiveParams(config, "", sets);
-  core::Params params = recorded;
-  if (!sets.empty()) config::applyOverrides(params, sets);
-  return params;
-}
-
 std::string overridesText(const std::string& protocol, const std::vector<std::string>& sets) {
   std::string s = protocol.empty() ? "" : "--protocol " + protocol;
   for (const auto& kv : sets) s += (s.empty() ? "" : " ") + std::string("--set ") + kv;
@@ -181,12 +173,6 @@ struct RunArgs {
   VideoArgs video_args;
 };
 
-/// `conav run`'s arguments: the episode's and the outputs'.
-struct RunCommandArgs {
-  EpisodeArgs episode;
-  RunArgs run;
-};
-
 int runOne(const EpisodeArgs& args, const RunArgs& run) {
   const std::string& out = run.out;
   io::EpisodeSpec spec;
@@ -255,20 +241,21 @@ int runOne(const EpisodeArgs& args, const RunArgs& run) {
 }  // namespace
 
 void addRunCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<RunCommandArgs>(
-      app, registry, "run",
-      "Run one episode and write log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml and summary.json "
-      "(docs/outputs.md; with --video also "
-      "episode.mp4, summary.png and figure.png/.pdf, the paper's Fig. 5 for the episode)",
-      [](const RunCommandArgs& args) { return runOne(args.episode, args.run); });
-  addEpisodeOptions(sub, a->episode);
-  sub->add_option("--out", a->run.out, "output directory (created if missing)")->required();
+  auto args = std::make_shared<EpisodeArgs>();
+  auto run = std::make_shared<RunArgs>();
+  auto* sub = app.add_subcommand(
+      "run", "Run one episode and write log.csv, plans.csv, paths.csv, config.yaml, scenario.yaml and summary.json "
+             "(docs/outputs.md; with --video also "
+             "episode.mp4, summary.png and figure.png/.pdf, the paper's Fig. 5 for the episode)");
+  addEpisodeOptions(sub, *args);
+  sub->add_option("--out", run->out, "output directory (created if missing)")->required();
 #ifdef CONAV_WITH_RENDER
-  sub->add_flag("--video", a->run.video,
+  sub->add_flag("--video", run->video,
                 "also render DIR/episode.mp4 (H.264, off-screen) and DIR/summary.png; see --fps, --width, "
                 "--height, --camera, --overlays");
-  addVideoOptions(sub, a->run.video_args);
+  addVideoOptions(sub, run->video_args);
 #endif
+  registry.add(sub, [args, run]() { return runOne(*args, *run); });
 }
 
 }  // namespace conav::app

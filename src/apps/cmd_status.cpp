@@ -56,13 +56,13 @@ int runStatus(const StatusArgs& a) {
 }  // namespace
 
 void addStatusCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<StatusArgs>(
-      app, registry, "status",
+  auto a = std::make_shared<StatusArgs>();
+  auto* sub = app.add_subcommand(
+      "status",
       "Say which cells and shards of a batch or sweep folder are complete, running (rows without a finished "
       "summary), failed (a task's failure record, a Slurm state that ended it), foreign (another shard's identity) "
       "or missing. Exit 0 when every cell is complete, 1 otherwise, 2 when DIR is not such a folder.\n"
-      "Example: conav status out/sweep-k --json",
-      runStatus);
+      "Example: conav status out/sweep-k --json");
   sub->add_option("dir", a->dir, "the --out of `conav batch` or `conav sweep` (local or --backend slurm)")->required();
   sub->add_flag("--json", a->json, "the same as JSON on stdout (cells, each with its shards: dir, state, done, trials, detail)");
   sub->add_flag("--quiet,-q", a->quiet, "print nothing: only the exit status");
@@ -70,6 +70,7 @@ void addStatusCommand(CLI::App& app, Registry& registry) {
   sub->add_flag("--tasks", a->tasks,
                 "exit 0 when every task's shard of a cluster plan is complete and its own (the merge job's check), "
                 "whether merged or not");
+  registry.add(sub, [a]() { return runStatus(*a); });
 }
 
 }  // namespace conav::app

@@ -139,11 +139,10 @@ void addSuiteCommand(CLI::App& app, Registry& registry) {
                                    "videos of what changed), accept a run as the baseline (docs/suites.md)");
   suite->require_subcommand(1);
 
-  const auto [run, r] = addCommand<SuiteRunArgs>(
-      *suite, registry, "run",
-      "Run every case of SUITE.yaml into --out: cases/NAME/ (conav run's files), suite.json and suite.csv.\n"
-      "Example: conav suite run configs/suites/regression.yaml --out out/suite",
-      runSuiteCommand);
+  auto r = std::make_shared<SuiteRunArgs>();
+  auto* run = suite->add_subcommand(
+      "run", "Run every case of SUITE.yaml into --out: cases/NAME/ (conav run's files), suite.json and suite.csv.\n"
+             "Example: conav suite run configs/suites/regression.yaml --out out/suite");
   run->add_option("suite", r->suite, "suite file (YAML), e.g. configs/suites/regression.yaml")
       ->required()
       ->check(CLI::ExistingFile);
@@ -153,14 +152,15 @@ void addSuiteCommand(CLI::App& app, Registry& registry) {
   run->add_option("--out", r->out, "output folder (created if missing)")->required();
   run->add_flag("--resume", r->resume, "keep the finished cases of the same suite in --out and run the rest");
   run->add_flag("--quiet,-q", r->quiet, "no progress on stderr and no per-case lines");
+  registry.add(run, [r] { return runSuiteCommand(*r); });
 
-  const auto [cmp, c] = addCommand<SuiteCompareArgs>(
-      *suite, registry, "compare",
+  auto c = std::make_shared<SuiteCompareArgs>();
+  auto* cmp = suite->add_subcommand(
+      "compare",
       "Compare NEW (a suite folder) with BASELINE (a suite folder or an accepted suite.json): compare.md, "
       "compare.html and a side-by-side video of every changed case under --out. Exit 0: no regression; 1: a "
       "regression or a missing case; 2: bad input.\n"
-      "Example: conav suite compare configs/suites/regression.baseline.json out/suite --out out/compare",
-      compareCommand);
+      "Example: conav suite compare configs/suites/regression.baseline.json out/suite --out out/compare");
   cmp->add_option("baseline", c->baseline, "the accepted run: a suite folder or suite.json")->required();
   cmp->add_option("new", c->now, "the run to judge: a `conav suite run --out` folder")->required();
   cmp->add_option("--out", c->out, "output folder (created if missing)")->required();
@@ -169,14 +169,15 @@ void addSuiteCommand(CLI::App& app, Registry& registry) {
   cmp->add_option("--fps", c->fps, "frames per second")->capture_default_str();
   cmp->add_flag("--no-videos", c->no_videos, "tables only");
   cmp->add_flag("--quiet,-q", c->quiet, "no progress on stderr");
+  registry.add(cmp, [c] { return compareCommand(*c); });
 
-  const auto [acc, a] = addCommand<SuiteAcceptArgs>(
-      *suite, registry, "accept",
-      "Make a suite run the baseline: write its metrics (no videos, no logs) to --to.\n"
-      "Example: conav suite accept out/suite --to configs/suites/regression.baseline.json",
-      acceptCommand);
+  auto a = std::make_shared<SuiteAcceptArgs>();
+  auto* acc = suite->add_subcommand(
+      "accept", "Make a suite run the baseline: write its metrics (no videos, no logs) to --to.\n"
+                "Example: conav suite accept out/suite --to configs/suites/regression.baseline.json");
   acc->add_option("new", a->now, "a `conav suite run --out` folder")->required();
   acc->add_option("--to", a->to, "the baseline file to write (suite.json format)")->required();
+  registry.add(acc, [a] { return acceptCommand(*a); });
 }
 
 }  // namespace conav::app

@@ -232,13 +232,13 @@ void printSweepSummary(const SweepArgs& a, std::size_t cells, int skipped, const
 }  // namespace
 
 void addSweepCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<SweepArgs>(
-      app, registry, "sweep",
+  auto a = std::make_shared<SweepArgs>();
+  auto* sub = app.add_subcommand(
+      "sweep",
       "Run a batch for every combination of parameter values x plants x conditions, one sub-folder per cell, and "
       "tabulate them in sweep.csv and sweep.md. A re-run with the same options skips complete cells.\n"
       "Example: conav sweep --config configs/paper.yaml --grid guidance.k=2,3 --grid guidance.angular_gain=1,12 "
-      "--plants kinematic,mujoco --trials 100 --out out/sweep",
-      runSweepCmd);
+      "--plants kinematic,mujoco --trials 100 --out out/sweep");
   sub->add_option("--config", a->config, "parameter file (YAML), e.g. configs/paper.yaml")->required();
   sub->add_option("--grid", a->grids,
                   "KEY=V1,V2,...: one axis, the key at each value (repeatable; the cells are every combination)")
@@ -273,6 +273,7 @@ void addSweepCommand(CLI::App& app, Registry& registry) {
   sub->add_flag("--dry-run", a->dry_run, "list the cells and their overrides, run nothing");
   sub->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
   addClusterOptions(sub, a->cluster, true, false);
+  registry.add(sub, [a]() { return runSweepCmd(*a); });
 }
 
 }  // namespace conav::app

@@ -10,37 +10,26 @@
 
 namespace conav::app {
 
-namespace {
-
-/// `conav validate`'s arguments.
-struct ValidateArgs {
-  std::string config;
-  std::vector<std::string> sets;
-};
-
-int runValidate(const ValidateArgs& a) {
-  try {
-    const core::Params p = loadEffectiveParams(a.config, "", a.sets);
-    std::printf("%s: valid (k = %g, lambda_a = %g, lambda_sf_obs = %g, dt = %g s, Prop. 3 bound = %.4f m, "
-                "Lemma 1 bound |f| <= %.4f)\n",
-                a.config.c_str(), p.guidance.k, p.guidance.lambda_a, p.planner.lambda_sf_obs, p.sim.dt,
-                core::proposition3Bound(p.guidance.lambda_a, p.guidance.k, p.pilot.speed),
-                core::totalForceBound(p.guidance));
-    return 0;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  }
-}
-
-}  // namespace
-
 void addValidateCommand(CLI::App& app, Registry& registry) {
-  const auto [sub, a] = addCommand<ValidateArgs>(
-      app, registry, "validate", "Check a parameter file (and --set overrides) against every rule; exit 2 if invalid",
-      runValidate);
-  sub->add_option("--config", a->config, "parameter file (YAML)")->required();
-  addSetOption(sub, a->sets);
+  auto config = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  auto* sub = app.add_subcommand("validate", "Check a parameter file (and --set overrides) against every rule; exit 2 if invalid");
+  sub->add_option("--config", *config, "parameter file (YAML)")->required();
+  addSetOption(sub, *sets);
+  registry.add(sub, [config, sets]() {
+    try {
+      const core::Params p = loadEffectiveParams(*config, "", *sets);
+      std::printf("%s: valid (k = %g, lambda_a = %g, lambda_sf_obs = %g, dt = %g s, Prop. 3 bound = %.4f m, "
+                  "Lemma 1 bound |f| <= %.4f)\n",
+                  config->c_str(), p.guidance.k, p.guidance.lambda_a, p.planner.lambda_sf_obs, p.sim.dt,
+                  core::proposition3Bound(p.guidance.lambda_a, p.guidance.k, p.pilot.speed),
+                  core::totalForceBound(p.guidance));
+      return 0;
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kExitBadInput;
+    }
+  });
 }
 
 }  // namespace conav::app

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,24 +29,6 @@ struct Registry {
   std::vector<std::pair<CLI::App*, Action>> commands;
   void add(CLI::App* sub, Action action) { commands.emplace_back(sub, std::move(action)); }
 };
-
-/// A subcommand and the arguments its options fill.
-template <class Args>
-struct Command {
-  CLI::App* sub;
-  std::shared_ptr<Args> args;
-};
-
-/// Adds the subcommand `name` to `parent` with its arguments in a fresh `Args`, which the action shares so that
-/// they outlive parsing, and registers `run(args)` (returning the exit code) as what main() runs once it is parsed.
-template <class Args, class Run>
-Command<Args> addCommand(CLI::App& parent, Registry& registry, const std::string& name, const std::string& help,
-                         Run run) {
-  auto args = std::make_shared<Args>();
-  CLI::App* sub = parent.add_subcommand(name, help);
-  registry.add(sub, [args, run]() { return run(*args); });
-  return {sub, args};
-}
 
 /// The options every episode-running command shares (run, batch, render's live mode).
 struct EpisodeArgs {
@@ -81,10 +62,6 @@ void checkOperatorPreset(const core::Params& params, const std::string& op);
 /// config::ConfigError or std::invalid_argument naming the value and the rule.
 core::Params loadEffectiveParams(const std::string& config, const std::string& protocol,
                                  const std::vector<std::string>& sets);
-/// The parameters of a model fitted to or replaying a recorded run: the config file, or without one the run's
-/// `recorded` parameters, with --set applied. Throws as loadEffectiveParams does.
-core::Params modelParams(const std::string& config, const std::vector<std::string>& sets,
-                         const core::Params& recorded);
 /// The options that changed the file's parameters, as a command line would give them ("--protocol wide --set k=4").
 std::string overridesText(const std::string& protocol, const std::vector<std::string>& sets);
 /// What DIR/config.yaml records: the file's bytes, or the effective parameters when options changed them.
