@@ -41,6 +41,26 @@ function(conav_warnings target)
     -Wno-sign-conversion)
 endfunction()
 
+# conav_library(NAME SOURCES... [PUBLIC LIBRARIES...] [PRIVATE LIBRARIES...]): a static library of ours,
+# conav::NAME-without-prefix as its alias, built with our warnings.
+function(conav_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 CL "" "" "PUBLIC;PRIVATE")
+  add_library(${name} STATIC ${CL_UNPARSED_ARGUMENTS})
+  string(REGEX REPLACE "^conav_" "" short ${name})
+  add_library(conav::${short} ALIAS ${name})
+  target_link_libraries(${name} PUBLIC ${CL_PUBLIC} PRIVATE ${CL_PRIVATE})
+  conav_warnings(${name})
+endfunction()
+
+# conav_program(NAME SOURCES... LINKS LIBRARIES...): an executable of ours, built with our warnings, linking
+# LIBRARIES privately.
+function(conav_program name)
+  cmake_parse_arguments(PARSE_ARGV 1 CP "" "" "LINKS")
+  add_executable(${name} ${CP_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${CP_LINKS})
+  conav_warnings(${name})
+endfunction()
+
 # ---- dependencies (all from Debian packages) --------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ompl REQUIRED)            # OMPL 1.5 exports variables only

@@ -17,6 +17,7 @@
 #include "conav/experiment/sweep.hpp"
 #include "support/conav_cli.hpp"
 #include "support/files.hpp"
+#include "support/paper_values.hpp"
 
 using namespace conav;
 namespace fs = std::filesystem;
@@ -195,20 +196,15 @@ TEST(Sweep, TableMatchesThePerCellBatches) {
 TEST(Sweep, BadCellFailsBeforeAnythingRuns) {
   const fs::path out = tmp("bad");
   auto r = run("sweep --config " + kConfig + " --grid guidance.k=3,1 --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("guidance.k = 1"), std::string::npos) << r.output;
+  test::expectRefused(r, "guidance.k = 1");
   EXPECT_NE(r.output.find("Proposition 3"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
   r = run("sweep --config " + kConfig + " --grid guidance.kk=3 --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("did you mean 'guidance.k'"), std::string::npos) << r.output;
+  test::expectRefused(r, "did you mean 'guidance.k'");
   r = run("sweep --config " + kConfig + " --plants kinematic,,mujoco --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--plants"), std::string::npos) << r.output;
+  test::expectRefused(r, "--plants");
   r = run("sweep --config " + kConfig + " --plants wheelchair --trials 5 -q --out " + out.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("wheelchair"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out));
+  test::expectRefused(r, "wheelchair", out);
 }
 
 // docs/ablation.yaml's `all` on configs/paper-exact.yaml is configs/paper.yaml, and its `lab` latencies on
@@ -259,18 +255,11 @@ TEST(Sweep, AblationVariantsLeadFromPaperExactToPaperYamlAndLab) {
   }
   // The paper's stated values in paper-exact.
   EXPECT_EQ(exact.guidance.fc_reference, core::FcReference::Nearest);
-  EXPECT_EQ(exact.guidance.path_comparison, core::PathComparison::Total);
-  EXPECT_EQ(exact.guidance.new_path_offer, core::NewPathOffer::UntilTaken);
-  EXPECT_EQ(exact.planner.edge_cost, core::EdgeCost::Eq5);
-  EXPECT_EQ(exact.planner.direct_first, core::Switch::Off);
-  EXPECT_EQ(exact.planner.start_relaxation, core::Switch::Off);
-  EXPECT_EQ(exact.planner.goal_extension_test, core::GoalExtensionTest::Obstacle);
+  test::expectPaperSwitches(exact);
   EXPECT_EQ(exact.planner.search_area, core::SearchAreaMode::Box);
   EXPECT_EQ(exact.supervisor.mode, core::SupervisorMode::Off);
-  EXPECT_DOUBLE_EQ(exact.guidance.k, 3.0);
-  EXPECT_DOUBLE_EQ(exact.guidance.lambda_a, 0.4);
+  test::expectPaperGuidance(exact);
   EXPECT_DOUBLE_EQ(exact.guidance.angular_gain, 1.0);
   EXPECT_DOUBLE_EQ(exact.planner.optimality_gap, 0.0);
-  EXPECT_DOUBLE_EQ(exact.pilot.stop_distance, 0.25);
   EXPECT_EQ(exact.protocol.obstacles, 5);
 }
