@@ -4,24 +4,33 @@
 # wide protocol, and the person who reacts 0.2 s late with the supervisor's correction felt or not.
 # Outside CI: the full set takes about 20-40 minutes on 2 cores.
 #
-#   scripts/figures.sh [--quick] [--conav PATH] [--out DIR] [--table FILE]
+#   scripts/figures.sh [--quick] [--table-only] [--conav PATH] [--out DIR] [--table FILE] [--readme FILE]
+#
+# The table goes to --table (docs/figures/headline.md); README.md's rows between its "figures.sh: begin" and
+# "figures.sh: end" markers are rewritten from the same summaries (--readme FILE for another copy).
 #
 # --quick: 1000 paper-protocol trials per plant instead of 10,000, and 200 instead of 1000 for the wide
 # protocol on MuJoCo and for the late person (the table says which sizes it ran).
+# Each cell is a `conav batch --resume`: run it again after Ctrl-C (or a crash) and it keeps the finished
+# trials and cells. --table-only writes the table from the cells there are, the others marked "not run".
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")/.." && pwd)"
 conav="$here/build/src/apps/conav"
 out="$here/out/figures"
 table="$here/docs/figures/headline.md"
+readme="$here/README.md"
 quick=0
+table_only=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick=1 ;;
+    --table-only) table_only=1 ;;
     --conav) conav="$2"; shift ;;
     --out) out="$2"; shift ;;
     --table) table="$2"; shift ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    --readme) readme="$2"; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -46,34 +55,43 @@ cells=(
   "wide-k-off|wide protocol, guidance alone|kinematic|$wide_k|--protocol wide $off"
   "wide-m-sup|wide protocol, guidance + supervisor|mujoco|$wide_m|--protocol wide"
   "wide-m-off|wide protocol, guidance alone|mujoco|$wide_m|--protocol wide $off"
-  "wide-k-chan|wide protocol, guidance alone, guidance.fc_merge_channel=0.512|kinematic|$wide_k|--protocol wide $off $chan"
-  "wide-m-chan|wide protocol, guidance alone, guidance.fc_merge_channel=0.512|mujoco|$wide_m|--protocol wide $off $chan"
-  "paper-k-chan|paper protocol, guidance alone, guidance.fc_merge_channel=0.512|kinematic|$paper_n|$off $chan"
-  "paper-m-chan|paper protocol, guidance alone, guidance.fc_merge_channel=0.512|mujoco|$paper_n|$off $chan"
   "late-k-none|stylus 0.2 s late, supervisor, feedback none|kinematic|$late_n|$late"
   "late-k-felt|stylus 0.2 s late, supervisor, feedback felt|kinematic|$late_n|$late --set supervisor.feedback=felt"
   "late-k-off|stylus 0.2 s late, guidance alone|kinematic|$late_n|$late $off"
   "late-m-none|stylus 0.2 s late, supervisor, feedback none|mujoco|$late_n|$late"
   "late-m-felt|stylus 0.2 s late, supervisor, feedback felt|mujoco|$late_n|$late --set supervisor.feedback=felt"
   "late-m-off|stylus 0.2 s late, guidance alone|mujoco|$late_n|$late $off"
+  "wide-k-chan|wide protocol, guidance alone, guidance.fc_merge_channel=0.512|kinematic|$wide_k|--protocol wide $off $chan"
+  "wide-m-chan|wide protocol, guidance alone, guidance.fc_merge_channel=0.512|mujoco|$wide_m|--protocol wide $off $chan"
+  "paper-k-chan|paper protocol, guidance alone, guidance.fc_merge_channel=0.512|kinematic|$paper_n|$off $chan"
+  "paper-m-chan|paper protocol, guidance alone, guidance.fc_merge_channel=0.512|mujoco|$paper_n|$off $chan"
 )
 
 start=$(date +%s)
 for cell in "${cells[@]}"; do
+  [[ $table_only == 1 ]] && break
   IFS='|' read -r name label plant n extra <<<"$cell"
   echo "figures.sh: $name ($n trials, $plant)" >&2
   # shellcheck disable=SC2086  # $extra is a list of arguments
-  "$conav" batch --config "$config" --plant "$plant" --trials "$n" $extra --out "$out/$name" -q >/dev/null
+  "$conav" batch --config "$config" --plant "$plant" --trials "$n" $extra --out "$out/$name" --resume -q >/dev/null
 done
 wall=$(( $(date +%s) - start ))
 
-python3 - "$out" "$table" "$wall" "$quick" "${cells[@]}" <<'PY'
-import json, sys, datetime, platform, os
-out, table, wall, quick, cells = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1", sys.argv[5:]
-rows = []
+python3 - "$out" "$table" "$wall" "$quick" "$readme" "${cells[@]}" <<'PY'
+import csv, json, sys, datetime, platform, os, re
+out, table, wall, quick, readme, cells = (sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1", sys.argv[5],
+                                          sys.argv[6:])
+rows, found, trial_s = [], {}, 0.0
 for cell in cells:
     name, label, plant, n, extra = cell.split("|", 4)
-    s = json.load(open(os.path.join(out, name, "summary.json")))
+    path = os.path.join(out, name, "summary.json")
+    if not os.path.exists(path):
+        rows.append("| %s | %s | %s | not run | | | | | | | | |" % (label, plant, n))
+        continue
+    s = json.load(open(path))
+    found[(label, plant)] = s
+    with open(os.path.join(out, name, "trials.csv")) as f:
+        trial_s += sum(float(t["wall_s"]) for t in csv.DictReader(f))
     m, r = s["metrics"], s["rates"]
     mean = lambda k: m[k]["mean"]
     ci = lambda k: "%.2f–%.2f %%" % tuple(100 * v for v in r[k]["wilson95"])
@@ -84,15 +102,40 @@ for cell in cells:
         s["supervised_trials"], 100 * (mean("override_fraction") or 0.0), mean("override_mean") or 0.0))
 with open(table, "w") as f:
     f.write("<!-- Written by scripts/figures.sh%s; do not edit by hand. -->\n\n" % (" --quick" if quick else ""))
-    f.write("Written by `scripts/figures.sh%s` on %s (%s, %d s wall), configs/paper.yaml, seeds 0 … N−1. "
+    f.write("Written by `scripts/figures.sh%s` on %s (%s; this run %d s wall, the cells' trials %.0f s on their "
+            "threads), configs/paper.yaml, seeds 0 … N−1. "
             "\"Supervisor\": `supervisor.mode: speed_limit` clamps the robot's speed after the person near obstacles "
             "(configs/paper.yaml); \"guidance alone\": `--set supervisor.mode=off`. Overridden: the mean over trials "
             "of the share of time the supervisor changed the person's command, and of \\|u_exec − u_h\\| "
             "(docs/outputs.md).\n\n" % (" --quick" if quick else "", datetime.date.today().isoformat(),
-                                        platform.node(), wall))
+                                        platform.node(), wall, trial_s))
     f.write("| sweep | plant | trials | reached | collided (Wilson 95 %) | timed out | errors | closest (m) | "
             "trials overridden | time overridden | mean \\|u_exec − u_h\\| |\n")
     f.write("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n")
     f.write("\n".join(rows) + "\n")
 print(open(table).read())
+
+# README.md's safety rows, between its two figures.sh markers: each sweep on both plants, from the same summaries.
+begin, end = "<!-- figures.sh: begin -->", "<!-- figures.sh: end -->"
+text = open(readme).read() if os.path.exists(readme) else ""
+if begin in text and end in text:
+    def fig(label, plant):
+        s = found.get((label, plant))
+        if s is None:
+            return "not run"
+        c = s["min_obstacle_distance"]
+        if not s.get("complete", True):
+            return "unfinished (%d trials so far)" % s["trials"]
+        return "%d trials: %d / **%d** / %d, closest %s" % (s["trials"], s["reached_goal"], s["collisions"], s["timeouts"],
+                                                          "%.3f m" % c if c is not None else "–")
+    labels = []
+    for cell in cells:
+        label = cell.split("|", 2)[1]
+        if label not in labels:
+            labels.append(label)
+    block = [begin, "| sweep (reached / collided / timed out) | kinematic | MuJoCo |", "|---|---|---|"]
+    block += ["| %s | %s | %s |" % (l, fig(l, "kinematic"), fig(l, "mujoco")) for l in labels]
+    block.append(end)
+    text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: "\n".join(block), text, flags=re.S)
+    open(readme, "w").write(text)
 PY
