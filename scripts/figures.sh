@@ -5,9 +5,11 @@
 # Outside CI: the full set takes about 20-40 minutes on 2 cores.
 #
 #   scripts/figures.sh [--quick] [--table-only] [--conav PATH] [--out DIR] [--table FILE] [--readme FILE]
+#                      [--safety FILE]
 #
-# The table goes to --table (docs/figures/headline.md); README.md's rows between its "figures.sh: begin" and
-# "figures.sh: end" markers are rewritten from the same summaries (--readme FILE for another copy).
+# The table goes to --table (docs/figures/headline.md) and between docs/safety.md's "figures.sh: table begin"
+# and "... end" markers (--safety FILE); README.md's rows between its "figures.sh: begin" and "figures.sh: end"
+# markers are rewritten from the same summaries (--readme FILE).
 #
 # --quick: 1000 paper-protocol trials per plant instead of 10,000, and 200 instead of 1000 for the wide
 # protocol on MuJoCo and for the late person (the table says which sizes it ran).
@@ -20,6 +22,7 @@ conav="$here/build/src/apps/conav"
 out="$here/out/figures"
 table="$here/docs/figures/headline.md"
 readme="$here/README.md"
+safety="$here/docs/safety.md"
 quick=0
 table_only=0
 while [[ $# -gt 0 ]]; do
@@ -30,7 +33,8 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift ;;
     --table) table="$2"; shift ;;
     --readme) readme="$2"; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --safety) safety="$2"; shift ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -77,10 +81,10 @@ for cell in "${cells[@]}"; do
 done
 wall=$(( $(date +%s) - start ))
 
-python3 - "$out" "$table" "$wall" "$quick" "$readme" "${cells[@]}" <<'PY'
+python3 - "$out" "$table" "$wall" "$quick" "$readme" "$safety" "${cells[@]}" <<'PY'
 import csv, json, sys, datetime, platform, os, re
-out, table, wall, quick, readme, cells = (sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1", sys.argv[5],
-                                          sys.argv[6:])
+out, table, wall, quick, readme, safety, cells = (sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1",
+                                                  sys.argv[5], sys.argv[6], sys.argv[7:])
 rows, found, trial_s = [], {}, 0.0
 for cell in cells:
     name, label, plant, n, extra = cell.split("|", 4)
@@ -100,6 +104,16 @@ for cell in cells:
         label, plant, s["trials"], s["reached_goal"], s["collisions"], ci("collided"), s["timeouts"],
         s["trial_errors"], "%.3f (seed %s)" % (closest, s["min_obstacle_distance_seed"]) if closest is not None else "–",
         s["supervised_trials"], 100 * (mean("override_fraction") or 0.0), mean("override_mean") or 0.0))
+def replace_block(path, begin, end, lines):
+    """Rewrites the lines between the two markers of `path`, if it has both."""
+    text = open(path).read() if os.path.exists(path) else ""
+    if begin in text and end in text:
+        body = "\n".join([begin] + lines + [end])
+        open(path, "w").write(re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: body, text, flags=re.S))
+
+head = ["| sweep | plant | trials | reached | collided (Wilson 95 %) | timed out | errors | closest (m) | "
+        "trials overridden | time overridden | mean \\|u_exec − u_h\\| |", "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|"]
+replace_block(safety, "<!-- figures.sh: table begin -->", "<!-- figures.sh: table end -->", head + rows)
 with open(table, "w") as f:
     f.write("<!-- Written by scripts/figures.sh%s; do not edit by hand. -->\n\n" % (" --quick" if quick else ""))
     f.write("Written by `scripts/figures.sh%s` on %s (%s; this run %d s wall, the cells' trials %.0f s on their "
@@ -109,33 +123,25 @@ with open(table, "w") as f:
             "of the share of time the supervisor changed the person's command, and of \\|u_exec − u_h\\| "
             "(docs/outputs.md).\n\n" % (" --quick" if quick else "", datetime.date.today().isoformat(),
                                         platform.node(), wall, trial_s))
-    f.write("| sweep | plant | trials | reached | collided (Wilson 95 %) | timed out | errors | closest (m) | "
-            "trials overridden | time overridden | mean \\|u_exec − u_h\\| |\n")
-    f.write("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n")
-    f.write("\n".join(rows) + "\n")
+    f.write("\n".join(head + rows) + "\n")
 print(open(table).read())
 
 # README.md's safety rows, between its two figures.sh markers: each sweep on both plants, from the same summaries.
-begin, end = "<!-- figures.sh: begin -->", "<!-- figures.sh: end -->"
-text = open(readme).read() if os.path.exists(readme) else ""
-if begin in text and end in text:
-    def fig(label, plant):
-        s = found.get((label, plant))
-        if s is None:
-            return "not run"
-        c = s["min_obstacle_distance"]
-        if not s.get("complete", True):
-            return "unfinished (%d trials so far)" % s["trials"]
-        return "%d trials: %d / **%d** / %d, closest %s" % (s["trials"], s["reached_goal"], s["collisions"], s["timeouts"],
-                                                          "%.3f m" % c if c is not None else "–")
-    labels = []
-    for cell in cells:
-        label = cell.split("|", 2)[1]
-        if label not in labels:
-            labels.append(label)
-    block = [begin, "| sweep (reached / collided / timed out) | kinematic | MuJoCo |", "|---|---|---|"]
-    block += ["| %s | %s | %s |" % (l, fig(l, "kinematic"), fig(l, "mujoco")) for l in labels]
-    block.append(end)
-    text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: "\n".join(block), text, flags=re.S)
-    open(readme, "w").write(text)
+def fig(label, plant):
+    s = found.get((label, plant))
+    if s is None:
+        return "not run"
+    c = s["min_obstacle_distance"]
+    if not s.get("complete", True):
+        return "unfinished (%d trials so far)" % s["trials"]
+    return "%d trials: %d / **%d** / %d, closest %s" % (s["trials"], s["reached_goal"], s["collisions"], s["timeouts"],
+                                                      "%.3f m" % c if c is not None else "–")
+labels = []
+for cell in cells:
+    label = cell.split("|", 2)[1]
+    if label not in labels:
+        labels.append(label)
+replace_block(readme, "<!-- figures.sh: begin -->", "<!-- figures.sh: end -->",
+              ["| sweep (reached / collided / timed out) | kinematic | MuJoCo |", "|---|---|---|"] +
+              ["| %s | %s | %s |" % (l, fig(l, "kinematic"), fig(l, "mujoco")) for l in labels])
 PY
