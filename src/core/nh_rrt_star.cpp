@@ -301,6 +301,32 @@ int NhRrtStar::addNode(const Node& node) {
 
 namespace {
 
+/// The bound pass below in two versions, one for AVX2 (four doubles per instruction; without FMA, so the same
+/// roundings) and the baseline x86-64 one (two), chosen once at load time by the CPU (GCC's function
+/// multiversioning). Either way the bounds only prune: the node found is the same.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define CONAV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CONAV_VECTOR_CLONES
+#endif
+
+/// eq5NearestBound2 of every node to `sample` into `b` (eq5LowerBound2 for gains where that bound does not hold).
+CONAV_VECTOR_CLONES void nearestBounds(const double* px, const double* py, const double* pt, std::size_t n,
+                                       const Pose2& sample, const Eq5Bound& lb, double* b) {
+  const double sx = sample.x, sy = sample.y, st = sample.theta;
+  const double hx = std::cos(st), hy = std::sin(st);
+  if (lb.quadrature) {
+    for (std::size_t i = 0; i < n; ++i)
+      b[i] = eq5NearestBound2(sx - px[i], sy - py[i], hx, hy, std::abs(st - pt[i]), lb.kphi2, lb.t_ratio);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double z = std::abs(st - pt[i]);  // headingGap for headings in [−π, π]
+      b[i] = eq5LowerBound2(sx - px[i], sy - py[i], hx, hy, std::max(0.0, std::min(z, 2.0 * kPi - z)), lb.kphi2,
+                            lb.t_ratio, lb.c, false);
+    }
+  }
+}
+
 /// nearestTo over poses given by coordinate arrays (argmin of eq. 5, Dist(node
 /// → sample), ties to the lowest index). Eq. 5's heading terms keep the
 /// nearest distance large next to the search box, so a spatial cut-off would
@@ -314,18 +340,7 @@ int nearestByBounds(const double* px, const double* py, const double* pt, std::s
   if (n == 0) return -1;
   bound2.resize(n);
   double* b = bound2.data();
-  const double sx = sample.x, sy = sample.y, st = sample.theta;
-  const double hx = std::cos(st), hy = std::sin(st);
-  if (lb.quadrature) {
-    for (std::size_t i = 0; i < n; ++i)
-      b[i] = eq5NearestBound2(sx - px[i], sy - py[i], hx, hy, std::abs(st - pt[i]), lb.kphi2, lb.t_ratio);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double z = std::abs(st - pt[i]);  // headingGap for headings in [−π, π]
-      b[i] = eq5LowerBound2(sx - px[i], sy - py[i], hx, hy, std::max(0.0, std::min(z, 2.0 * kPi - z)), lb.kphi2,
-                            lb.t_ratio, lb.c, false);
-    }
-  }
+  nearestBounds(px, py, pt, n, sample, lb, b);
   std::size_t first = 0;
   for (std::size_t i = 1; i < n; ++i)
     if (b[i] < b[first]) first = i;
