@@ -87,6 +87,7 @@ planner:
   warm_start: off               # paper: each plan starts from q_r alone
   fast_trig: off                # libm's inverse tangents (an implementation choice; the paper's planner has no such key)
   goal_connect_radius: 0        # paper: no radius (conav's goal connection from every node)
+  law_step: 0                   # paper: the law at every step (an implementation choice; the paper has no such key)
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)

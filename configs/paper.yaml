@@ -85,6 +85,7 @@ planner:
   warm_start: off                # each plan starts from q_r alone (on: from the path being followed, docs/parameters.md)
   fast_trig: off                 # libm's atan2/atan in the rollouts (on: fast_trig.hpp's, within 1-2 ulp; docs/parameters.md)
   goal_connect_radius: 0         # goal connection from every node (1.5: only within 1.5 m of q_g; docs/parameters.md)
+  law_step: 0                    # the law at every rollout step (0.04: held over 4 cm, a MuJoCo timeout in 1000; docs/parameters.md)
 
 pilot:
   speed: 1.0          # paper: v_u = 1 (Props. 2 and 3)

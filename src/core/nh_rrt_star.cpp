@@ -942,6 +942,7 @@ PlanResult NhRrtStarPlanner::plan(const PlanRequest& req, const PlanBudget& budg
   s.rollout.step = pp.rollout_step;
   s.rollout.max_length = pp.max_edge_length;
   s.rollout.max_curvature = pp.max_curvature;
+  s.rollout.law_step = pp.law_step;
   s.rollout.reach_position = 0.25 * pp.goal_tolerance;  // pathEndTolerance() depends on this quarter
   s.goal = res.goal.goal;
   s.goal_position_tolerance = pp.goal_tolerance;

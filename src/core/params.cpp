@@ -95,6 +95,8 @@ std::vector<ParamInfo> methodParams() {
                  "(0: from every node)"),
       CONAV_CHOICE(planner, fast_trig, "NH-RRT* rollouts and eq. 5 with inline inverse tangents within an ulp of "
                    "libm's (off: libm's)", "off", "on"),
+      CONAV_REAL(planner, law_step, "m", "NH-RRT* rollouts hold the control law's curvature for this arc length, "
+                 "checked every rollout_step (0: the law at every step)"),
       CONAV_REAL(pilot, speed, "m/s", "pilot cruise speed v_u"),
       CONAV_REAL(pilot, kp, "1/s", "pilot heading proportional gain"),
       CONAV_REAL(pilot, kd, "-", "pilot heading derivative gain"),
@@ -449,7 +451,7 @@ void checkSigns(const Params& p, Checker& c) {
                           "metrics.stylus_travel", "protocol.arena_width",
                           "protocol.arena_height", "protocol.min_radius", "protocol.mover_radius"})
     c.positive(key);
-  for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "planner.goal_connect_radius", "pilot.kp", "pilot.kd", "stylus.hand_damping",
+  for (const char* key : {"control_law.beta", "planner.epsilon", "planner.optimality_gap", "planner.goal_connect_radius", "planner.law_step", "pilot.kp", "pilot.kd", "stylus.hand_damping",
                           "stylus.reaction_delay", "stylus.force_gain", "supervisor.feedback_gain", "stylus.intent_noise_v", "stylus.intent_noise_w",
                           "guidance.fc_lead_time", "guidance.fc_merge_gap", "guidance.fc_tangential",
                           "protocol.min_start_goal", "protocol.start_heading_spread", "protocol.goal_switch_probability",

@@ -2,6 +2,7 @@
 // per-rollout obstacle subset (PlanningObstacles::nearby) and the search's reset between solves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -261,4 +262,107 @@ TEST(NhRrtStarGoalConnectRadius, ASmallRadiusStillFindsTheWaysThroughTheWall) {
   EXPECT_GT(found_every, 10);
   EXPECT_GE(found_near, found_every - 2);
   EXPECT_GT(different, 0);  // the radius does change which connections are tried
+}
+
+namespace {
+
+/// The poses a rollout visits, and its result.
+struct Visited {
+  RolloutResult result;
+  std::vector<Pose2> poses;
+};
+
+Visited rollWith(const Pose2& from, const Pose2& to, const RolloutLimits& lim) {
+  Visited v;
+  v.result = rollout<LibmTrig>(from, to, ControlLawGains{}, lim, [&](const Pose2& q) {
+    v.poses.push_back(q);
+    return true;
+  });
+  return v;
+}
+
+}  // namespace
+
+// planner.law_step at most rollout_step is the law at every step: the same poses, bit for bit.
+TEST(RolloutLawStep, AtMostOneStepIsTheEveryStepRollout) {
+  Random rng(31);
+  for (int i = 0; i < 500; ++i) {
+    const Pose2 from{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-kPi, kPi)};
+    const Pose2 to{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-kPi, kPi)};
+    RolloutLimits lim{0.02, 2.0, 8.0, 0.0125};
+    const Visited every = rollWith(from, to, lim);
+    for (const double law : {0.01, 0.02}) {
+      lim.law_step = law;
+      const Visited held = rollWith(from, to, lim);
+      ASSERT_EQ(held.poses.size(), every.poses.size()) << "rollout " << i;
+      for (std::size_t k = 0; k < every.poses.size(); ++k) {
+        ASSERT_EQ(held.poses[k].x, every.poses[k].x);
+        ASSERT_EQ(held.poses[k].theta, every.poses[k].theta);
+      }
+    }
+  }
+}
+
+// With a law step of three rollout steps the curvature is held over each law step far from the target (the heading
+// turns by the same angle on its three pieces), every piece is visited and at most rollout_step long, and the
+// rollouts still arrive: about as often as the law at every step, within the reach of the target.
+TEST(RolloutLawStep, HoldsTheCurvatureVisitsEveryStepAndStillArrives) {
+  Random rng(32);
+  int reached_every = 0, reached_held = 0, groups = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Pose2 from{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-kPi, kPi)};
+    const Pose2 to{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-kPi, kPi)};
+    RolloutLimits lim{0.02, 6.0, 8.0, 0.0125};
+    reached_every += rollWith(from, to, lim).result.reached ? 1 : 0;
+    lim.law_step = 0.06;
+    const Visited held = rollWith(from, to, lim);
+    reached_held += held.result.reached ? 1 : 0;
+    if (held.result.reached) EXPECT_LT((held.result.end.position() - to.position()).norm(), lim.reach_position);
+    Pose2 prev = from;
+    for (const Pose2& q : held.poses) {
+      ASSERT_LE((q.position() - prev.position()).norm(), lim.step + 1e-12) << "rollout " << i;
+      prev = q;
+    }
+    // The first law step, where the target is far: three pieces of 2 cm turning alike.
+    if ((from.position() - to.position()).norm() > 0.7 && held.poses.size() >= 3) {
+      const double t1 = wrapAngle(held.poses[0].theta - from.theta);
+      const double t2 = wrapAngle(held.poses[1].theta - held.poses[0].theta);
+      const double t3 = wrapAngle(held.poses[2].theta - held.poses[1].theta);
+      EXPECT_NEAR(t2, t1, 1e-12);
+      EXPECT_NEAR(t3, t1, 1e-12);
+      EXPECT_NEAR((held.poses[0].position() - from.position()).norm(), 0.02, 1e-3);
+      ++groups;
+    }
+  }
+  EXPECT_GT(groups, 500);
+  EXPECT_GT(reached_every, 600);  // 762 of these 1000 pairs arrive within 6 m
+  EXPECT_GE(reached_held, reached_every - 10);
+}
+
+// The NH-RRT* with the law held for 6 cm plans through the walls as with the law at every step: about as many
+// plans found, every pose of every path outside the walls, and paths of about the same length (the trees differ
+// from the first held rollout on, so a plan may find another way: the median length ratio is what must hold).
+TEST(NhRrtStarLawStep, PlansThroughTheWallsAsTheLawAtEveryStep) {
+  Params held;
+  held.planner.law_step = 0.06;
+  int found_every = 0, found_held = 0;
+  std::vector<double> ratio;
+  for (const WallPlans& w : planWalls(40, 19, held)) {
+    const PlanResult &ra = w.a, &rb = w.b;
+    found_every += ra.found() ? 1 : 0;
+    found_held += rb.found() ? 1 : 0;
+    if (!rb.found()) continue;
+    for (const Pose2& q : rb.path.poses())
+      for (const Circle& c : w.wall) ASSERT_GE((q.position() - c.center).norm(), c.radius);
+    if (ra.found()) ratio.push_back(rb.path.length() / ra.path.length());
+  }
+  EXPECT_GT(found_every, 15);
+  EXPECT_GE(found_held, found_every - 2);
+  ASSERT_GT(ratio.size(), 15u);
+  std::sort(ratio.begin(), ratio.end());
+  const double median = ratio[ratio.size() / 2];
+  EXPECT_GT(median, 0.97);
+  EXPECT_LT(median, 1.03);
+  const auto within = std::count_if(ratio.begin(), ratio.end(), [](double q) { return std::abs(q - 1.0) <= 0.05; });
+  EXPECT_GE(3 * within, 2 * static_cast<std::ptrdiff_t>(ratio.size()));
 }

@@ -130,6 +130,9 @@ struct PlannerParams {
   /// The NH-RRT*'s goal connection (a rollout from a new node to q_g) only from nodes within this distance of
   /// q_g, q_r's direct rollout always; 0: from every node.
   double goal_connect_radius = 0.0;
+  /// The NH-RRT*'s rollouts hold the control law's curvature for this arc length, checked every rollout_step
+  /// along it; at most rollout_step (0): the law at every step, the paths of earlier versions bit for bit.
+  double law_step = 0.0;
   /// The inflation q_g's extension tests against: λ_sf_obs, or 0 (the paper's "inside the obstacle").
   double goalExtensionInflation() const { return goal_extension_test == GoalExtensionTest::Inflated ? lambda_sf_obs : 0.0; }
 };

@@ -15,6 +15,9 @@ struct RolloutLimits {
   double max_length = 1.0;          ///< stop after this arc length (m)
   double max_curvature = 5.0;       ///< |κ| saturation (1/m)
   double reach_position = 0.01;     ///< "reached" when r falls below this (m)
+  /// Arc length over which the law's curvature is held (m; planner.law_step): the law is evaluated once per
+  /// law step and the arc checked every `step` along it. At most `step` (0, the default): once per step.
+  double law_step = 0.0;
 };
 
 struct RolloutResult {
@@ -74,6 +77,9 @@ double lawCurvature(const Egocentric& c, double sin_delta, const ControlLawGains
   return -bracket / c.r;
 }
 
+/// The longest arc a rollout holds the law's curvature for, per metre of distance to the target (law_step).
+inline constexpr double kLawHoldPerRange = 0.1;
+
 /// Drives the control law's geometric path from `from` toward `to`, calling
 /// `visit(pose)` for every pose after `from` (return false to stop: blocked).
 /// The last step is shortened so the rollout ends as close to `to` as the
@@ -81,6 +87,12 @@ double lawCurvature(const Egocentric& c, double sin_delta, const ControlLawGains
 /// law's steering heading): sin δ comes from the carried heading,
 /// sin δ = (sin θ·dx − cos θ·dy)/r, and the arc from advanceArcCarried. `Trig` computes both inverse
 /// tangents (fast_trig.hpp): LibmTrig, the default, or FastTrig (planner.fast_trig).
+///
+/// With lim.law_step > lim.step the curvature is held for a law step (a zero-order hold, as a controller
+/// sampled every law_step of arc would drive), but for at most kLawHoldPerRange·r, since the law's curvature
+/// (∝ 1/r) changes fastest near the target: the arc is cut into equal pieces of at most `step`, each visited,
+/// and the law is evaluated again after the held arc or where a piece ends within reach of `to`. The law's
+/// inverse tangents and divisions (most of a step's time) then come once per held arc instead of once per piece.
 template <class Trig = LibmTrig, class Visit>
 RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains& gains, const RolloutLimits& lim,
                       Visit&& visit) {
@@ -93,6 +105,17 @@ RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains&
     dy = to.y - pose.y;
     return std::sqrt(dx * dx + dy * dy);
   };
+  // One arc of curvature κ and length ds, its end visited: false (and blocked) when the visitor rejects it.
+  auto piece = [&](double kappa, double ds) {
+    pose = advanceArcCarried(pose, c, s, kappa, ds);
+    if (!visit(static_cast<const Pose2&>(pose))) {
+      res.blocked = true;
+      return false;
+    }
+    res.length += ds;
+    res.end = pose;
+    return true;
+  };
   double dx = 0.0, dy = 0.0;
   while (res.length < lim.max_length - 1e-12) {
     const double r = range(dx, dy);
@@ -104,14 +127,21 @@ RolloutResult rollout(const Pose2& from, const Pose2& to, const ControlLawGains&
     const Egocentric e{r, wrapAngle(to.theta - los), wrapAngle(pose.theta - los)};
     const double kappa =
         std::clamp(lawCurvature<Trig>(e, (s * dx - c * dy) / r, gains), -lim.max_curvature, lim.max_curvature);
-    const double ds = std::min({lim.step, lim.max_length - res.length, std::max(r, 0.25 * lim.reach_position)});
-    pose = advanceArcCarried(pose, c, s, kappa, ds);
-    if (!visit(static_cast<const Pose2&>(pose))) {
-      res.blocked = true;
-      return res;
+    if (lim.law_step > lim.step) {
+      const double held = std::min({lim.law_step, std::max(lim.step, kLawHoldPerRange * r),
+                                    lim.max_length - res.length, std::max(r, 0.25 * lim.reach_position)});
+      const int pieces = std::max(1, static_cast<int>(std::ceil(held / lim.step - 1e-9)));
+      const double ds = held / pieces;
+      const double reach2 = lim.reach_position * lim.reach_position;
+      for (int k = 0; k < pieces; ++k) {
+        if (!piece(kappa, ds)) return res;
+        const double ex = to.x - pose.x, ey = to.y - pose.y;
+        if (ex * ex + ey * ey < reach2) break;  // reached: the loop's test ends the rollout here
+      }
+      continue;
     }
-    res.length += ds;
-    res.end = pose;
+    const double ds = std::min({lim.step, lim.max_length - res.length, std::max(r, 0.25 * lim.reach_position)});
+    if (!piece(kappa, ds)) return res;
   }
   if (!res.reached && range(dx, dy) < lim.reach_position) res.reached = true;
   res.heading_error = wrapAngle(res.end.theta - to.theta);
