@@ -29,7 +29,8 @@ def wilson(k, n, z=1.959963984540054):
 
 def rate(k, n):
     lo, hi = wilson(k, n)
-    return f"{k} [{100 * lo:.0f}–{100 * hi:.0f} %]"
+    digits = 1 if hi < 0.1 else 0  # 0 of 1000 is [0–0.4 %], not [0–0 %]
+    return f"{k} [{100 * lo:.{digits}f}–{100 * hi:.{digits}f} %]"
 
 
 def mean(xs):
