@@ -79,9 +79,9 @@ bool parseReal(const std::string& s, double& out) {
   return end == s.c_str() + s.size();
 }
 
-CsvTable::CsvTable(const fs::path& path, const std::string& expected_header, Fail fail, bool drop_partial_tail,
+CsvTable::CsvTable(const fs::path& path, const std::string& expected_header, Fail on_error, bool drop_partial_tail,
                    const std::string& optional_column)
-    : path_(path), fail_(fail) {
+    : path_(path), fail_(on_error) {
   std::string text;
   if (!readTextFile(path, text)) raise("cannot read '" + path.string() + "' (not a batch output directory?)");
   std::size_t at = 0;

@@ -30,7 +30,7 @@ class CsvTable {
   using Fail = void (*)(const std::string& message);
   /// Reads `path` and finds the columns of `expected_header` (plus `optional_column` when present) in its
   /// header. `drop_partial_tail`: a last line without its newline (a write cut short) is not a row.
-  CsvTable(const std::filesystem::path& path, const std::string& expected_header, Fail fail,
+  CsvTable(const std::filesystem::path& path, const std::string& expected_header, Fail on_error,
            bool drop_partial_tail = false, const std::string& optional_column = "");
   std::size_t rows() const { return rows_.size(); }
   bool has(const std::string& col) const { return index_.count(col) > 0; }
