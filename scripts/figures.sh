@@ -81,10 +81,12 @@ for cell in "${cells[@]}"; do
 done
 wall=$(( $(date +%s) - start ))
 
+[[ $table_only == 1 ]] && wall=-1
 python3 - "$out" "$table" "$wall" "$quick" "$readme" "$safety" "${cells[@]}" <<'PY'
 import csv, json, sys, datetime, platform, os, re
 out, table, wall, quick, readme, safety, cells = (sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1",
                                                   sys.argv[5], sys.argv[6], sys.argv[7:])
+this_run = "this run %d s wall, " % wall if wall >= 0 else ""  # --table-only runs nothing
 rows, found, trial_s = [], {}, 0.0
 for cell in cells:
     name, label, plant, n, extra = cell.split("|", 4)
@@ -116,13 +118,13 @@ head = ["| sweep | plant | trials | reached | collided (Wilson 95 %) | timed out
 replace_block(safety, "<!-- figures.sh: table begin -->", "<!-- figures.sh: table end -->", head + rows)
 with open(table, "w") as f:
     f.write("<!-- Written by scripts/figures.sh%s; do not edit by hand. -->\n\n" % (" --quick" if quick else ""))
-    f.write("Written by `scripts/figures.sh%s` on %s (%s; this run %d s wall, the cells' trials %.0f s on their "
+    f.write("Written by `scripts/figures.sh%s` on %s (%s; %sthe cells' trials %.0f s on their "
             "threads), configs/paper.yaml, seeds 0 … N−1. "
             "\"Supervisor\": `supervisor.mode: speed_limit` clamps the robot's speed after the person near obstacles "
             "(configs/paper.yaml); \"guidance alone\": `--set supervisor.mode=off`. Overridden: the mean over trials "
             "of the share of time the supervisor changed the person's command, and of \\|u_exec − u_h\\| "
             "(docs/outputs.md).\n\n" % (" --quick" if quick else "", datetime.date.today().isoformat(),
-                                        platform.node(), wall, trial_s))
+                                        platform.node(), this_run, trial_s))
     f.write("\n".join(head + rows) + "\n")
 print(open(table).read())
 
