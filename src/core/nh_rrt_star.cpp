@@ -303,8 +303,9 @@ namespace {
 
 /// The bound pass below in two versions, one for AVX2 (four doubles per instruction; without FMA, so the same
 /// roundings) and the baseline x86-64 one (two), chosen once at load time by the CPU (GCC's function
-/// multiversioning). Either way the bounds only prune: the node found is the same.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+/// multiversioning). Either way the bounds only prune: the node found is the same. Not under ThreadSanitizer:
+/// the version's resolver runs at load time, before TSan's runtime is up, and the program crashes.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && !defined(__SANITIZE_THREAD__)
 #define CONAV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define CONAV_VECTOR_CLONES
