@@ -25,9 +25,10 @@ target_link_libraries(fuzz_suite PRIVATE conav_suite_files)
 target_compile_definitions(fuzz_suite PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 conav_fuzz(fuzz_ros_conversions fuzz_ros_conversions.cpp)
 target_link_libraries(fuzz_ros_conversions PRIVATE conav_rt)
-# The input-script parser alone: it needs GLFW's key codes (the header), not the viewer or a window.
+# The input-script parser alone: it needs GLFW's key codes (the header) and conav_io's number parser, not the
+# viewer or a window.
 find_package(glfw3 3.3 REQUIRED)  # Debian: libglfw3-dev
 conav_fuzz(fuzz_input_script fuzz_input_script.cpp ${PROJECT_SOURCE_DIR}/src/viewer/input_script.cpp)
 target_include_directories(fuzz_input_script PRIVATE ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(fuzz_input_script PRIVATE glfw)
+target_link_libraries(fuzz_input_script PRIVATE glfw conav_io)
 add_custom_target(fuzz_all DEPENDS ${CONAV_FUZZ_TARGETS})
