@@ -2,7 +2,7 @@
 # Regenerates every headline safety figure of README.md and docs/safety.md into one markdown table
 # (docs/figures/headline.md): the guidance alone and with the supervisor, both plants, the paper and the
 # wide protocol, and the person who reacts 0.2 s late with the supervisor's correction felt or not.
-# Outside CI: the full set takes about 20-40 minutes on 2 cores.
+# Outside CI: the full set takes about 45 minutes on 2 cores (its trials 4686 s on the threads, 2026-12-22).
 #
 #   scripts/figures.sh [--quick] [--table-only] [--conav PATH] [--out DIR] [--table FILE] [--readme FILE]
 #                      [--safety FILE]
