@@ -58,8 +58,8 @@ def cell_figures(path):
 def main():
     d = sys.argv[1]
     with open(os.path.join(d, "sweep.csv")) as f:
-        header = next(csv.reader(f))
-    rows = list(csv.DictReader(open(os.path.join(d, "sweep.csv"))))
+        reader = csv.DictReader(f)
+        header, rows = reader.fieldnames, list(reader)
     # The variant axes stand between `dir` and the cell's own plant and condition columns; an axis named
     # `plant` is the plant column itself.
     axes = [k for k in header[2:header.index("condition")] if k != "plant"]

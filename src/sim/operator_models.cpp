@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace conav::sim {
 
@@ -51,16 +50,6 @@ bool AdversaryClock::tick(core::Random& rng) {
   if (!(start_probability_ > 0.0) || rng.uniform() >= start_probability_) return false;
   remaining_ = steps_;
   return true;
-}
-
-int nearestObstacle(const core::Vec2& p, const std::vector<core::Circle>& obstacles) {
-  double best = std::numeric_limits<double>::infinity();
-  int index = -1;
-  for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const double d = (obstacles[i].center - p).norm() - obstacles[i].radius;
-    if (d < best) best = d, index = static_cast<int>(i);
-  }
-  return index;
 }
 
 core::Twist headFor(const core::Pose2& pose, const core::Vec2& target, const core::PilotParams& pilot) {

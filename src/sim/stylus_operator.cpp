@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "conav/core/obstacles.hpp"
+
 namespace conav::sim {
 
 namespace {
@@ -112,10 +114,10 @@ core::Twist StylusOperator::intentOf(const core::OperatorInput& in) {
     if (adversary_.tick(model_rng_)) {
       onEvent();
       if (motions_.empty()) {
-        adversary_target_ = nearestObstacle(in.pose.position(), obstacles_);
+        adversary_target_ = core::nearestObstacle(in.pose.position(), obstacles_).index;
       } else {
         core::obstaclesAt(obstacles_, motions_, in.t, obstacles_now_);
-        adversary_target_ = nearestObstacle(in.pose.position(), obstacles_now_);
+        adversary_target_ = core::nearestObstacle(in.pose.position(), obstacles_now_).index;
       }
     }
     if (adversary_.active() && adversary_target_ >= 0)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "conav/core/obstacles.hpp"
 #include "conav/core/params.hpp"
 #include "conav/sim/operator_models.hpp"
 
@@ -160,8 +161,8 @@ TEST(OperatorModels, AdversaryExcursionsComeAtTheirRate) {
 
 TEST(OperatorModels, NearestObstacleIsByEdgeDistance) {
   const std::vector<core::Circle> obstacles{{{2.0, 0.0}, 0.2}, {{0.0, 2.5}, 1.0}};
-  EXPECT_EQ(sim::nearestObstacle({0.0, 0.0}, obstacles), 1) << "edge 1.5 m away beats the smaller circle's 1.8 m";
-  EXPECT_EQ(sim::nearestObstacle({0.0, 0.0}, {}), -1);
+  EXPECT_EQ(core::nearestObstacle({0.0, 0.0}, obstacles).index, 1) << "edge 1.5 m away beats the smaller circle's 1.8 m";
+  EXPECT_EQ(core::nearestObstacle({0.0, 0.0}, std::vector<core::Circle>{}).index, -1);
   const core::Twist t = sim::headFor({0.0, 0.0, 0.0}, {0.0, 2.5}, core::PilotParams{});
   EXPECT_GT(t.w, 0.0) << "an obstacle to the left: turn left";
 }

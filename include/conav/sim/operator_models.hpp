@@ -72,9 +72,6 @@ class AdversaryClock {
   long remaining_ = 0;
 };
 
-/// The index of the obstacle nearest to `p` by edge distance (the first of equals); -1 when there is none.
-int nearestObstacle(const core::Vec2& p, const std::vector<core::Circle>& obstacles);
-
 /// The adversary's intent: the pilot's speed, turning toward `target` with the pilot's gain kp (eq. 9's pilot aimed at
 /// the obstacle instead of the goal), |ω| ≤ max_turn_rate.
 core::Twist headFor(const core::Pose2& pose, const core::Vec2& target, const core::PilotParams& pilot);
